@@ -1,0 +1,46 @@
+// The subcommands of `dvrcompare`, one function each (apps/command_*.cpp). Each returns the process
+// exit code; InputError propagates to main, which prints its one line and exits 2.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace dvr::cli {
+
+struct RenderOptions {
+    std::string spec;
+    std::string output_dir;
+    int threads = 0;  // 0: all cores
+};
+int render(const RenderOptions &options);
+
+struct InfoOptions {
+    std::string volume;
+};
+int info(const InfoOptions &options);
+
+struct CompareOptions {
+    std::string a, b;  // spec files or render directories
+    std::string output_dir;
+    double fail = -1.0, warn = -1.0;  // tolerances on the max absolute difference (0-1); < 0: unset
+    double fail_percent = 0.0;        // share of pixels allowed above fail
+    int threads = 0;
+};
+int compare(const CompareOptions &options);
+
+struct ProbeOptions {
+    std::string spec;
+    std::string output_dir;
+    std::vector<int> pixel;  // x, y
+    std::vector<int> cell;   // i, j, k
+    int threads = 0;
+};
+int probe(const ProbeOptions &options);
+
+struct VerifyOptions {
+    std::string spec;
+    std::string output_dir;
+};
+int verify(const VerifyOptions &options);
+
+}  // namespace dvr::cli

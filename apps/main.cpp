@@ -1,0 +1,68 @@
+// dvrcompare: the command line. Parses arguments (CLI11) and dispatches to apps/command_*.cpp.
+// Input errors print one line on stderr and exit 2; differences found by `compare` exit 1.
+#include "apps/commands.h"
+#include "core/error.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char **argv) {
+    CLI::App app{"dvrcompare: explains why two direct volume rendering images differ"};
+    app.require_subcommand(1);
+
+    dvr::cli::RenderOptions render;
+    auto *render_cmd = app.add_subcommand("render", "Render a spec into a render directory");
+    render_cmd->add_option("spec", render.spec, "Spec file (JSON)")->required();
+    render_cmd->add_option("-o,--output", render.output_dir, "Output directory")->required();
+    render_cmd->add_option("-j,--threads", render.threads, "Threads (0: all cores)");
+
+    dvr::cli::InfoOptions info;
+    auto *info_cmd = app.add_subcommand("info", "Print a volume's grid, type, spacing, range and histogram");
+    info_cmd->add_option("volume", info.volume, "Volume file (.nrrd, .nii, .nii.gz)")->required();
+
+    dvr::cli::CompareOptions compare;
+    auto *compare_cmd = app.add_subcommand("compare", "Render two specs (or read two render directories) and compare them");
+    compare_cmd->add_option("a", compare.a, "Spec file or render directory A")->required();
+    compare_cmd->add_option("b", compare.b, "Spec file or render directory B")->required();
+    compare_cmd->add_option("-o,--output", compare.output_dir, "Output directory")->required();
+    compare_cmd->add_option("--fail", compare.fail, "Fail (exit 1) if a pixel differs by more than this (0-1 scale)");
+    compare_cmd->add_option("--warn", compare.warn, "Warn if a pixel differs by more than this (0-1 scale)");
+    compare_cmd->add_option("--failpercent", compare.fail_percent, "Allow this percentage of pixels above --fail");
+    compare_cmd->add_option("-j,--threads", compare.threads, "Threads (0: all cores)");
+
+    dvr::cli::ProbeOptions probe;
+    auto *probe_cmd = app.add_subcommand("probe", "Pixel or cell probe: which cells contribute, and how much");
+    probe_cmd->add_option("spec", probe.spec, "Spec file (JSON)")->required();
+    probe_cmd->add_option("-o,--output", probe.output_dir, "Output directory")->required();
+    auto *pixel_opt = probe_cmd->add_option("--pixel", probe.pixel, "Pixel X,Y")->delimiter(',')->expected(2);
+    auto *cell_opt = probe_cmd->add_option("--cell", probe.cell, "Cell I,J,K")->delimiter(',')->expected(3);
+    pixel_opt->excludes(cell_opt);
+    probe_cmd->add_option("-j,--threads", probe.threads, "Threads (0: all cores)");
+
+    dvr::cli::VerifyOptions verify;
+    auto *verify_cmd = app.add_subcommand("verify", "Hardware (GL) against the software base for one spec");
+    verify_cmd->add_option("spec", verify.spec, "Spec file (JSON)")->required();
+    verify_cmd->add_option("-o,--output", verify.output_dir, "Output directory")->required();
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError &e) {
+        return app.exit(e) == 0 ? 0 : 2;
+    }
+    try {
+        if (*render_cmd) return dvr::cli::render(render);
+        if (*info_cmd) return dvr::cli::info(info);
+        if (*compare_cmd) return dvr::cli::compare(compare);
+        if (*probe_cmd) return dvr::cli::probe(probe);
+        if (*verify_cmd) return dvr::cli::verify(verify);
+    } catch (const dvr::InputError &e) {
+        std::fprintf(stderr, "dvrcompare: %s\n", e.what());
+        return 2;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "dvrcompare: error: %s\n", e.what());
+        return 2;
+    }
+    return 2;
+}

@@ -1,0 +1,77 @@
+// Cell decomposition (DESIGN 8), written once for the software base and the GL path: a cell's faces
+// are classified front / back / edge-on for the view, and its projection is split into the convex
+// polygons proj(F) ∩ proj(B) of one front face F and one back face B, inside each of which every ray
+// enters through F and leaves through B. Vertices are labelled (a cell corner, or the crossing of a
+// front edge and a back edge inside the outline), so polygons that share an edge share its vertices
+// exactly, within a cell and, through the corners, between neighbouring cells.
+#pragma once
+
+#include "core/view.h"
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <vector>
+
+namespace dvr {
+
+// Corner c of a cell is at lower + (c&1, (c>>1)&1, (c>>2)&1) * size. Face f = 2*axis + side
+// (side 0 at the lower coordinate, 1 at the upper).
+constexpr int kCellCorners = 8;
+constexpr int kCellFaces = 6;
+inline int face_axis(int face) { return face >> 1; }
+inline int face_side(int face) { return face & 1; }
+// The four corners of a face, in cyclic order.
+std::array<int, 4> face_corners(int face);
+
+enum class FaceClass { front, back, edge_on };
+
+// A projected polygon of a cell: convex, vertices in cyclic order (either orientation).
+// Vertex ids 0..7 are cell corners; ids 8 + n are CellProjection::crossings[n].
+struct ProjectedPolygon {
+    int front_face = -1;
+    int back_face = -1;
+    std::vector<int> vertices;
+};
+
+struct CellProjection {
+    std::array<glm::dvec2, kCellCorners> corners{};  // screen positions of the corners
+    std::array<FaceClass, kCellFaces> faces{};
+    std::vector<glm::dvec2> crossings;               // interior vertices
+    std::vector<ProjectedPolygon> polygons;
+    int front_face_count = 0;                        // 1, 2 or 3 visible faces (0: no area)
+
+    const glm::dvec2 &vertex(int id) const { return id < kCellCorners ? corners[id] : crossings[id - kCellCorners]; }
+};
+
+// Front/back/edge-on classification of the faces of the cell [lower, lower + size] for a view.
+std::array<FaceClass, kCellFaces> classify_faces(const View &view, const glm::dvec3 &lower, const glm::dvec3 &size);
+
+// Decomposes a cell given its corners' screen positions (computed by the caller, so that neighbours
+// share them bit for bit) and its face classes.
+CellProjection decompose_cell(const std::array<glm::dvec2, kCellCorners> &corners,
+                              const std::array<FaceClass, kCellFaces> &faces);
+
+// Front and back points of the ray through one screen position of a polygon: t on the polygon's
+// front and back face planes, and the points in cell-local coordinates ([0,1]^3).
+struct FrontBack {
+    double t_front = 0.0, t_back = 0.0;
+    glm::dvec3 local_front{0.0}, local_back{0.0};
+};
+// plane coordinate of face f of the cell [lower, lower + size]
+inline double face_plane(int face, const glm::dvec3 &lower, const glm::dvec3 &size) {
+    return lower[face_axis(face)] + (face_side(face) ? size[face_axis(face)] : 0.0);
+}
+FrontBack front_back(const Ray &ray, int front_face, int back_face, const glm::dvec3 &lower, const glm::dvec3 &size);
+
+// Trilinear interpolation of the 8 corner values at cell-local coordinates.
+template <typename Real, typename Vec>
+inline Real trilinear(const Real (&v)[8], const Vec &p) {
+    Real x = Real(p.x), y = Real(p.y), z = Real(p.z);
+    Real c00 = v[0] + (v[1] - v[0]) * x, c10 = v[2] + (v[3] - v[2]) * x;
+    Real c01 = v[4] + (v[5] - v[4]) * x, c11 = v[6] + (v[7] - v[6]) * x;
+    Real c0 = c00 + (c10 - c00) * y, c1 = c01 + (c11 - c01) * y;
+    return c0 + (c1 - c0) * z;
+}
+
+}  // namespace dvr

@@ -1,0 +1,48 @@
+// TransferFunction: piecewise linear (r, g, b, opacity) over the scalar, held constant beyond the end
+// points; two control points at one scalar make a step, the later one holding at that scalar.
+// `opacity` is the opacity of a slab of thickness opacity_unit_length (world units): the extinction is
+// tau(f) = -ln(1 - opacity(f)) / unit, and a segment of length L has alpha = 1 - exp(-tau L).
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <limits>
+#include <vector>
+
+namespace dvr {
+
+struct ControlPoint {
+    double scalar = 0.0;
+    glm::dvec3 rgb{0.0};
+    double opacity = 0.0;
+};
+
+class TransferFunction {
+  public:
+    TransferFunction() = default;
+    // points must be sorted by scalar (the spec parser checks and reports); unit > 0.
+    TransferFunction(std::vector<ControlPoint> points, double opacity_unit_length);
+
+    const std::vector<ControlPoint> &points() const { return points_; }
+    double opacity_unit_length() const { return unit_; }
+
+    // (r, g, b, opacity) at scalar f, in double (the reference) or float (the renderers).
+    glm::dvec4 evaluate(double f) const;
+    glm::vec4 evaluate(float f) const;
+
+    // Extinction per world unit for a unit-slab opacity o: -ln(1 - o) / unit; +inf for o = 1.
+    double extinction_of_opacity(double o) const;
+    // The opacity of a segment of length L for a unit-slab opacity o: 1 - (1 - o)^(L / unit),
+    // with the limits of the rendering model: o = 1 gives 1 for L > 0 and 0 for L = 0.
+    double segment_alpha(double o, double length) const;
+
+    // The largest opacity over scalars in [lo, hi]; 0 means every scalar there is fully transparent,
+    // so a cell whose corner values lie in [lo, hi] contributes nothing under data interpolation.
+    double max_opacity(double lo, double hi) const;
+
+  private:
+    std::vector<ControlPoint> points_;
+    double unit_ = 1.0;
+};
+
+}  // namespace dvr
