@@ -1,0 +1,490 @@
+#include "core/volume_io.h"
+
+#include "core/error.h"
+#include "core/generators.h"
+
+#include <nifti1_io.h>
+#include <teem/nrrd.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <bit>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <type_traits>
+#include <vector>
+
+namespace dvr {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- shared checks ------------------------------------------------------------------------------
+
+void require_regular_file(const std::string &path) {
+    std::error_code ec;
+    const auto status = fs::status(path, ec);
+    if (ec || !fs::exists(status)) throw_input_error(path, "file not found");
+    if (!fs::is_regular_file(status)) throw_input_error(path, "not a regular file");
+}
+
+std::size_t physical_memory_bytes() {
+    const long pages = sysconf(_SC_PHYS_PAGES);
+    const long page_size = sysconf(_SC_PAGESIZE);
+    if (pages <= 0 || page_size <= 0) return SIZE_MAX;
+    std::size_t bytes = 0;
+    if (__builtin_mul_overflow(static_cast<std::size_t>(pages), static_cast<std::size_t>(page_size), &bytes))
+        return SIZE_MAX;
+    return bytes;
+}
+
+// Checks a grid's dimensions and returns the number of points. The cell model needs at least 2 points
+// per axis; the float32 copy must fit in physical memory.
+std::size_t check_grid(const std::string &where, long long nx, long long ny, long long nz) {
+    const long long n[3] = {nx, ny, nz};
+    for (long long d : n) {
+        if (d <= 0) throw_input_error(where, "dimensions {} x {} x {}: every dimension must be positive", nx, ny, nz);
+    }
+    for (long long d : n) {
+        if (d < 2)
+            throw_input_error(where,
+                              "dimensions {} x {} x {}: a volume needs at least 2 points per axis "
+                              "(a cell spans 2 x 2 x 2 points)",
+                              nx, ny, nz);
+        if (d > INT_MAX) throw_input_error(where, "dimensions {} x {} x {}: a dimension exceeds {}", nx, ny, nz, INT_MAX);
+    }
+    std::size_t points = 1;
+    for (long long d : n) {
+        if (__builtin_mul_overflow(points, static_cast<std::size_t>(d), &points))
+            throw_input_error(where, "dimensions {} x {} x {}: the number of points overflows size_t", nx, ny, nz);
+    }
+    std::size_t bytes = 0;
+    const std::size_t memory = physical_memory_bytes();
+    if (__builtin_mul_overflow(points, sizeof(float), &bytes) || bytes >= memory)
+        throw_input_error(where,
+                          "dimensions {} x {} x {}: {} points need {} bytes as float32, more than the {} bytes "
+                          "of physical memory",
+                          nx, ny, nz, points, points * sizeof(float), memory);
+    return points;
+}
+
+// ---- conversion to float32 ----------------------------------------------------------------------
+
+template <typename T>
+T load_scalar(const unsigned char *p, bool swap) {
+    unsigned char bytes[sizeof(T)];
+    std::memcpy(bytes, p, sizeof(T));
+    if (swap) std::reverse(bytes, bytes + sizeof(T));
+    T value;
+    std::memcpy(&value, bytes, sizeof(T));
+    return value;
+}
+
+struct Scaling {
+    bool apply = false;
+    double slope = 1.0;
+    double intercept = 0.0;
+};
+
+// Converts count values of type T to float. Returns the index of the first finite source value that
+// does not fit in float32 (after scaling), or SIZE_MAX if every one fits.
+template <typename T>
+std::size_t convert_typed(const unsigned char *src, std::size_t count, bool swap, Scaling scaling, float *dst) {
+    std::size_t first_overflow = SIZE_MAX;
+    for (std::size_t n = 0; n < count; ++n) {
+        const T raw = load_scalar<T>(src + n * sizeof(T), swap);
+        float out;
+        if (scaling.apply) {
+            const double v = scaling.slope * static_cast<double>(raw) + scaling.intercept;
+            out = static_cast<float>(v);
+            if (std::isfinite(v) && !std::isfinite(out) && first_overflow == SIZE_MAX) first_overflow = n;
+        } else {
+            out = static_cast<float>(raw);
+            if constexpr (std::is_same_v<T, double>) {
+                if (std::isfinite(raw) && !std::isfinite(out) && first_overflow == SIZE_MAX) first_overflow = n;
+            }
+        }
+        dst[n] = out;
+    }
+    return first_overflow;
+}
+
+std::string grid_point_text(const Volume &volume, std::size_t n) {
+    const std::size_t nx = static_cast<std::size_t>(volume.dims.x);
+    const std::size_t ny = static_cast<std::size_t>(volume.dims.y);
+    return fmt::format("({}, {}, {})", n % nx, (n / nx) % ny, n / (nx * ny));
+}
+
+// Fills volume.values (volume.dims set) from bytes of the named type.
+void convert_values(const std::string &where, Volume &volume, const std::string &type, const unsigned char *src,
+                    bool swap, Scaling scaling = {}) {
+    const std::size_t count = volume.point_count();
+    volume.values.resize(count);
+    float *dst = volume.values.data();
+    std::size_t overflow = SIZE_MAX;
+    if (type == "uint8") overflow = convert_typed<std::uint8_t>(src, count, swap, scaling, dst);
+    else if (type == "int8") overflow = convert_typed<std::int8_t>(src, count, swap, scaling, dst);
+    else if (type == "uint16") overflow = convert_typed<std::uint16_t>(src, count, swap, scaling, dst);
+    else if (type == "int16") overflow = convert_typed<std::int16_t>(src, count, swap, scaling, dst);
+    else if (type == "uint32") overflow = convert_typed<std::uint32_t>(src, count, swap, scaling, dst);
+    else if (type == "int32") overflow = convert_typed<std::int32_t>(src, count, swap, scaling, dst);
+    else if (type == "uint64") overflow = convert_typed<std::uint64_t>(src, count, swap, scaling, dst);
+    else if (type == "int64") overflow = convert_typed<std::int64_t>(src, count, swap, scaling, dst);
+    else if (type == "float32") overflow = convert_typed<float>(src, count, swap, scaling, dst);
+    else if (type == "float64") overflow = convert_typed<double>(src, count, swap, scaling, dst);
+    else throw_input_error(where, "unsupported scalar type \"{}\"", type);
+    volume.source_type = type;
+    if (overflow != SIZE_MAX)
+        throw_input_error(where, "the value at grid point {} is outside the float32 range",
+                          grid_point_text(volume, overflow));
+}
+
+// Applies the non-finite policy, then computes the value range.
+void finish_values(const std::string &where, Volume &volume, NonFinitePolicy policy, LoadReport *report) {
+    std::size_t first = SIZE_MAX;
+    std::size_t count = 0;
+    for (std::size_t n = 0; n < volume.values.size(); ++n) {
+        if (!std::isfinite(volume.values[n])) {
+            if (first == SIZE_MAX) first = n;
+            ++count;
+        }
+    }
+    if (count > 0) {
+        if (policy == NonFinitePolicy::error) {
+            const float v = volume.values[first];
+            throw_input_error(where,
+                              "{} at grid point {} (the first of {} non-finite values); set volume.non_finite "
+                              "to \"zero\" to replace them with 0",
+                              std::isnan(v) ? "NaN" : (v > 0 ? "+Inf" : "-Inf"), grid_point_text(volume, first),
+                              count);
+        }
+        for (float &v : volume.values) {
+            if (!std::isfinite(v)) v = 0.0f;
+        }
+    }
+    if (report) report->non_finite_replaced = count;
+    volume.update_range();
+}
+
+std::string lowercase(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return s;
+}
+
+bool ends_with(const std::string &s, const std::string &suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// ---- NRRD (teem) --------------------------------------------------------------------------------
+
+// teem's error text for NRRD: several lines, the last non-empty one names the cause.
+std::string take_teem_error() {
+    char *text = biffGetDone(NRRD);
+    if (!text) return "unknown teem error";
+    std::string all(text);
+    std::free(text);
+    std::string last;
+    std::istringstream lines(all);
+    for (std::string line; std::getline(lines, line);) {
+        const auto start = line.find_first_not_of(" \t");
+        if (start == std::string::npos) continue;
+        last = line.substr(start);
+    }
+    const std::string prefix = "[nrrd] ";
+    if (last.compare(0, prefix.size(), prefix) == 0) last = last.substr(prefix.size());
+    return last.empty() ? "unknown teem error" : last;
+}
+
+const char *nrrd_type_name(int type) {
+    switch (type) {
+        case nrrdTypeChar: return "int8";
+        case nrrdTypeUChar: return "uint8";
+        case nrrdTypeShort: return "int16";
+        case nrrdTypeUShort: return "uint16";
+        case nrrdTypeInt: return "int32";
+        case nrrdTypeUInt: return "uint32";
+        case nrrdTypeLLong: return "int64";
+        case nrrdTypeULLong: return "uint64";
+        case nrrdTypeFloat: return "float32";
+        case nrrdTypeDouble: return "float64";
+        default: return nullptr;
+    }
+}
+
+struct NrrdDeleter {
+    void operator()(Nrrd *nrrd) const { nrrdNuke(nrrd); }
+};
+struct NrrdIoDeleter {
+    void operator()(NrrdIoState *nio) const { nrrdIoStateNix(nio); }
+};
+using NrrdPtr = std::unique_ptr<Nrrd, NrrdDeleter>;
+
+NrrdPtr nrrd_read(const std::string &path, bool header_only) {
+    NrrdPtr nrrd(nrrdNew());
+    std::unique_ptr<NrrdIoState, NrrdIoDeleter> nio(nrrdIoStateNew());
+    nio->skipData = header_only ? 1 : 0;
+    if (nrrdLoad(nrrd.get(), path.c_str(), nio.get()) != 0) throw_input_error(path, "{}", take_teem_error());
+    return nrrd;
+}
+
+// Spacing of one axis: `spacings`, else the norm of its `space directions` vector, else 1.
+double nrrd_axis_spacing(const std::string &path, const Nrrd &nrrd, unsigned axis) {
+    const NrrdAxisInfo &info = nrrd.axis[axis];
+    double spacing = 1.0;
+    if (std::isfinite(info.spacing)) {
+        spacing = std::fabs(info.spacing);
+    } else if (nrrd.spaceDim > 0 && std::isfinite(info.spaceDirection[0])) {
+        double sum = 0.0;
+        for (unsigned c = 0; c < nrrd.spaceDim; ++c) sum += info.spaceDirection[c] * info.spaceDirection[c];
+        spacing = std::sqrt(sum);
+    }
+    if (!(spacing > 0.0) || !std::isfinite(spacing))
+        throw_input_error(path, "the spacing of axis {} is {}; it must be positive", axis, spacing);
+    return spacing;
+}
+
+}  // namespace
+
+Volume load_nrrd(const std::string &path, NonFinitePolicy policy, LoadReport *report) {
+    require_regular_file(path);
+    nrrdStateVerboseIO = 0;
+    // First the header alone, so the grid is checked before teem allocates the data.
+    {
+        NrrdPtr header = nrrd_read(path, true);
+        if (header->dim != 3)
+            throw_input_error(path, "the data is {}-dimensional; a volume must be 3-dimensional", header->dim);
+        if (!nrrd_type_name(header->type))
+            throw_input_error(path, "unsupported NRRD type \"{}\"; expected a scalar integer or floating-point type",
+                              airEnumStr(nrrdType, header->type));
+        check_grid(path, static_cast<long long>(std::min<std::size_t>(header->axis[0].size, LLONG_MAX)),
+                   static_cast<long long>(std::min<std::size_t>(header->axis[1].size, LLONG_MAX)),
+                   static_cast<long long>(std::min<std::size_t>(header->axis[2].size, LLONG_MAX)));
+    }
+    NrrdPtr nrrd = nrrd_read(path, false);
+    Volume volume;
+    volume.source = path;
+    volume.dims = glm::ivec3(static_cast<int>(nrrd->axis[0].size), static_cast<int>(nrrd->axis[1].size),
+                             static_cast<int>(nrrd->axis[2].size));
+    for (unsigned a = 0; a < 3; ++a) volume.spacing[a] = nrrd_axis_spacing(path, *nrrd, a);
+    if (nrrd->spaceDim > 0 && std::isfinite(nrrd->spaceOrigin[0])) {
+        for (unsigned c = 0; c < std::min(3u, nrrd->spaceDim); ++c) volume.origin[c] = nrrd->spaceOrigin[c];
+    }
+    // teem has already converted the data to the host's byte order.
+    convert_values(path, volume, nrrd_type_name(nrrd->type), static_cast<const unsigned char *>(nrrd->data), false);
+    nrrd.reset();
+    finish_values(path, volume, policy, report);
+    return volume;
+}
+
+// ---- NIfTI-1 ------------------------------------------------------------------------------------
+
+namespace {
+
+const char *nifti_type_name(int datatype) {
+    switch (datatype) {
+        case NIFTI_TYPE_UINT8: return "uint8";
+        case NIFTI_TYPE_INT8: return "int8";
+        case NIFTI_TYPE_UINT16: return "uint16";
+        case NIFTI_TYPE_INT16: return "int16";
+        case NIFTI_TYPE_UINT32: return "uint32";
+        case NIFTI_TYPE_INT32: return "int32";
+        case NIFTI_TYPE_UINT64: return "uint64";
+        case NIFTI_TYPE_INT64: return "int64";
+        case NIFTI_TYPE_FLOAT32: return "float32";
+        case NIFTI_TYPE_FLOAT64: return "float64";
+        default: return nullptr;
+    }
+}
+
+struct GzStream {
+    std::vector<unsigned char> bytes;  // the first `limit` bytes of the stream
+    std::size_t total = 0;             // bytes in the whole stream (up to where reading stopped)
+    std::string error;                 // zlib's message, empty when the stream read cleanly to its end
+};
+
+// Reads a (possibly gzip-compressed) stream to its end: the first `limit` bytes are kept, the rest only
+// counted. zlib checks the CRC and length of every gzip member; a truncated stream is an error.
+GzStream read_gz_stream(const std::string &path, std::size_t limit) {
+    GzStream stream;
+    gzFile gz = gzopen(path.c_str(), "rb");
+    if (!gz) {
+        stream.error = "cannot open";
+        return stream;
+    }
+    gzbuffer(gz, 1 << 17);
+    stream.bytes.resize(limit);
+    constexpr std::size_t kChunk = std::size_t{1} << 30;
+    bool eof = false;
+    while (stream.total < limit) {
+        const unsigned want = static_cast<unsigned>(std::min(kChunk, limit - stream.total));
+        const int got = gzread(gz, stream.bytes.data() + stream.total, want);
+        if (got <= 0) {
+            eof = true;
+            break;
+        }
+        stream.total += static_cast<std::size_t>(got);
+    }
+    if (!eof) {
+        std::vector<unsigned char> scratch(1 << 16);
+        for (;;) {
+            const int got = gzread(gz, scratch.data(), static_cast<unsigned>(scratch.size()));
+            if (got <= 0) break;
+            stream.total += static_cast<std::size_t>(got);
+        }
+    }
+    int errnum = Z_OK;
+    const char *message = gzerror(gz, &errnum);
+    if (errnum != Z_OK) stream.error = (message && *message) ? message : fmt::format("zlib error {}", errnum);
+    gzclose_r(gz);
+    stream.bytes.resize(std::min(stream.total, limit));
+    return stream;
+}
+
+struct NiftiDeleter {
+    void operator()(nifti_image *nim) const { nifti_image_free(nim); }
+};
+
+}  // namespace
+
+Volume load_nifti(const std::string &path, NonFinitePolicy policy, LoadReport *report) {
+    require_regular_file(path);
+    nifti_set_debug_level(0);
+    // nifti_clib reads the header only: it zero-fills truncated gzip data, ignores CRC errors and turns
+    // NaN/Inf into 0, so the voxel bytes are read and checked here.
+    std::unique_ptr<nifti_image, NiftiDeleter> nim(nifti_image_read(path.c_str(), 0));
+    if (!nim) {
+        const GzStream probe = read_gz_stream(path, 0);
+        if (!probe.error.empty())
+            throw_input_error(path, "corrupt or truncated gzip stream: {} (after {} bytes)", probe.error, probe.total);
+        throw_input_error(path, "not a readable NIfTI-1 file (bad or truncated 348-byte header, or not NIfTI-1)");
+    }
+    if (nim->ndim < 3 || nim->ndim > 7)
+        throw_input_error(path, "the data is {}-dimensional; a volume must be 3-dimensional", nim->ndim);
+    for (int d = 4; d <= nim->ndim; ++d) {
+        if (nim->dim[d] != 1)
+            throw_input_error(path, "the data is {}-dimensional (dim[{}] = {}); a volume must be 3-dimensional",
+                              nim->ndim, d, nim->dim[d]);
+    }
+    const char *type = nifti_type_name(nim->datatype);
+    if (!type)
+        throw_input_error(path, "unsupported NIfTI datatype {} ({}); expected a scalar integer or float32/float64",
+                          nim->datatype, nifti_datatype_string(nim->datatype));
+    const std::size_t points = check_grid(path, nim->dim[1], nim->dim[2], nim->dim[3]);
+    const std::size_t value_bytes = static_cast<std::size_t>(nim->nbyper);
+    if (nim->iname_offset < 0) throw_input_error(path, "negative vox_offset {}", nim->iname_offset);
+    const std::size_t offset = static_cast<std::size_t>(nim->iname_offset);
+    const std::size_t expected = offset + points * value_bytes;
+
+    const GzStream stream = read_gz_stream(path, expected);
+    if (!stream.error.empty())
+        throw_input_error(path, "corrupt or truncated gzip stream: {} (expected {} bytes, got {})", stream.error,
+                          expected, stream.total);
+    if (stream.total != expected)
+        throw_input_error(path, "data size mismatch: expected {} bytes (vox_offset {} + {} voxels x {} bytes), got {}",
+                          expected, offset, points, value_bytes, stream.total);
+
+    Volume volume;
+    volume.source = path;
+    volume.dims = glm::ivec3(nim->dim[1], nim->dim[2], nim->dim[3]);
+    for (int a = 0; a < 3; ++a) {
+        const double spacing = std::fabs(static_cast<double>(nim->pixdim[a + 1]));
+        if (!(spacing > 0.0) || !std::isfinite(spacing))
+            throw_input_error(path, "pixdim[{}] is {}; the spacing must be positive", a + 1, nim->pixdim[a + 1]);
+        volume.spacing[a] = spacing;
+    }
+    Scaling scaling;
+    if (nim->scl_slope != 0.0f && std::isfinite(nim->scl_slope)) {
+        scaling.apply = true;
+        scaling.slope = nim->scl_slope;
+        scaling.intercept = std::isfinite(nim->scl_inter) ? nim->scl_inter : 0.0;
+    }
+    const bool swap = nim->byteorder != nifti_short_order();
+    convert_values(path, volume, type, stream.bytes.data() + offset, swap, scaling);
+    finish_values(path, volume, policy, report);
+    return volume;
+}
+
+// ---- raw ----------------------------------------------------------------------------------------
+
+std::size_t scalar_type_size(const std::string &type) {
+    if (type == "uint8" || type == "int8") return 1;
+    if (type == "uint16" || type == "int16") return 2;
+    if (type == "uint32" || type == "int32" || type == "float32") return 4;
+    if (type == "uint64" || type == "int64" || type == "float64") return 8;
+    return 0;
+}
+
+Volume load_raw(const VolumeSpec &spec, LoadReport *report) {
+    const std::string &path = spec.path;
+    require_regular_file(path);
+    const std::size_t value_bytes = scalar_type_size(spec.raw_type);
+    if (value_bytes == 0)
+        throw_input_error(path, "raw_type \"{}\" is not one of uint8, int8, uint16, int16, uint32, int32, uint64, "
+                                "int64, float32, float64",
+                          spec.raw_type);
+    if (spec.raw_endian != "little" && spec.raw_endian != "big")
+        throw_input_error(path, "raw_endian \"{}\" is not one of little, big", spec.raw_endian);
+    if (spec.raw_header_bytes < 0)
+        throw_input_error(path, "raw_header_bytes is {}; it must be 0 or more", spec.raw_header_bytes);
+    for (int a = 0; a < 3; ++a) {
+        if (!(spec.raw_spacing[a] > 0.0) || !std::isfinite(spec.raw_spacing[a]))
+            throw_input_error(path, "raw_spacing[{}] is {}; it must be positive", a, spec.raw_spacing[a]);
+    }
+    const std::size_t points = check_grid(path, spec.raw_dims.x, spec.raw_dims.y, spec.raw_dims.z);
+    std::size_t data_bytes = 0, expected = 0;
+    if (__builtin_mul_overflow(points, value_bytes, &data_bytes) ||
+        __builtin_add_overflow(data_bytes, static_cast<std::size_t>(spec.raw_header_bytes), &expected))
+        throw_input_error(path, "header and data size overflow size_t");
+    std::error_code ec;
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (ec) throw_input_error(path, "cannot read the file size: {}", ec.message());
+    if (size != expected)
+        throw_input_error(path,
+                          "file size is {} bytes but header {} + {} points x {} bytes = {} bytes were expected", size,
+                          spec.raw_header_bytes, points, value_bytes, expected);
+
+    std::vector<unsigned char> bytes(data_bytes);
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(spec.raw_header_bytes);
+    in.read(reinterpret_cast<char *>(bytes.data()), static_cast<std::streamsize>(data_bytes));
+    if (!in || static_cast<std::size_t>(in.gcount()) != data_bytes)
+        throw_input_error(path, "read error: expected {} bytes of data, got {}", data_bytes,
+                          static_cast<std::size_t>(in.gcount()));
+
+    Volume volume;
+    volume.source = path;
+    volume.dims = spec.raw_dims;
+    volume.spacing = spec.raw_spacing;
+    const bool file_big = spec.raw_endian == "big";
+    const bool swap = file_big != (std::endian::native == std::endian::big);
+    convert_values(path, volume, spec.raw_type, bytes.data(), swap);
+    finish_values(path, volume, spec.non_finite, report);
+    return volume;
+}
+
+// ---- dispatch -----------------------------------------------------------------------------------
+
+Volume load_volume(const VolumeSpec &spec, LoadReport *report) {
+    if (report) *report = LoadReport{};
+    if (!spec.generator.empty()) {
+        if (!spec.path.empty()) throw_input_error("volume", "both path and generator are given; give one");
+        return generate_volume(spec);
+    }
+    if (spec.path.empty()) throw_input_error("volume", "neither path nor generator is given");
+    const std::string name = lowercase(fs::path(spec.path).filename().string());
+    if (ends_with(name, ".nrrd") || ends_with(name, ".nhdr")) return load_nrrd(spec.path, spec.non_finite, report);
+    if (ends_with(name, ".nii") || ends_with(name, ".nii.gz")) return load_nifti(spec.path, spec.non_finite, report);
+    if (ends_with(name, ".raw")) return load_raw(spec, report);
+    throw_input_error(spec.path, "unknown volume file extension; expected .nrrd, .nhdr, .nii, .nii.gz or .raw");
+}
+
+}  // namespace dvr
