@@ -7,6 +7,7 @@
 #pragma once
 
 #include "core/view.h"
+#include "core/volume.h"
 
 #include <glm/glm.hpp>
 
@@ -45,24 +46,44 @@ struct CellProjection {
 };
 
 // Front/back/edge-on classification of the faces of the cell [lower, lower + size] for a view.
-std::array<FaceClass, kCellFaces> classify_faces(const View &view, const glm::dvec3 &lower, const glm::dvec3 &size);
+std::array<FaceClass, kCellFaces> classify_faces(const View &view, const CellBox &box);
 
 // Decomposes a cell given its corners' screen positions (computed by the caller, so that neighbours
 // share them bit for bit) and its face classes.
 CellProjection decompose_cell(const std::array<glm::dvec2, kCellCorners> &corners,
                               const std::array<FaceClass, kCellFaces> &faces);
 
+// The six face planes of a cell, computed from grid indices (origin + index * spacing) so that
+// neighbouring cells share a face plane bit for bit: planes[f] is the coordinate along face_axis(f).
+struct CellBox {
+    std::array<double, kCellFaces> planes{};
+    glm::dvec3 lower() const { return {planes[0], planes[2], planes[4]}; }
+    glm::dvec3 upper() const { return {planes[1], planes[3], planes[5]}; }
+};
+inline CellBox cell_box(const Volume &volume, const glm::ivec3 &cell) {
+    CellBox b;
+    for (int a = 0; a < 3; ++a) {
+        b.planes[2 * a] = volume.origin[a] + cell[a] * volume.spacing[a];
+        b.planes[2 * a + 1] = volume.origin[a] + (cell[a] + 1) * volume.spacing[a];
+    }
+    return b;
+}
+
 // Front and back points of the ray through one screen position of a polygon: t on the polygon's
-// front and back face planes, and the points in cell-local coordinates ([0,1]^3).
+// front and back face planes, and the points in cell-local coordinates ([0,1]^3; the coordinate
+// of each face's own axis is exactly 0 or 1).
 struct FrontBack {
     double t_front = 0.0, t_back = 0.0;
     glm::dvec3 local_front{0.0}, local_back{0.0};
 };
-// plane coordinate of face f of the cell [lower, lower + size]
-inline double face_plane(int face, const glm::dvec3 &lower, const glm::dvec3 &size) {
-    return lower[face_axis(face)] + (face_side(face) ? size[face_axis(face)] : 0.0);
+// t where the ray meets the plane of face f.
+inline double face_t(const Ray &ray, int face, const CellBox &box) {
+    int a = face_axis(face);
+    return (box.planes[face] - ray.origin[a]) / ray.direction[a];
 }
-FrontBack front_back(const Ray &ray, int front_face, int back_face, const glm::dvec3 &lower, const glm::dvec3 &size);
+FrontBack front_back(const Ray &ray, int front_face, int back_face, const CellBox &box);
+// Cell-local coordinates of the ray point at t.
+glm::dvec3 local_point(const Ray &ray, double t, const CellBox &box);
 
 // Trilinear interpolation of the 8 corner values at cell-local coordinates.
 template <typename Real, typename Vec>

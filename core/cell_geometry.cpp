@@ -1,0 +1,168 @@
+#include "core/cell_geometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dvr {
+
+std::array<int, 4> face_corners(int face) {
+    int a = face_axis(face), side = face_side(face);
+    int b = (a + 1) % 3, c = (a + 2) % 3;
+    std::array<int, 4> out{};
+    const int pattern[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    for (int n = 0; n < 4; ++n)
+        out[n] = (side << a) | (pattern[n][0] << b) | (pattern[n][1] << c);
+    return out;
+}
+
+std::array<FaceClass, kCellFaces> classify_faces(const View &view, const CellBox &box) {
+    std::array<FaceClass, kCellFaces> faces{};
+    for (int f = 0; f < kCellFaces; ++f) {
+        int a = face_axis(f);
+        double outward = face_side(f) ? 1.0 : -1.0;
+        double facing;  // > 0: the eye sees the outside of the face
+        if (view.projection == Projection::orthographic)
+            facing = -outward * view.direction()[a];
+        else
+            facing = outward * (view.eye[a] - box.planes[f]);
+        faces[f] = facing > 0.0 ? FaceClass::front : facing < 0.0 ? FaceClass::back : FaceClass::edge_on;
+    }
+    return faces;
+}
+
+namespace {
+
+struct LabelledPoint {
+    glm::dvec2 p;
+    int label;  // corner id, or -1 for a point made by clipping
+};
+
+double orient(const glm::dvec2 &a, const glm::dvec2 &b, const glm::dvec2 &c) {
+    return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+double signed_area(const std::vector<glm::dvec2> &poly) {
+    double area = 0.0;
+    for (size_t n = 0; n < poly.size(); ++n) {
+        const glm::dvec2 &a = poly[n], &b = poly[(n + 1) % poly.size()];
+        area += a.x * b.y - a.y * b.x;
+    }
+    return 0.5 * area;
+}
+
+// Sutherland-Hodgman: clips a convex polygon against the convex polygon `clip`. Points exactly on
+// a clip edge (shared corners give exact zeros) count as inside.
+std::vector<LabelledPoint> clip_convex(std::vector<LabelledPoint> subject, const std::vector<glm::dvec2> &clip) {
+    double orientation = signed_area(clip) >= 0.0 ? 1.0 : -1.0;
+    for (size_t e = 0; e < clip.size() && !subject.empty(); ++e) {
+        const glm::dvec2 &q0 = clip[e], &q1 = clip[(e + 1) % clip.size()];
+        std::vector<LabelledPoint> out;
+        out.reserve(subject.size() + 2);
+        for (size_t n = 0; n < subject.size(); ++n) {
+            const LabelledPoint &s = subject[n];
+            const LabelledPoint &t = subject[(n + 1) % subject.size()];
+            double ds = orientation * orient(q0, q1, s.p), dt = orientation * orient(q0, q1, t.p);
+            bool s_in = ds >= 0.0, t_in = dt >= 0.0;
+            if (s_in) out.push_back(s);
+            if (s_in != t_in) {
+                double w = ds / (ds - dt);
+                out.push_back({s.p + w * (t.p - s.p), -1});
+            }
+        }
+        subject = std::move(out);
+    }
+    return subject;
+}
+
+}  // namespace
+
+CellProjection decompose_cell(const std::array<glm::dvec2, kCellCorners> &corners,
+                              const std::array<FaceClass, kCellFaces> &faces) {
+    CellProjection cp;
+    cp.corners = corners;
+    cp.faces = faces;
+
+    glm::dvec2 lo = corners[0], hi = corners[0];
+    for (const glm::dvec2 &c : corners) {
+        lo = glm::min(lo, c);
+        hi = glm::max(hi, c);
+    }
+    double scale = std::max(hi.x - lo.x, hi.y - lo.y);
+    if (!(scale > 0.0)) return cp;
+    // Points closer than this are one vertex: clipping coincident edges (a face and the face
+    // opposite it projected onto each other) makes points that differ only by rounding.
+    const double weld = 1e-9 * scale;
+    const double min_area = 1e-12 * scale * scale;
+
+    std::vector<int> front, back;
+    for (int f = 0; f < kCellFaces; ++f) {
+        if (faces[f] == FaceClass::front) front.push_back(f);
+        if (faces[f] == FaceClass::back) back.push_back(f);
+    }
+    cp.front_face_count = static_cast<int>(front.size());
+
+    auto weld_point = [&](const LabelledPoint &q, const std::array<int, 4> &preferred) -> int {
+        if (q.label >= 0) return q.label;
+        for (int c : preferred)
+            if (glm::length(corners[c] - q.p) <= weld) return c;
+        for (int c = 0; c < kCellCorners; ++c)
+            if (glm::length(corners[c] - q.p) <= weld) return c;
+        for (size_t n = 0; n < cp.crossings.size(); ++n)
+            if (glm::length(cp.crossings[n] - q.p) <= weld) return kCellCorners + static_cast<int>(n);
+        cp.crossings.push_back(q.p);
+        return kCellCorners + static_cast<int>(cp.crossings.size()) - 1;
+    };
+
+    for (int f : front) {
+        std::array<int, 4> fc = face_corners(f);
+        for (int b : back) {
+            std::array<int, 4> bc = face_corners(b);
+            std::vector<LabelledPoint> subject;
+            for (int c : fc) subject.push_back({corners[c], c});
+            std::vector<glm::dvec2> clip;
+            for (int c : bc) clip.push_back(corners[c]);
+            std::vector<LabelledPoint> clipped = clip_convex(std::move(subject), clip);
+            if (clipped.size() < 3) continue;
+
+            ProjectedPolygon poly;
+            poly.front_face = f;
+            poly.back_face = b;
+            for (const LabelledPoint &q : clipped) {
+                int id = weld_point(q, fc);
+                if (poly.vertices.empty() || poly.vertices.back() != id) poly.vertices.push_back(id);
+            }
+            while (poly.vertices.size() > 1 && poly.vertices.front() == poly.vertices.back())
+                poly.vertices.pop_back();
+            // Drop repeated ids (a polygon pinched at a welded point) and degenerate slivers.
+            std::vector<int> unique;
+            for (int id : poly.vertices)
+                if (std::find(unique.begin(), unique.end(), id) == unique.end()) unique.push_back(id);
+            poly.vertices = std::move(unique);
+            if (poly.vertices.size() < 3) continue;
+            std::vector<glm::dvec2> pts;
+            for (int id : poly.vertices) pts.push_back(cp.vertex(id));
+            if (std::abs(signed_area(pts)) <= min_area) continue;
+            cp.polygons.push_back(std::move(poly));
+        }
+    }
+    return cp;
+}
+
+glm::dvec3 local_point(const Ray &ray, double t, const CellBox &box) {
+    glm::dvec3 p = ray.origin + t * ray.direction;
+    glm::dvec3 lower = box.lower(), size = box.upper() - lower;
+    return glm::clamp((p - lower) / size, glm::dvec3(0.0), glm::dvec3(1.0));
+}
+
+FrontBack front_back(const Ray &ray, int front_face, int back_face, const CellBox &box) {
+    FrontBack fb;
+    fb.t_front = face_t(ray, front_face, box);
+    fb.t_back = face_t(ray, back_face, box);
+    fb.local_front = local_point(ray, fb.t_front, box);
+    fb.local_back = local_point(ray, fb.t_back, box);
+    fb.local_front[face_axis(front_face)] = face_side(front_face);
+    fb.local_back[face_axis(back_face)] = face_side(back_face);
+    return fb;
+}
+
+}  // namespace dvr

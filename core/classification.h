@@ -1,0 +1,89 @@
+// Classification (DESIGN rendering model 3, 4, 7): how a point of a cell gets its emission colour
+// and unit-slab opacity, and how one ray segment becomes an associated RGBA. Shared by the software
+// integrators, the coherent-projection vertex colours and the GL path, so each rule exists once.
+#pragma once
+
+#include "core/spec.h"
+#include "core/transfer_function.h"
+
+#include <glm/glm.hpp>
+
+#include <cmath>
+
+namespace dvr {
+
+// A classified point: emission rgb and the opacity of a unit slab (opacity_unit_length).
+template <typename Real>
+struct Sample {
+    glm::vec<3, Real> rgb{Real(0)};
+    Real opacity = Real(0);
+};
+
+// The 8 corners of one cell: their scalars and, for colour interpolation, their classified values:
+// associated (r*o, g*o, b*o, o) or, for `separate`, (r, g, b, o).
+struct CellCorners {
+    float values[8];
+    glm::vec4 classified[8];
+};
+
+class Classifier {
+  public:
+    Classifier(const TransferFunction &tf, Interpolation interpolation, ColorInterpolation color_interpolation)
+        : tf_(&tf), interpolation_(interpolation), color_interpolation_(color_interpolation) {}
+
+    const TransferFunction &transfer_function() const { return *tf_; }
+    Interpolation interpolation() const { return interpolation_; }
+    ColorInterpolation color_interpolation() const { return color_interpolation_; }
+
+    // Fills corners.classified from corners.values (needed for colour interpolation only).
+    void classify_corners(CellCorners &corners) const;
+
+    // Classified point at cell-local coordinates p (trilinear in the data or in the colours).
+    template <typename Real>
+    Sample<Real> at(const CellCorners &corners, const glm::vec<3, Real> &p) const;
+
+    // Classified scalar (data interpolation, or any scalar such as a face average).
+    template <typename Real>
+    Sample<Real> classify(Real f) const {
+        glm::vec<4, Real> c = tf_->evaluate(f);
+        return {glm::vec<3, Real>(c), c.a};
+    }
+
+  private:
+    const TransferFunction *tf_;
+    Interpolation interpolation_;
+    ColorInterpolation color_interpolation_;
+};
+
+// The opacity of a segment of length L for unit-slab opacity o: 1 - (1 - o)^(L / unit), with
+// o = 1 giving 1 for L > 0 and 0 for L = 0 (DESIGN 3).
+template <typename Real>
+inline Real segment_alpha(Real opacity, Real length, Real unit) {
+    if (!(length > Real(0)) || !(opacity > Real(0))) return Real(0);
+    if (opacity >= Real(1)) return Real(1);
+    return -std::expm1(std::log1p(-opacity) * (length / unit));
+}
+// Extinction per world unit: -ln(1 - o) / unit (infinite for o = 1).
+template <typename Real>
+inline Real extinction(Real opacity, Real unit) {
+    if (opacity >= Real(1)) return std::numeric_limits<Real>::infinity();
+    return -std::log1p(-opacity) / unit;
+}
+
+// Associated RGBA of a ray segment of length L between a front and a back point, by the cell-face
+// rule (DESIGN 7): average_data classifies (f_front + f_back) / 2 (data interpolation only);
+// average_color averages the two samples' colours and extinctions; preintegrated integrates the
+// emission-absorption model exactly for f linear along the segment (data interpolation; with
+// colour interpolation it integrates the linearly varying classified colour and extinction).
+struct SegmentEnds {
+    double data_front = 0.0, data_back = 0.0;
+    Sample<double> front, back;  // classified front and back points
+};
+glm::dvec4 cell_face_segment(CellFaceRule rule, const Classifier &classifier, const SegmentEnds &ends, double length);
+
+// Preintegration of one segment along which the scalar varies linearly from f0 to f1: exact
+// optical depth per transfer-function piece (closed form), emission by integration by parts with
+// Gauss-Legendre quadrature of the transmittance (relative error below 1e-12 for smooth pieces).
+glm::dvec4 preintegrated_segment(const TransferFunction &tf, double f0, double f1, double length);
+
+}  // namespace dvr

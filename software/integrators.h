@@ -1,0 +1,214 @@
+// Integrators: one small type per sampling pattern, the only place where the volume rendering
+// integral is approximated (DESIGN "software/"). Each turns the front and back points of one pixel's
+// ray in one cell (a Fragment, from volume scan conversion) into composite steps, front to back.
+#pragma once
+
+#include "core/cell_geometry.h"
+#include "core/classification.h"
+#include "core/spec.h"
+
+#include <glm/glm.hpp>
+
+#include <cmath>
+#include <string>
+
+namespace dvr {
+
+// What volume scan conversion knows at one pixel of one projected polygon of one cell.
+struct Fragment {
+    int x = 0, y = 0;
+    Ray ray;
+    double t_entry = 0.0;  // the ray's entry into the volume box
+    FrontBack front_back;
+    glm::ivec3 cell{0};
+    const CellBox *box = nullptr;
+    const CellCorners *corners = nullptr;
+};
+
+// One composite step: the ray interval it stands for, its position, its sample and its associated
+// colour C = rgb * alpha.
+struct Step {
+    double t = 0.0, t_front = 0.0, t_back = 0.0;
+    glm::vec4 sample{0.0f};  // (r, g, b, alpha), not premultiplied
+    glm::dvec4 color{0.0};   // associated
+};
+
+// Regular sampling (raycast, volume texture slices): samples at t_k = t_0 + k dt_ray with
+// t_front <= t_k < t_back, each standing for a segment of `length` (left Riemann sum).
+class RegularSampling {
+  public:
+    RegularSampling(const Classifier &classifier, const View &view, const AlgorithmSpec &algorithm)
+        : classifier_(classifier), view_(view), dt_(algorithm.step), origin_(algorithm.sampling_origin),
+          slices_(algorithm.sampling == Sampling::slices), correction_(algorithm.opacity_correction),
+          unit_(float(classifier.transfer_function().opacity_unit_length())) {}
+
+    static std::string to_string() { return "regular"; }
+
+    template <typename Emit>
+    void integrate(const Fragment &f, Emit &&emit) const {
+        const FrontBack &fb = f.front_back;
+        if (!(fb.t_back > fb.t_front)) return;
+        double t0 = origin_ == SamplingOrigin::entry ? f.t_entry : 0.0;
+        double dt = dt_, length = dt_;
+        if (slices_ && view_.projection == Projection::perspective) {
+            // Slices are planes perpendicular to d at k*dt from the eye: dt / cos(theta) apart
+            // along this ray.
+            dt = dt_ / glm::dot(f.ray.direction, view_.direction());
+            if (correction_ == OpacityCorrection::per_ray) length = dt;
+        }
+        double kf = std::ceil((fb.t_front - t0) / dt);
+        // Make the half-open rule exact: t_k >= t_front, t_{k-1} < t_front.
+        while (t0 + kf * dt < fb.t_front) kf += 1.0;
+        while (t0 + (kf - 1.0) * dt >= fb.t_front) kf -= 1.0;
+        const double inv_span = 1.0 / (fb.t_back - fb.t_front);
+        const glm::dvec3 dl = fb.local_back - fb.local_front;
+        for (;; kf += 1.0) {
+            double t = t0 + kf * dt;
+            if (!(t < fb.t_back)) break;
+            glm::vec3 p(fb.local_front + ((t - fb.t_front) * inv_span) * dl);
+            Sample<float> s = classifier_.at(*f.corners, p);
+            float alpha = segment_alpha(s.opacity, float(length), unit_);
+            Step step;
+            step.t = t;
+            step.t_front = t;
+            step.t_back = t + dt;
+            step.sample = glm::vec4(s.rgb, alpha);
+            step.color = glm::dvec4(glm::dvec3(s.rgb * alpha), alpha);
+            if (!emit(step)) return;
+        }
+    }
+
+  private:
+    const Classifier &classifier_;
+    const View &view_;
+    double dt_;
+    SamplingOrigin origin_;
+    bool slices_;
+    OpacityCorrection correction_;
+    float unit_;
+};
+
+// Cell-face sampling (raycast_cellface, and the rule coherent projection applies at its vertices):
+// one step per cell, the segment from the front to the back point (DESIGN 7).
+class CellFaceSampling {
+  public:
+    CellFaceSampling(const Classifier &classifier, const AlgorithmSpec &algorithm)
+        : classifier_(classifier), rule_(algorithm.cell_face_rule) {}
+
+    static std::string to_string() { return "cell_face"; }
+
+    template <typename Emit>
+    void integrate(const Fragment &f, Emit &&emit) const {
+        const FrontBack &fb = f.front_back;
+        double length = fb.t_back - fb.t_front;
+        if (!(length > 0.0)) return;
+        SegmentEnds ends = segment_ends(*f.corners, fb.local_front, fb.local_back);
+        glm::dvec4 c = cell_face_segment(rule_, classifier_, ends, length);
+        Step step;
+        step.t = fb.t_back;
+        step.t_front = fb.t_front;
+        step.t_back = fb.t_back;
+        glm::dvec3 rgb = c.a > 0.0 ? glm::dvec3(c) / c.a : glm::dvec3(0.0);
+        step.sample = glm::vec4(glm::vec3(rgb), float(c.a));
+        step.color = c;
+        emit(step);
+    }
+
+    SegmentEnds segment_ends(const CellCorners &corners, const glm::dvec3 &front, const glm::dvec3 &back) const {
+        SegmentEnds ends;
+        double v[8];
+        for (int n = 0; n < 8; ++n) v[n] = corners.values[n];
+        ends.data_front = trilinear(v, front);
+        ends.data_back = trilinear(v, back);
+        ends.front = classifier_.at(corners, front);
+        ends.back = classifier_.at(corners, back);
+        return ends;
+    }
+
+  private:
+    const Classifier &classifier_;
+    CellFaceRule rule_;
+};
+
+// Object-aligned slices (shear-warp, DESIGN 15): samples where the ray crosses the grid planes
+// perpendicular to the principal axis, t_front <= t < t_back, each standing for s_a / |d_a|.
+class ObjectSliceSampling {
+  public:
+    ObjectSliceSampling(const Classifier &classifier, int principal_axis, const glm::dvec3 &spacing)
+        : classifier_(classifier), axis_(principal_axis), spacing_(spacing[principal_axis]),
+          unit_(float(classifier.transfer_function().opacity_unit_length())) {}
+
+    static std::string to_string() { return "object_slices"; }
+    // The axis of the largest component of d in voxel units (d / spacing); ties x, then y, then z.
+    static int principal_axis(const glm::dvec3 &direction, const glm::dvec3 &spacing);
+
+    template <typename Emit>
+    void integrate(const Fragment &f, Emit &&emit) const {
+        const FrontBack &fb = f.front_back;
+        if (!(fb.t_back > fb.t_front)) return;
+        double dir = f.ray.direction[axis_];
+        if (dir == 0.0) return;
+        float length = float(spacing_ / std::abs(dir));
+        // The two planes of the principal axis bounding the cell, in the ray's order.
+        int first = dir > 0.0 ? 2 * axis_ : 2 * axis_ + 1;
+        for (int face : {first, first ^ 1}) {
+            double t = face_t(f.ray, face, *f.box);
+            if (t < fb.t_front || !(t < fb.t_back) || t < f.t_entry) continue;
+            glm::dvec3 local = local_point(f.ray, t, *f.box);
+            local[axis_] = face_side(face);
+            Sample<float> s = classifier_.at(*f.corners, glm::vec3(local));
+            float alpha = segment_alpha(s.opacity, length, unit_);
+            Step step;
+            step.t = t;
+            step.t_front = t;
+            step.t_back = t + length;
+            step.sample = glm::vec4(s.rgb, alpha);
+            step.color = glm::dvec4(glm::dvec3(s.rgb * alpha), alpha);
+            if (!emit(step)) return;
+        }
+    }
+
+  private:
+    const Classifier &classifier_;
+    int axis_;
+    double spacing_;
+    float unit_;
+};
+
+// The reference: the emission-absorption integral along the ray in double precision with the
+// scalar trilinear along the segment (data interpolation), by adaptive RK4 with step doubling.
+// Each cell's segment gets an absolute error budget of tolerance * L / L_box (L_box: the volume
+// box diagonal), so a pixel's error is below `tolerance` per channel.
+class ReferenceIntegration {
+  public:
+    ReferenceIntegration(const Classifier &classifier, double tolerance, double box_diagonal)
+        : classifier_(classifier), tolerance_per_length_(tolerance / box_diagonal) {}
+
+    static std::string to_string() { return "reference"; }
+
+    template <typename Emit>
+    void integrate(const Fragment &f, Emit &&emit) const {
+        const FrontBack &fb = f.front_back;
+        double length = fb.t_back - fb.t_front;
+        if (!(length > 0.0)) return;
+        glm::dvec4 c = integrate_segment(*f.corners, fb.local_front, fb.local_back, length);
+        Step step;
+        step.t = fb.t_back;
+        step.t_front = fb.t_front;
+        step.t_back = fb.t_back;
+        glm::dvec3 rgb = c.a > 0.0 ? glm::dvec3(c) / c.a : glm::dvec3(0.0);
+        step.sample = glm::vec4(glm::vec3(rgb), float(c.a));
+        step.color = c;
+        emit(step);
+    }
+
+    // Associated RGBA of the segment from local point a to b (world length L).
+    glm::dvec4 integrate_segment(const CellCorners &corners, const glm::dvec3 &a, const glm::dvec3 &b,
+                                 double length) const;
+
+  private:
+    const Classifier &classifier_;
+    double tolerance_per_length_;
+};
+
+}  // namespace dvr

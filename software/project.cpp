@@ -1,0 +1,432 @@
+#include "software/project.h"
+
+#include "core/cell_geometry.h"
+#include "core/classification.h"
+#include "core/error.h"
+#include "software/cell_traversal.h"
+#include "software/integrators.h"
+#include "software/scan_converter.h"
+#include "software/visibility_order.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace dvr {
+
+namespace {
+
+// Screen positions of grid points. Orthographic: an affine map evaluated in one fixed order, so a
+// grid point shared by neighbouring cells gets the same bits from each; perspective: the view's
+// projection of the grid point, likewise a function of the grid index alone.
+class GridProjection {
+  public:
+    GridProjection(const View &view, const Volume &volume) : view_(view), volume_(volume) {
+        orthographic_ = view.projection == Projection::orthographic;
+        if (orthographic_) {
+            ScreenPoint o = view.project(volume.origin);
+            base_ = {o.x, o.y};
+            for (int a = 0; a < 3; ++a) {
+                glm::dvec3 p = volume.origin;
+                p[a] += volume.spacing[a];
+                ScreenPoint s = view.project(p);
+                axis_[a] = glm::dvec2(s.x, s.y) - base_;
+            }
+        }
+    }
+    bool orthographic() const { return orthographic_; }
+    // Screen position and view depth (dot(p - eye, d)) of grid point (i, j, k).
+    glm::dvec3 operator()(int i, int j, int k) const {
+        if (orthographic_) {
+            glm::dvec2 s = base_ + ((double(i) * axis_[0] + double(j) * axis_[1]) + double(k) * axis_[2]);
+            return {s.x, s.y, 1.0};
+        }
+        ScreenPoint s = view_.project(volume_.grid_point(i, j, k));
+        return {s.x, s.y, s.view_depth};
+    }
+
+  private:
+    const View &view_;
+    const Volume &volume_;
+    bool orthographic_ = true;
+    glm::dvec2 base_{0.0};
+    glm::dvec2 axis_[3]{};
+};
+
+// Per-pixel state of the compositor (DESIGN 5): the accumulated associated RGBA in the accumulator's
+// precision, and what the metrics need.
+template <typename Acc>
+struct PixelState {
+    glm::vec<4, Acc> accumulated{Acc(0)};
+    double t_entry = 0.0;
+    glm::ivec3 last_cell{-1};
+    int cells_entered = 0;
+    bool has_entry = false;
+    bool terminated = false;
+};
+
+struct BandStats {
+    std::int64_t fragments = 0;
+    std::int64_t steps = 0;
+};
+
+template <typename Acc, typename Integrator>
+class VolumeScanConversion {
+  public:
+    VolumeScanConversion(const RenderSpec &spec, const Volume &volume, const Integrator &integrator,
+                         const Classifier &classifier, const ProjectOptions &options)
+        : spec_(spec), volume_(volume), view_(spec.view), integrator_(integrator), classifier_(classifier),
+          options_(options), grid_(spec.view, volume), traversal_(volume),
+          scan_(spec.algorithm.fill_rule, spec.view.pixel_center), box_(volume.box(DataModel::cell)) {
+        early_ = spec.algorithm.early_termination;
+        observer_ = options.observer;
+        need_cells_ = observer_ && observer_->needs_cells_entered();
+    }
+
+    Frame render() {
+        auto start = std::chrono::steady_clock::now();
+        const int W = view_.width, H = view_.height;
+        const int rows = std::max(1, options_.band_rows);
+        const int bands = (H + rows - 1) / rows;
+
+        if (grid_.orthographic()) make_template();
+        bin_cells(bands, rows);
+
+        Frame frame;
+        frame.image = Image(W, H);
+        std::vector<BandStats> stats(bands);
+        tbb::parallel_for(tbb::blocked_range<int>(0, bands, 1), [&](const tbb::blocked_range<int> &r) {
+            for (int b = r.begin(); b < r.end(); ++b) render_band(b, rows, frame.image, stats[b]);
+        }, tbb::simple_partitioner());
+
+        for (const BandStats &s : stats) {
+            frame.stats.fragments += s.fragments;
+            frame.stats.steps += s.steps;
+        }
+        frame.stats.cells_visited = cells_visited_;
+        frame.stats.cells_skipped = cells_skipped_;
+        frame.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return frame;
+    }
+
+  private:
+    // Orthographic views: every cell's decomposition is the first cell's, translated.
+    void make_template() {
+        std::array<glm::dvec2, kCellCorners> corners;
+        for (int c = 0; c < kCellCorners; ++c) {
+            glm::dvec3 s = grid_(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+            corners[c] = {s.x, s.y};
+        }
+        CellBox box = cell_box(volume_, glm::ivec3(0));
+        template_ = decompose_cell(corners, classify_faces(view_, box));
+    }
+
+    bool transparent(const float (&v)[8]) const {
+        const TransferFunction &tf = classifier_.transfer_function();
+        if (classifier_.interpolation() == Interpolation::data) {
+            float lo = v[0], hi = v[0];
+            for (int n = 1; n < 8; ++n) {
+                lo = std::min(lo, v[n]);
+                hi = std::max(hi, v[n]);
+            }
+            return tf.max_opacity(lo, hi) <= 0.0;
+        }
+        for (int n = 0; n < 8; ++n)
+            if (tf.evaluate(v[n]).a > 0.0f) return false;
+        return true;
+    }
+
+    void load_corners(const glm::ivec3 &c, float (&v)[8]) const {
+        for (int n = 0; n < 8; ++n) v[n] = volume_.at(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
+    }
+
+    // Rows [begin, end) a cell's projection may cover, or begin >= end if none. Cells reaching
+    // behind the eye plane ("near cells", perspective only) cover the whole image.
+    void cell_rows(const glm::ivec3 &c, int &begin, int &end, bool &near) const {
+        double ymin = 1e300, ymax = -1e300;
+        near = false;
+        for (int n = 0; n < kCellCorners; ++n) {
+            glm::dvec3 s = grid_(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
+            if (!(s.z > 0.0)) near = true;
+            ymin = std::min(ymin, s.y);
+            ymax = std::max(ymax, s.y);
+        }
+        if (near) {
+            begin = 0;
+            end = view_.height;
+            return;
+        }
+        begin = int(std::max(0.0, std::floor(ymin - 1.0)));
+        end = int(std::min(double(view_.height), std::ceil(ymax + 1.0)));
+    }
+
+    // Procedure project, step 1: the cells in visibility order, binned per band. The outer axis is
+    // split into chunks binned in parallel, then concatenated in order.
+    void bin_cells(int bands, int rows) {
+        order_ = cell_visibility_order(view_, volume_);
+        const auto &ok = order_.axis[2], &oj = order_.axis[1], &oi = order_.axis[0];
+        const int nk = int(ok.size());
+        std::vector<std::vector<std::vector<std::uint32_t>>> chunk_bins(nk);
+        std::atomic<std::int64_t> visited{0}, skipped{0};
+        tbb::parallel_for(tbb::blocked_range<int>(0, nk), [&](const tbb::blocked_range<int> &r) {
+            std::int64_t v_local = 0, s_local = 0;
+            for (int kk = r.begin(); kk < r.end(); ++kk) {
+                auto &bins = chunk_bins[kk];
+                bins.resize(bands);
+                for (int j : oj)
+                    for (int i : oi) {
+                        glm::ivec3 c(i, j, ok[kk]);
+                        float v[8];
+                        load_corners(c, v);
+                        if (transparent(v)) {
+                            ++s_local;
+                            continue;
+                        }
+                        int rb, re;
+                        bool near;
+                        cell_rows(c, rb, re, near);
+                        if (rb >= re) continue;
+                        ++v_local;
+                        std::uint32_t linear = std::uint32_t(volume_.index(i, j, c.z));
+                        for (int b = rb / rows; b <= (re - 1) / rows; ++b) bins[b].push_back(linear);
+                    }
+            }
+            visited += v_local;
+            skipped += s_local;
+        });
+        cells_visited_ = visited;
+        cells_skipped_ = skipped;
+        bins_.assign(bands, {});
+        for (int b = 0; b < bands; ++b) {
+            size_t total = 0;
+            for (auto &cb : chunk_bins) total += cb.empty() ? 0 : cb[b].size();
+            bins_[b].reserve(total);
+            for (auto &cb : chunk_bins)
+                if (!cb.empty()) bins_[b].insert(bins_[b].end(), cb[b].begin(), cb[b].end());
+        }
+    }
+
+    glm::ivec3 cell_of(std::uint32_t linear) const {
+        int nx = volume_.dims.x, ny = volume_.dims.y;
+        int i = int(linear % nx), j = int((linear / nx) % ny), k = int(linear / (std::uint64_t(nx) * ny));
+        return {i, j, k};
+    }
+
+    void render_band(int band, int rows, Image &image, BandStats &stats) const {
+        const int W = view_.width;
+        const PixelRect clip{0, band * rows, W, std::min(view_.height, (band + 1) * rows)};
+        std::vector<PixelState<Acc>> pixels(size_t(W) * (clip.y1 - clip.y0));
+        std::vector<Span> spans;
+        std::vector<glm::dvec2> polygon;
+        CellCorners corners;
+        CellProjection projection;
+
+        for (std::uint32_t linear : bins_[band]) {
+            glm::ivec3 c = cell_of(linear);
+            load_corners(c, corners.values);
+            if (classifier_.interpolation() == Interpolation::color) classifier_.classify_corners(corners);
+            CellBox box = cell_box(volume_, c);
+
+            bool near = false;
+            std::array<glm::dvec2, kCellCorners> cs;
+            for (int n = 0; n < kCellCorners; ++n) {
+                glm::dvec3 s = grid_(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
+                if (!(s.z > 0.0)) near = true;
+                cs[n] = {s.x, s.y};
+            }
+            if (near) {
+                render_near_cell(c, box, corners, clip, pixels, stats);
+                continue;
+            }
+            if (grid_.orthographic()) {
+                projection.corners = cs;
+                projection.polygons = template_.polygons;  // same ids, same faces
+                projection.crossings.resize(template_.crossings.size());
+                glm::dvec2 offset = cs[0] - template_.corners[0];
+                for (size_t n = 0; n < template_.crossings.size(); ++n)
+                    projection.crossings[n] = template_.crossings[n] + offset;
+            } else {
+                projection = decompose_cell(cs, classify_faces(view_, box));
+            }
+
+            // Procedure composite sub-volume: scan convert each projected polygon.
+            for (const ProjectedPolygon &poly : projection.polygons) {
+                polygon.clear();
+                for (int id : poly.vertices) polygon.push_back(projection.vertex(id));
+                spans.clear();
+                scan_.spans(polygon, clip, spans);
+                for (const Span &s : spans)
+                    for (int x = s.x_begin; x < s.x_end; ++x) {
+                        PixelState<Acc> &px = pixels[size_t(s.y - clip.y0) * W + x];
+                        if (px.terminated) continue;
+                        Ray ray = view_.pixel_ray(x, s.y);
+                        FrontBack fb = front_back(ray, poly.front_face, poly.back_face, box);
+                        composite_fragment(x, s.y, ray, fb, c, box, corners, px, stats);
+                    }
+            }
+        }
+
+        for (int y = clip.y0; y < clip.y1; ++y)
+            for (int x = 0; x < W; ++x)
+                image.at(x, y) = glm::vec4(pixels[size_t(y - clip.y0) * W + x].accumulated);
+    }
+
+    // A cell reaching behind the eye plane (perspective): its projection is unbounded, so each
+    // pixel's ray is clipped against the cell's box directly.
+    void render_near_cell(const glm::ivec3 &c, const CellBox &box, const CellCorners &corners, const PixelRect &clip,
+                          std::vector<PixelState<Acc>> &pixels, BandStats &stats) const {
+        Box b{box.lower(), box.upper()};
+        for (int y = clip.y0; y < clip.y1; ++y)
+            for (int x = clip.x0; x < clip.x1; ++x) {
+                PixelState<Acc> &px = pixels[size_t(y - clip.y0) * view_.width + x];
+                if (px.terminated) continue;
+                Ray ray = view_.pixel_ray(x, y);
+                std::optional<Interval> iv = intersect_box(ray, b);
+                if (!iv) continue;
+                FrontBack fb;
+                fb.t_front = iv->t_entry;
+                fb.t_back = iv->t_exit;
+                fb.local_front = local_point(ray, fb.t_front, box);
+                fb.local_back = local_point(ray, fb.t_back, box);
+                composite_fragment(x, y, ray, fb, c, box, corners, px, stats);
+            }
+    }
+
+    void composite_fragment(int x, int y, const Ray &ray, const FrontBack &fb, const glm::ivec3 &c,
+                            const CellBox &box, const CellCorners &corners, PixelState<Acc> &px,
+                            BandStats &stats) const {
+        ++stats.fragments;
+        if (!px.has_entry) {
+            std::optional<Interval> iv = intersect_box(ray, box_);
+            px.t_entry = iv ? std::min(iv->t_entry, fb.t_front) : fb.t_front;
+            px.has_entry = true;
+        }
+        Fragment f;
+        f.x = x;
+        f.y = y;
+        f.ray = ray;
+        f.t_entry = px.t_entry;
+        f.front_back = fb;
+        f.cell = c;
+        f.box = &box;
+        f.corners = &corners;
+        if (need_cells_) {
+            if (px.cells_entered == 0) {
+                px.last_cell = traversal_.cell_at(ray, px.t_entry);
+                px.cells_entered = 1;
+            }
+            px.cells_entered += traversal_.cells_between(ray, px.last_cell, c);
+            px.last_cell = c;
+        }
+        integrator_.integrate(f, [&](const Step &step) {
+            ++stats.steps;
+            glm::vec<4, Acc> before = px.accumulated;
+            glm::vec<4, Acc> color(step.color);
+            Acc transparency = Acc(1) - before.a;
+            px.accumulated = before + transparency * color;
+            if (observer_) {
+                CompositeEvent e;
+                e.x = x;
+                e.y = y;
+                e.cell = c;
+                e.t = step.t;
+                e.t_front = step.t_front;
+                e.t_back = step.t_back;
+                e.t_entry = px.t_entry;
+                e.cells_entered = px.cells_entered;
+                e.sample = step.sample;
+                e.absolute = glm::vec4(color);
+                e.accumulated_before = glm::vec4(before);
+                observer_->on_step(e);
+            }
+            if (early_ && px.accumulated.a >= Acc(*early_)) {
+                px.terminated = true;
+                return false;
+            }
+            return true;
+        });
+    }
+
+    const RenderSpec &spec_;
+    const Volume &volume_;
+    const View &view_;
+    const Integrator &integrator_;
+    const Classifier &classifier_;
+    ProjectOptions options_;
+    GridProjection grid_;
+    CellTraversal traversal_;
+    ScanConverter scan_;
+    Box box_;
+    std::optional<double> early_;
+    CompositeObserver *observer_ = nullptr;
+    bool need_cells_ = false;
+    CellProjection template_;
+    VisibilityOrder order_;
+    std::vector<std::vector<std::uint32_t>> bins_;
+    std::int64_t cells_visited_ = 0, cells_skipped_ = 0;
+};
+
+template <typename Acc, typename Integrator>
+Frame run(const RenderSpec &spec, const Volume &volume, const Integrator &integrator, const Classifier &classifier,
+          const ProjectOptions &options) {
+    VolumeScanConversion<Acc, Integrator> renderer(spec, volume, integrator, classifier, options);
+    return renderer.render();
+}
+
+template <typename Integrator>
+Frame run_with_accumulator(const RenderSpec &spec, const Volume &volume, const Integrator &integrator,
+                           const Classifier &classifier, const ProjectOptions &options) {
+    if (spec.algorithm.accumulator == Accumulator::float64)
+        return run<double>(spec, volume, integrator, classifier, options);
+    return run<float>(spec, volume, integrator, classifier, options);
+}
+
+}  // namespace
+
+Frame project_volume_scan_conversion(const RenderSpec &spec, const Volume &volume, const ProjectOptions &options) {
+    const AlgorithmSpec &alg = spec.algorithm;
+    if (volume.dims.x < 2 || volume.dims.y < 2 || volume.dims.z < 2)
+        throw_input_error(volume.source, "the cell model needs at least 2 grid points per axis, got {}x{}x{}",
+                          volume.dims.x, volume.dims.y, volume.dims.z);
+    Classifier classifier(spec.transfer_function, alg.interpolation, alg.color_interpolation);
+    auto body = [&]() -> Frame {
+        if (alg.preset == Preset::reference) {
+            Box b = volume.box(DataModel::cell);
+            ReferenceIntegration integrator(classifier, alg.tolerance, glm::length(b.upper - b.lower));
+            return run_with_accumulator(spec, volume, integrator, classifier, options);
+        }
+        switch (alg.sampling) {
+            case Sampling::regular:
+            case Sampling::slices: {
+                RegularSampling integrator(classifier, spec.view, alg);
+                return run_with_accumulator(spec, volume, integrator, classifier, options);
+            }
+            case Sampling::cell_face: {
+                CellFaceSampling integrator(classifier, alg);
+                return run_with_accumulator(spec, volume, integrator, classifier, options);
+            }
+            case Sampling::object_slices: {
+                int axis = ObjectSliceSampling::principal_axis(spec.view.direction(), volume.spacing);
+                ObjectSliceSampling integrator(classifier, axis, volume.spacing);
+                return run_with_accumulator(spec, volume, integrator, classifier, options);
+            }
+            case Sampling::splat:
+                break;
+        }
+        throw_input_error("algorithm.sampling", "volume scan conversion does not take sampling {}",
+                          to_string(alg.sampling));
+    };
+    if (options.threads > 0) {
+        tbb::task_arena arena(options.threads);
+        return arena.execute(body);
+    }
+    return body();
+}
+
+}  // namespace dvr

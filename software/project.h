@@ -1,0 +1,29 @@
+// The base algorithm of the paper (§4): procedure *project* visits the cells in exact front-to-back
+// visibility order and, for each cell, procedure *composite sub-volume* decomposes it into projected
+// polygons (core/cell_geometry.h), scan converts them (software/scan_converter.h) and lets the
+// integrator of the spec's sampling pattern integrate between the front and back points at every
+// covered pixel; the compositor accumulates front to back and emits one event per step.
+//
+// Work is split into horizontal bands of the image, each rendered by one task from its own list of
+// cells in visibility order, so every pixel sees the same sequence of operations for any number of
+// threads: the result is the same bits.
+#pragma once
+
+#include "core/frame.h"
+#include "core/spec.h"
+#include "core/volume.h"
+#include "software/composite_event.h"
+
+namespace dvr {
+
+struct ProjectOptions {
+    CompositeObserver *observer = nullptr;  // nullptr: no events (nothing is computed for them)
+    int threads = 0;                        // 0: all cores
+    int band_rows = 16;                     // rows per band (a task)
+};
+
+// Volume scan conversion of the cell model: presets raycast, raycast_cellface, volume_texture,
+// shear_warp and reference.
+Frame project_volume_scan_conversion(const RenderSpec &spec, const Volume &volume, const ProjectOptions &options);
+
+}  // namespace dvr

@@ -1,0 +1,54 @@
+// Polygon scan conversion with an edge table and an active edge table (the paper's procedure
+// composite sub-volume, step 2). Pixel (x, y) is covered when its centre (x + c, y + c) is inside;
+// a centre exactly on an edge goes by the top-left rule: on a left edge or a top (horizontal, upper)
+// edge it is inside, on a right or bottom edge outside, so polygons sharing an edge cover each of
+// its pixels exactly once. FillRule::top_left first snaps vertices to the hardware's sub-pixel grid.
+#pragma once
+
+#include "core/spec.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace dvr {
+
+// Sub-pixel precision of the snapped rule, as in Mesa's llvmpipe (lp_rast.h FIXED_ORDER 8).
+// Coordinates are held as int64 in units of 2^-8 pixel; an edge evaluation multiplies two
+// coordinate differences, so |coordinate| < 2^30 units (2^22 pixels) keeps products below 2^62.
+constexpr int kSubpixelBits = 8;
+constexpr std::int64_t kSubpixelScale = std::int64_t(1) << kSubpixelBits;
+constexpr double kMaxSnappedCoordinate = double(std::int64_t(1) << 22);  // pixels
+
+struct PixelRect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // [x0, x1) x [y0, y1)
+};
+
+// A span of covered pixels on one row: x in [x_begin, x_end).
+struct Span {
+    int y = 0;
+    int x_begin = 0;
+    int x_end = 0;
+};
+
+class ScanConverter {
+  public:
+    ScanConverter(FillRule rule, double pixel_center) : rule_(rule), center_(pixel_center) {}
+
+    // Appends the covered spans of a polygon (any simple polygon, even-odd; ours are convex),
+    // clipped to `clip`, rows from top to bottom.
+    void spans(const std::vector<glm::dvec2> &polygon, const PixelRect &clip, std::vector<Span> &out) const;
+
+    // The position a vertex is rasterized at under this rule (snapped to 1/256 for top_left).
+    glm::dvec2 snap(const glm::dvec2 &p) const;
+
+    FillRule rule() const { return rule_; }
+    double pixel_center() const { return center_; }
+
+  private:
+    FillRule rule_;
+    double center_;
+};
+
+}  // namespace dvr
