@@ -12,7 +12,9 @@ namespace dvr {
 
 namespace {
 
-nlohmann::json rgba_json(const glm::dvec4 &v) { return {v.x, v.y, v.z, v.w}; }
+// Undefined values (NaN) are JSON null in memory too, not only when dumped.
+nlohmann::json number(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
+nlohmann::json rgba_json(const glm::dvec4 &v) { return {number(v.x), number(v.y), number(v.z), number(v.w)}; }
 nlohmann::json ivec3_json(const glm::ivec3 &v) { return {v.x, v.y, v.z}; }
 bool nonzero(const glm::dvec4 &v) { return v.x != 0.0 || v.y != 0.0 || v.z != 0.0 || v.w != 0.0; }
 
@@ -40,7 +42,7 @@ nlohmann::json PixelProbeResult::to_json() const {
     return {{"pixel", {pixel.x, pixel.y}},
             {"steps", steps},
             {"cells_with_steps", cells_with_steps},
-            {"t_entry", t_entry},
+            {"t_entry", number(t_entry)},
             {"composite", rgba_json(composite)},
             {"additive_sum", rgba_json(additive_sum())},
             {"cells", std::move(cells)}};
@@ -114,10 +116,10 @@ nlohmann::json RgbaStatistics::to_json() const {
     static const char *const kNames[4] = {"r", "g", "b", "a"};
     nlohmann::json out = nlohmann::json::object();
     for (int c = 0; c < 4; ++c) {
-        out[kNames[c]] = {{"average", channels[c].average},
-                          {"min", channels[c].min},
-                          {"max", channels[c].max},
-                          {"standard_deviation", channels[c].standard_deviation}};
+        out[kNames[c]] = {{"average", number(channels[c].average)},
+                          {"min", number(channels[c].min)},
+                          {"max", number(channels[c].max)},
+                          {"standard_deviation", number(channels[c].standard_deviation)}};
     }
     return out;
 }
@@ -129,11 +131,11 @@ nlohmann::json CellProbeResult::to_json() const {
             {"additive", additive.to_json()},
             {"spread",
              {{"total_additive_alpha", spread.total_additive_alpha},
-              {"centroid", {spread.centroid.x, spread.centroid.y}},
-              {"radius", spread.radius},
-              {"coefficient_of_variation", spread.coefficient_of_variation},
-              {"lower", {spread.lower.x, spread.lower.y}},
-              {"upper", {spread.upper.x, spread.upper.y}}}}};
+              {"centroid", {number(spread.centroid.x), number(spread.centroid.y)}},
+              {"radius", number(spread.radius)},
+              {"coefficient_of_variation", number(spread.coefficient_of_variation)},
+              {"lower", pixel_count > 0 ? nlohmann::json{spread.lower.x, spread.lower.y} : nlohmann::json(nullptr)},
+              {"upper", pixel_count > 0 ? nlohmann::json{spread.upper.x, spread.upper.y} : nlohmann::json(nullptr)}}}};
 }
 
 namespace {
