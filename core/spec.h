@@ -19,6 +19,7 @@ namespace dvr {
 
 // ---- volume -------------------------------------------------------------------------------------
 enum class NonFinitePolicy { error, zero };
+const char *to_string(NonFinitePolicy);
 
 struct VolumeSpec {
     // Exactly one of path / generator is set.
@@ -145,6 +146,19 @@ struct RenderSpec {
     BackendSpec backend;
     MetricsSpec metrics;
 };
+
+// The inverse of to_string, for every enum above and DataModel, Projection: the value named `text`.
+// An unknown name throws InputError "<where>: "regualr" is not one of cell_face, regular, ...".
+template <typename Enum>
+Enum enum_from_string(const std::string &text, const std::string &where);
+// The names of an enum's values, in declaration order.
+template <typename Enum>
+std::vector<std::string> enum_names();
+
+// What a preset fills in (DESIGN Table 1): its data model, and every algorithm axis at its default
+// (cell_face_rule follows the preset's interpolation: average_data for data, average_color for color).
+DataModel preset_data_model(Preset preset);
+AlgorithmSpec preset_defaults(Preset preset);
 
 // Reads, merges `base` chains, validates and resolves a spec file. Throws InputError naming the
 // file and key. Values that depend on the volume (default extent and step) are resolved by
