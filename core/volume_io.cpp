@@ -162,10 +162,11 @@ void finish_values(const std::string &where, Volume &volume, NonFinitePolicy pol
         if (policy == NonFinitePolicy::error) {
             const float v = volume.values[first];
             throw_input_error(where,
-                              "{} at grid point {} (the first of {} non-finite values); set volume.non_finite "
-                              "to \"zero\" to replace them with 0",
+                              "{} at grid point {} ({}); set volume.non_finite to \"zero\" to replace non-finite "
+                              "values with 0",
                               std::isnan(v) ? "NaN" : (v > 0 ? "+Inf" : "-Inf"), grid_point_text(volume, first),
-                              count);
+                              count == 1 ? std::string("the only non-finite value")
+                                         : fmt::format("the first of {} non-finite values", count));
         }
         for (float &v : volume.values) {
             if (!std::isfinite(v)) v = 0.0f;
@@ -228,11 +229,17 @@ struct NrrdIoDeleter {
 };
 using NrrdPtr = std::unique_ptr<Nrrd, NrrdDeleter>;
 
-NrrdPtr nrrd_read(const std::string &path, bool header_only) {
+// Reads the header alone (header_only) or the whole file. `data_bytes` (for a whole read) is what the
+// header describes, quoted when the data turns out short or corrupt.
+NrrdPtr nrrd_read(const std::string &path, bool header_only, std::size_t data_bytes = 0) {
     NrrdPtr nrrd(nrrdNew());
     std::unique_ptr<NrrdIoState, NrrdIoDeleter> nio(nrrdIoStateNew());
     nio->skipData = header_only ? 1 : 0;
-    if (nrrdLoad(nrrd.get(), path.c_str(), nio.get()) != 0) throw_input_error(path, "{}", take_teem_error());
+    if (nrrdLoad(nrrd.get(), path.c_str(), nio.get()) != 0) {
+        const std::string cause = take_teem_error();
+        if (header_only) throw_input_error(path, "{}", cause);
+        throw_input_error(path, "{} (the header describes {} bytes of data)", cause, data_bytes);
+    }
     return nrrd;
 }
 
@@ -258,6 +265,7 @@ Volume load_nrrd(const std::string &path, NonFinitePolicy policy, LoadReport *re
     require_regular_file(path);
     nrrdStateVerboseIO = 0;
     // First the header alone, so the grid is checked before teem allocates the data.
+    std::size_t data_bytes = 0;
     {
         NrrdPtr header = nrrd_read(path, true);
         if (header->dim != 3)
@@ -265,11 +273,13 @@ Volume load_nrrd(const std::string &path, NonFinitePolicy policy, LoadReport *re
         if (!nrrd_type_name(header->type))
             throw_input_error(path, "unsupported NRRD type \"{}\"; expected a scalar integer or floating-point type",
                               airEnumStr(nrrdType, header->type));
-        check_grid(path, static_cast<long long>(std::min<std::size_t>(header->axis[0].size, LLONG_MAX)),
-                   static_cast<long long>(std::min<std::size_t>(header->axis[1].size, LLONG_MAX)),
-                   static_cast<long long>(std::min<std::size_t>(header->axis[2].size, LLONG_MAX)));
+        const std::size_t points =
+            check_grid(path, static_cast<long long>(std::min<std::size_t>(header->axis[0].size, LLONG_MAX)),
+                       static_cast<long long>(std::min<std::size_t>(header->axis[1].size, LLONG_MAX)),
+                       static_cast<long long>(std::min<std::size_t>(header->axis[2].size, LLONG_MAX)));
+        data_bytes = points * nrrdTypeSize[header->type];
     }
-    NrrdPtr nrrd = nrrd_read(path, false);
+    NrrdPtr nrrd = nrrd_read(path, false, data_bytes);
     Volume volume;
     volume.source = path;
     volume.dims = glm::ivec3(static_cast<int>(nrrd->axis[0].size), static_cast<int>(nrrd->axis[1].size),
@@ -322,7 +332,8 @@ GzStream read_gz_stream(const std::string &path, std::size_t limit) {
     }
     gzbuffer(gz, 1 << 17);
     stream.bytes.resize(limit);
-    constexpr std::size_t kChunk = std::size_t{1} << 30;
+    // Moderate chunks: a read that fails (bad CRC) returns -1 and its bytes go uncounted.
+    constexpr std::size_t kChunk = std::size_t{1} << 16;
     bool eof = false;
     while (stream.total < limit) {
         const unsigned want = static_cast<unsigned>(std::min(kChunk, limit - stream.total));
@@ -343,7 +354,12 @@ GzStream read_gz_stream(const std::string &path, std::size_t limit) {
     }
     int errnum = Z_OK;
     const char *message = gzerror(gz, &errnum);
-    if (errnum != Z_OK) stream.error = (message && *message) ? message : fmt::format("zlib error {}", errnum);
+    if (errnum != Z_OK) {
+        stream.error = (message && *message) ? message : fmt::format("zlib error {}", errnum);
+        // zlib prefixes its message with the path, which the caller names already.
+        const std::string prefix = path + ": ";
+        if (stream.error.compare(0, prefix.size(), prefix) == 0) stream.error.erase(0, prefix.size());
+    }
     gzclose_r(gz);
     stream.bytes.resize(std::min(stream.total, limit));
     return stream;
@@ -364,7 +380,8 @@ Volume load_nifti(const std::string &path, NonFinitePolicy policy, LoadReport *r
     if (!nim) {
         const GzStream probe = read_gz_stream(path, 0);
         if (!probe.error.empty())
-            throw_input_error(path, "corrupt or truncated gzip stream: {} (after {} bytes)", probe.error, probe.total);
+            throw_input_error(path, "corrupt or truncated gzip stream: {}{}", probe.error,
+                              probe.total > 0 ? fmt::format(" (after {} bytes)", probe.total) : std::string());
         throw_input_error(path, "not a readable NIfTI-1 file (bad or truncated 348-byte header, or not NIfTI-1)");
     }
     if (nim->ndim < 3 || nim->ndim > 7)
@@ -386,8 +403,8 @@ Volume load_nifti(const std::string &path, NonFinitePolicy policy, LoadReport *r
 
     const GzStream stream = read_gz_stream(path, expected);
     if (!stream.error.empty())
-        throw_input_error(path, "corrupt or truncated gzip stream: {} (expected {} bytes, got {})", stream.error,
-                          expected, stream.total);
+        throw_input_error(path, "corrupt or truncated gzip stream: {} (expected {} bytes; {} read before the error)",
+                          stream.error, expected, stream.total);
     if (stream.total != expected)
         throw_input_error(path, "data size mismatch: expected {} bytes (vox_offset {} + {} voxels x {} bytes), got {}",
                           expected, offset, points, value_bytes, stream.total);
