@@ -62,8 +62,9 @@ std::optional<Interval> intersect_box(const Ray &ray, const Box &box) {
             if (o < box.lower[a] || o > box.upper[a]) return std::nullopt;
             continue;
         }
-        double inv = 1.0 / dir;
-        double ta = (box.lower[a] - o) * inv, tb = (box.upper[a] - o) * inv;
+        // Division, not a reciprocal: the same operations as a cell's face plane (face_t), so the
+        // entry t equals the first cell's front t bit for bit.
+        double ta = (box.lower[a] - o) / dir, tb = (box.upper[a] - o) / dir;
         if (ta > tb) std::swap(ta, tb);
         t0 = std::max(t0, ta);
         t1 = std::min(t1, tb);
