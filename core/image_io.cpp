@@ -28,8 +28,9 @@ void publish(const std::string &temporary, const std::string &path) {
     std::error_code ec;
     fs::rename(temporary, path, ec);
     if (ec) {
+        const std::string cause = ec.message();
         fs::remove(temporary, ec);
-        throw_input_error(path, "cannot move the written file into place: {}", ec.message());
+        throw_input_error(path, "cannot move the written file into place: {}", cause);
     }
 }
 
@@ -118,7 +119,7 @@ Image read_exr(const std::string &path) {
     auto in = open_input(path);
     const OIIO::ImageSpec &spec = in->spec();
     if (spec.nchannels != 4)
-        throw_input_error(path, "{} channels; an RGBA image has 4", spec.nchannels);
+        throw_input_error(path, "{} channel{}; an RGBA image has 4", spec.nchannels, spec.nchannels == 1 ? "" : "s");
     if (spec.depth > 1 || spec.deep) throw_input_error(path, "a volume or deep image; expected a flat 2D image");
     Image image(spec.width, spec.height);
     read_all(path, *in, 4, &image.pixels[0].x);
