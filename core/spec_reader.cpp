@@ -110,6 +110,11 @@ json parse_json_text(const std::string &text, const std::string &where) {
         else if (std::size_t bracket = message.find("] "); bracket != std::string::npos)
             message = message.substr(bracket + 2);
         throw InputError(where + ": " + message);
+    } catch (const json::out_of_range &e) {
+        // A number too large for a double: "[json.exception.out_of_range.406] number overflow parsing '1e999'".
+        std::string message = e.what();
+        if (std::size_t bracket = message.find("] "); bracket != std::string::npos) message = message.substr(bracket + 2);
+        throw InputError(where + ": " + message);
     }
 }
 
