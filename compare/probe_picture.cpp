@@ -87,6 +87,7 @@ struct Scene {
     glm::dvec2 arrow_from{0.0}, arrow_to{0.0};
     double value_max = 0.0;
     double scale = 1.0;  // canvas pixels per world unit
+    glm::dvec2 plot_lower{0.0}, plot_upper{0.0};  // the plot area: the volume, cells, ray and arrow are clipped to it
 };
 
 Scene layout(const PixelProbeResult &probe, const ProbeGeometry &g, const ProbePictureOptions &options) {
@@ -126,8 +127,8 @@ Scene layout(const PixelProbeResult &probe, const ProbeGeometry &g, const ProbeP
     }
     if (options.frame_cells && !cells_side.empty()) {
         for (const Polygon &hull : cells_side) framed.insert(framed.end(), hull.begin(), hull.end());
-        // one cell of room around them
-        const double room = glm::length(g.cell_size);
+        // half a cell of room around them
+        const double room = 0.5 * std::max({g.cell_size.x, g.cell_size.y, g.cell_size.z});
         glm::dvec2 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
         for (const glm::dvec2 &p : framed) lo = glm::min(lo, p), hi = glm::max(hi, p);
         framed.push_back(lo - room);
@@ -142,7 +143,7 @@ Scene layout(const PixelProbeResult &probe, const ProbeGeometry &g, const ProbeP
     if (const auto hit = intersect_box(ray, g.box)) {
         double t0 = hit->t_entry, t1 = hit->t_exit;
         if (options.frame_cells && !probe.contributions.empty()) {
-            const double room = glm::length(g.cell_size);
+            const double room = 0.5 * std::max({g.cell_size.x, g.cell_size.y, g.cell_size.z});
             t0 = std::max(t0, probe.contributions.front().t_front - room);
             t1 = std::min(t1, probe.contributions.back().t_back + room);
         }
@@ -168,6 +169,8 @@ Scene layout(const PixelProbeResult &probe, const ProbeGeometry &g, const ProbeP
 
     // Equal scales, centred in the plot area; canvas y grows downwards.
     const double plot_w = s.width - 2 * kMargin, plot_h = s.height - kTitleBand - kBottomBand;
+    s.plot_lower = glm::dvec2(kMargin, kTitleBand);
+    s.plot_upper = glm::dvec2(s.width - kMargin, s.height - kBottomBand);
     s.scale = std::min(plot_w / (hi.x - lo.x), plot_h / (hi.y - lo.y));
     const glm::dvec2 offset(kMargin + 0.5 * (plot_w - s.scale * (hi.x - lo.x)),
                             kTitleBand + 0.5 * (plot_h - s.scale * (hi.y - lo.y)));
@@ -230,7 +233,9 @@ std::string points_attribute(const Polygon &poly) {
 struct Canvas {
     int width, height;
     std::vector<unsigned char> rgb;
-    Canvas(int w, int h, const glm::vec3 &background) : width(w), height(h), rgb(static_cast<std::size_t>(w) * h * 3) {
+    glm::ivec2 clip_lower{0}, clip_upper{0};  // pixels drawn: clip_lower <= (x, y) < clip_upper
+    Canvas(int w, int h, const glm::vec3 &background)
+        : width(w), height(h), rgb(static_cast<std::size_t>(w) * h * 3), clip_upper(w, h) {
         for (int p = 0; p < w * h; ++p) set(p % w, p / w, background);
     }
     void set(int x, int y, const glm::vec3 &c) {
@@ -250,8 +255,10 @@ struct Canvas {
         }
         if (area == 0.0) return;
         const double orientation = area > 0.0 ? 1.0 : -1.0;
-        const int x0 = std::max(0, static_cast<int>(std::floor(lo.x))), x1 = std::min(width - 1, static_cast<int>(std::ceil(hi.x)));
-        const int y0 = std::max(0, static_cast<int>(std::floor(lo.y))), y1 = std::min(height - 1, static_cast<int>(std::ceil(hi.y)));
+        const int x0 = std::max(clip_lower.x, static_cast<int>(std::floor(lo.x)));
+        const int x1 = std::min(clip_upper.x - 1, static_cast<int>(std::ceil(hi.x)));
+        const int y0 = std::max(clip_lower.y, static_cast<int>(std::floor(lo.y)));
+        const int y1 = std::min(clip_upper.y - 1, static_cast<int>(std::ceil(hi.y)));
         for (int y = y0; y <= y1; ++y) {
             for (int x = x0; x <= x1; ++x) {
                 const glm::dvec2 p(x + 0.5, y + 0.5);
@@ -287,6 +294,11 @@ std::string probe_picture_svg(const PixelProbeResult &probe, const ProbeGeometry
         s.width, s.height);
     svg += fmt::format("<rect width=\"{}\" height=\"{}\" fill=\"{}\"/>\n", s.width, s.height, hex(kBackground));
     svg += fmt::format("<text x=\"{}\" y=\"21\">{}</text>\n", kMargin, xml_escape(s.title));
+    // Clip ids are global in an HTML page holding several pictures: derive one from the content.
+    const std::string clip_id = fmt::format("probe_clip_{:016x}", fnv1a_hash(s.title + points_attribute(s.box)));
+    svg += fmt::format("<defs><clipPath id=\"{}\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n",
+                       clip_id, s.plot_lower.x, s.plot_lower.y, s.plot_upper.x - s.plot_lower.x, s.plot_upper.y - s.plot_lower.y);
+    svg += fmt::format("<g clip-path=\"url(#{})\">\n", clip_id);
     svg += fmt::format("<polygon points=\"{}\" fill=\"{}\" stroke=\"{}\"/>\n", points_attribute(s.box), hex(kBoxFill),
                        hex(kBoxStroke));
     svg += fmt::format("<g stroke=\"{}\" stroke-width=\"0.5\">\n", hex(kCellStroke));
@@ -305,6 +317,7 @@ std::string probe_picture_svg(const PixelProbeResult &probe, const ProbeGeometry
     svg += fmt::format("<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\" stroke-width=\"3\"/>\n",
                        s.arrow_from.x, s.arrow_from.y, shaft_end.x, shaft_end.y, hex(kArrowColour));
     svg += fmt::format("<polygon points=\"{}\" fill=\"{}\"/>\n", points_attribute(head), hex(kArrowColour));
+    svg += "</g>\n";
     svg += fmt::format("<text x=\"{:.2f}\" y=\"{:.2f}\" font-size=\"11\" fill=\"{}\">viewing direction</text>\n",
                        s.arrow_from.x, s.arrow_from.y - 8.0, hex(kArrowColour));
     const std::string label = fmt::format("{} contribution", to_string(options.kind));
@@ -321,6 +334,8 @@ std::vector<unsigned char> probe_picture_rgb(const PixelProbeResult &probe, cons
                                              const ProbePictureOptions &options) {
     const Scene s = layout(probe, geometry, options);
     Canvas canvas(s.width, s.height, kBackground);
+    canvas.clip_lower = glm::ivec2(glm::floor(s.plot_lower));
+    canvas.clip_upper = glm::ivec2(glm::ceil(s.plot_upper));
     canvas.fill(s.box, kBoxFill);
     canvas.outline(s.box, 1.0, kBoxStroke);
     for (const CellShape &c : s.cells) {
@@ -331,6 +346,8 @@ std::vector<unsigned char> probe_picture_rgb(const PixelProbeResult &probe, cons
     const Polygon head = arrowhead(s.arrow_from, s.arrow_to, 12.0);
     canvas.line(s.arrow_from, 0.5 * (head[1] + head[2]), 3.0, kArrowColour);
     canvas.fill(head, kArrowColour);
+    canvas.clip_lower = glm::ivec2(0);
+    canvas.clip_upper = glm::ivec2(s.width, s.height);
     // The colour bar, where the SVG has it (without its text).
     const double bar_x = kMargin, bar_y = s.height - kBottomBand + 24.0, bar_w = 256.0, bar_h = 14.0;
     for (int x = 0; x < static_cast<int>(bar_w); ++x) {
