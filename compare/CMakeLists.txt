@@ -5,3 +5,6 @@ target_link_libraries(dvr_compare PUBLIC dvr_core dvr_software PRIVATE ZLIB::ZLI
 if(DVR_WITH_GL)
   target_link_libraries(dvr_compare PUBLIC dvr_gl)
 endif()
+if(DVR_WITH_GL)
+  target_compile_definitions(dvr_compare PRIVATE DVR_WITH_GL)
+endif()

@@ -1,0 +1,175 @@
+#include "compare/render_job.h"
+
+#include "compare/collectors.h"
+#include "compare/report.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "core/volume_io.h"
+#include "software/render_software.h"
+#ifdef DVR_WITH_GL
+#include "gl/render_gl.h"
+#endif
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace dvr {
+
+namespace fs = std::filesystem;
+
+RenderResult render_spec(RenderSpec spec, const Volume &volume, int threads) {
+    resolve_with_volume(spec, volume);
+    RenderResult result;
+    std::unique_ptr<MetricCollection> collectors = make_collectors(spec);
+    if (spec.backend.name == BackendName::gl) {
+#ifdef DVR_WITH_GL
+        if (collectors)
+            throw_input_error(spec.source_file + ": metrics",
+                              "the data-level metrics are collected by the software base; render this spec "
+                              "with backend \"software\" (dvrcompare verify compares the two)");
+        result.frame = render_gl(spec, volume);
+#else
+        throw_input_error(spec.source_file + ": backend", "this build has no OpenGL path (DVR_WITH_GL=OFF)");
+#endif
+    } else {
+        result.frame = render_software(spec, volume, collectors.get(), threads);
+    }
+    if (collectors) collectors->finish(result.frame);
+    result.resolved = to_json(spec);
+    result.spec = std::move(spec);
+    result.threads = threads;
+    return result;
+}
+
+RenderResult render_spec(RenderSpec spec, int threads) {
+    Volume volume = load_volume(spec.volume);
+    return render_spec(std::move(spec), volume, threads);
+}
+
+RenderResult render_spec_file(const std::string &path, int threads) {
+    return render_spec(parse_spec_file(path), threads);
+}
+
+namespace {
+
+void write_text(const fs::path &path, const std::string &text) {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+    if (!out) throw InputError(fmt::format("{}: cannot write", path.string()));
+}
+
+std::string vec_csv(const glm::dvec4 &v) { return fmt::format("{},{},{},{}", v.x, v.y, v.z, v.w); }
+
+std::string pixel_probe_csv(const nlohmann::json &probes) {
+    std::ostringstream out;
+    out << "pixel_x,pixel_y,order,cell_i,cell_j,cell_k,t_front,t_back,absolute_r,absolute_g,absolute_b,absolute_a,"
+           "additive_r,additive_g,additive_b,additive_a\n";
+    if (!probes.contains("pixel_probe")) return out.str();
+    for (const auto &probe : probes["pixel_probe"]) {
+        int order = 0;
+        for (const auto &c : probe.value("cells", nlohmann::json::array())) {
+            auto num = [](const nlohmann::json &v) { return v.is_null() ? std::string("nan") : v.dump(); };
+            out << probe["pixel"][0] << ',' << probe["pixel"][1] << ',' << order++ << ',' << c["cell"][0] << ','
+                << c["cell"][1] << ',' << c["cell"][2] << ',' << num(c["t_front"]) << ',' << num(c["t_back"]);
+            for (const char *key : {"absolute", "additive"})
+                for (int k = 0; k < 4; ++k) out << ',' << num(c[key][k]);
+            out << '\n';
+        }
+    }
+    return out.str();
+}
+
+std::string vertex_records_csv(const std::vector<VertexRecord> &records) {
+    std::ostringstream out;
+    out << "cell_i,cell_j,cell_k,polygon,vertex,screen_x,screen_y,t_front,t_back,data_front,data_back,thickness,r,g,b,a\n";
+    for (const VertexRecord &v : records)
+        out << fmt::format("{},{},{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", v.cell.x,
+                           v.cell.y, v.cell.z, v.polygon, v.vertex, v.screen.x, v.screen.y, v.t_front, v.t_back,
+                           v.data_front, v.data_back, v.thickness, vec_csv(v.rgba));
+    return out.str();
+}
+
+}  // namespace
+
+bool is_render_directory(const std::string &path) {
+    return fs::is_directory(path) && fs::exists(fs::path(path) / "render.json");
+}
+
+void write_render_directory(const std::string &dir, const RenderResult &result) {
+    fs::path target = fs::absolute(dir);
+    if (fs::exists(target) && !fs::is_directory(target))
+        throw_input_error(dir, "exists and is not a directory");
+    if (fs::is_directory(target) && !fs::is_empty(target) && !is_render_directory(target.string()))
+        throw_input_error(dir, "exists and is not a render directory (no render.json); not replacing it");
+    fs::path parent = target.parent_path();
+    std::error_code ec;
+    fs::create_directories(parent, ec);
+    if (ec) throw_input_error(parent.string(), "cannot create directory: {}", ec.message());
+
+    std::random_device rd;
+    fs::path temp = parent / fmt::format(".{}.tmp-{:08x}", target.filename().string(), rd());
+    fs::create_directories(temp / "layers");
+    try {
+        const Frame &f = result.frame;
+        write_exr((temp / "image.exr").string(), f.image);
+        write_png((temp / "image.png").string(), f.image);
+        write_text(temp / "spec.resolved.json", result.resolved.dump(2) + "\n");
+        nlohmann::json render = f.stats.to_json();
+        render["threads"] = result.threads;
+        render["backend"] = f.backend_info.empty() ? nlohmann::json("software") : f.backend_info;
+        render["width"] = f.image.width;
+        render["height"] = f.image.height;
+        nlohmann::json layer_names = nlohmann::json::array();
+        for (const Layer &layer : f.layers) {
+            write_layer_exr((temp / "layers" / (layer.name + ".exr")).string(), layer);
+            layer_names.push_back(layer.name);
+        }
+        render["layers"] = layer_names;
+        if (!f.probes.empty()) {
+            write_text(temp / "probes.json", f.probes.dump(2) + "\n");
+            write_text(temp / "probes.csv", pixel_probe_csv(f.probes));
+        }
+        if (!f.vertex_records.empty()) write_text(temp / "vertex_records.csv", vertex_records_csv(f.vertex_records));
+        write_text(temp / "render.json", render.dump(2) + "\n");
+        if (fs::exists(target)) fs::remove_all(target);
+        fs::rename(temp, target);
+    } catch (...) {
+        fs::remove_all(temp, ec);
+        throw;
+    }
+}
+
+RenderDirectory read_render_directory(const std::string &dir) {
+    if (!is_render_directory(dir)) throw_input_error(dir, "is not a render directory (no render.json)");
+    RenderDirectory rd;
+    rd.path = dir;
+    auto read_json = [&](const fs::path &p) {
+        std::ifstream in(p);
+        if (!in) throw_input_error(p.string(), "cannot read");
+        try {
+            return nlohmann::json::parse(in);
+        } catch (const nlohmann::json::exception &e) {
+            throw_input_error(p.string(), "not valid JSON: {}", e.what());
+        }
+    };
+    fs::path base(dir);
+    rd.render = read_json(base / "render.json");
+    rd.resolved = read_json(base / "spec.resolved.json");
+    rd.frame.image = read_exr((base / "image.exr").string());
+    for (const auto &name : rd.render.value("layers", nlohmann::json::array()))
+        rd.frame.layers.push_back(read_layer_exr((base / "layers" / (name.get<std::string>() + ".exr")).string()));
+    if (fs::exists(base / "probes.json")) rd.frame.probes = read_json(base / "probes.json");
+    rd.frame.stats.seconds = rd.render.value("seconds", 0.0);
+    rd.frame.stats.cells_visited = rd.render.value("cells_visited", 0);
+    rd.frame.stats.cells_skipped = rd.render.value("cells_skipped", 0);
+    rd.frame.stats.fragments = rd.render.value("fragments", 0);
+    rd.frame.stats.steps = rd.render.value("steps", 0);
+    return rd;
+}
+
+}  // namespace dvr

@@ -1,0 +1,27 @@
+#include "software/render_software.h"
+
+#include "core/error.h"
+#include "software/project.h"
+
+namespace dvr {
+
+Frame render_software(const RenderSpec &spec, const Volume &volume, CompositeObserver *observer, int threads) {
+    ProjectOptions options;
+    options.observer = observer;
+    options.threads = threads;
+    switch (spec.algorithm.preset) {
+        case Preset::raycast:
+        case Preset::raycast_cellface:
+        case Preset::volume_texture:
+        case Preset::shear_warp:
+        case Preset::reference:
+            return project_volume_scan_conversion(spec, volume, options);
+        case Preset::coherent_projection:
+        case Preset::splatting:
+            break;
+    }
+    throw_input_error(spec.source_file + ": algorithm.preset", "\"{}\" is not available in the software backend",
+                      to_string(spec.algorithm.preset));
+}
+
+}  // namespace dvr
