@@ -113,8 +113,8 @@ std::string format_volume_info(const Volume &volume) {
     constexpr int kBarWidth = 40;
     for (int b = 0; b < kBins; ++b) {
         const int bar = largest ? static_cast<int>(std::lround(double(kBarWidth) * s.counts[b] / largest)) : 0;
-        out += fmt::format("  [{:>11.5g}, {:>11.5g}{} {:>12}  {}\n", s.edges[b], s.edges[b + 1],
-                           b + 1 == kBins ? "]" : ")", s.counts[b], std::string(bar, '#'));
+        out += fmt::format("  [{:>11.5g}, {:>11.5g}{} {:>12}{}\n", s.edges[b], s.edges[b + 1],
+                           b + 1 == kBins ? "]" : ")", s.counts[b], bar > 0 ? "  " + std::string(bar, '#') : "");
     }
     return out;
 }
