@@ -1,11 +1,11 @@
 #include "core/condition.h"
 
-#include "core/error.h"
-
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <string_view>
+
+#include "core/error.h"
 
 namespace dvr {
 
@@ -117,8 +117,7 @@ class ConditionCompiler {
             int inner = parse_disjunction(depth + 1);
             if (!accept(")")) {
                 skip_space();
-                if (pos_ >= text_.size())
-                    fail(open, "'(' is never closed");
+                if (pos_ >= text_.size()) fail(open, "'(' is never closed");
                 fail(pos_, "expected && or || or ')'");
             }
             return inner;
@@ -147,7 +146,8 @@ class ConditionCompiler {
         for (std::uint8_t c = 0; c < 4; ++c)
             if (name == channels[c]) return c;
         if (name.empty()) {
-            if (start < text_.size() && text_[start] == ')') fail(start, "')' where a comparison was expected");
+            if (start < text_.size() && text_[start] == ')')
+                fail(start, "')' where a comparison was expected");
             fail(start, "expected a channel r, g, b or a");
         }
         fail(start, fmt::format("\"{}\" is not a channel; expected r, g, b or a", name));
@@ -165,7 +165,8 @@ class ConditionCompiler {
         for (const auto &o : ops)
             if (accept(o.text)) {
                 // ">>", "<<", "===", "=>" and the like.
-                if (pos_ < text_.size() && std::string_view("<>=!").find(text_[pos_]) != std::string_view::npos)
+                if (pos_ < text_.size() &&
+                    std::string_view("<>=!").find(text_[pos_]) != std::string_view::npos)
                     fail(start, "malformed comparison operator; expected >=, >, <=, <, == or !=");
                 return o.op;
             }
@@ -247,7 +248,8 @@ class ConditionCompiler {
         if (node.kind == Kind::comparison) {
             static const char *const channels[] = {"r", "g", "b", "a"};
             static const char *const ops[] = {">=", ">", "<=", "<", "==", "!="};
-            return fmt::format("{} {} {}", channels[node.channel], ops[static_cast<int>(node.op)], node.value);
+            return fmt::format("{} {} {}", channels[node.channel], ops[static_cast<int>(node.op)],
+                               node.value);
         }
         bool conjunction = node.kind == Kind::conjunction;
         std::string out;

@@ -8,9 +8,8 @@
 //           channel     := r | g | b | a                    operator := >= | > | <= | < | == | !=
 #pragma once
 
-#include <glm/glm.hpp>
-
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
 
@@ -72,12 +71,18 @@ class Condition {
     template <typename Real>
     static bool holds(Real x, Op op, Real value) {
         switch (op) {
-            case Op::ge: return x >= value;
-            case Op::gt: return x > value;
-            case Op::le: return x <= value;
-            case Op::lt: return x < value;
-            case Op::eq: return x == value;
-            case Op::ne: return x != value;
+            case Op::ge:
+                return x >= value;
+            case Op::gt:
+                return x > value;
+            case Op::le:
+                return x <= value;
+            case Op::lt:
+                return x < value;
+            case Op::eq:
+                return x == value;
+            case Op::ne:
+                return x != value;
         }
         return false;
     }

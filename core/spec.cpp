@@ -2,17 +2,16 @@
 // against the loaded volume, and the resolved JSON. File reading and `base` merging: spec_reader.cpp.
 #include "core/spec.h"
 
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <span>
+
 #include "core/condition.h"
 #include "core/error.h"
 #include "core/generators.h"
 #include "core/spec_reader.h"
-
-#include <nlohmann/json.hpp>
-
-#include <algorithm>
-#include <cmath>
-#include <filesystem>
-#include <span>
 
 namespace dvr {
 
@@ -23,8 +22,9 @@ using nlohmann::json;
 
 namespace {
 
-constexpr const char *kPresetNames[] = {"raycast",    "raycast_cellface",    "volume_texture", "shear_warp",
-                                        "coherent_projection", "splatting", "reference"};
+constexpr const char *kPresetNames[] = {"raycast",    "raycast_cellface",    "volume_texture",
+                                        "shear_warp", "coherent_projection", "splatting",
+                                        "reference"};
 constexpr const char *kInterpolationNames[] = {"data", "color"};
 constexpr const char *kScanConversionNames[] = {"volume", "polygon"};
 constexpr const char *kSamplingNames[] = {"cell_face", "regular", "slices", "object_slices", "splat"};
@@ -32,7 +32,8 @@ constexpr const char *kSamplingOriginNames[] = {"entry", "eye"};
 constexpr const char *kCellFaceRuleNames[] = {"average_data", "average_color", "preintegrated"};
 constexpr const char *kColorInterpolationNames[] = {"associated", "separate"};
 constexpr const char *kOpacityCorrectionNames[] = {"per_ray", "none"};
-constexpr const char *kPolygonalizationNames[] = {"quad", "tri_diag_02", "tri_diag_13", "coherent", "hardware"};
+constexpr const char *kPolygonalizationNames[] = {"quad", "tri_diag_02", "tri_diag_13", "coherent",
+                                                  "hardware"};
 constexpr const char *kFillRuleNames[] = {"top_left", "exact"};
 constexpr const char *kAccumulatorNames[] = {"float32", "float64"};
 constexpr const char *kFootprintNames[] = {"table", "exact"};
@@ -249,11 +250,26 @@ void require_fixed(const KeyReader &r, const std::string &key, Enum value, Enum 
 }
 
 AlgorithmSpec parse_algorithm(const KeyReader &top, PresetContext &preset) {
-    KeyReader r = top.object(
-        "algorithm", {"preset", "interpolation", "scan_conversion", "sampling", "sampling_origin", "step",
-                      "cell_face_rule", "color_interpolation", "opacity_correction", "polygonalization",
-                      "fill_rule", "kernel_radius", "kernel_sigma", "footprint", "footprint_table_size",
-                      "splat_order", "intermediate_image", "accumulator", "early_termination", "tolerance"});
+    KeyReader r = top.object("algorithm", {"preset",
+                                           "interpolation",
+                                           "scan_conversion",
+                                           "sampling",
+                                           "sampling_origin",
+                                           "step",
+                                           "cell_face_rule",
+                                           "color_interpolation",
+                                           "opacity_correction",
+                                           "polygonalization",
+                                           "fill_rule",
+                                           "kernel_radius",
+                                           "kernel_sigma",
+                                           "footprint",
+                                           "footprint_table_size",
+                                           "splat_order",
+                                           "intermediate_image",
+                                           "accumulator",
+                                           "early_termination",
+                                           "tolerance"});
     r.check_unknown();
     preset = PresetContext{read_enum(r, "preset", Preset::raycast), r.has("preset")};
     const PresetNature &n = nature_of(preset.preset);
@@ -300,8 +316,8 @@ std::string lowercase(std::string s) {
 }
 
 constexpr const char *kGenerators[] = {"constant", "ramp", "marschner_lobb", "corners", "molecule"};
-constexpr const char *kRawTypes[] = {"uint8", "int8",  "uint16", "int16",   "uint32",
-                                     "int32", "uint64", "int64", "float32", "float64"};
+constexpr const char *kRawTypes[] = {"uint8", "int8",   "uint16", "int16",   "uint32",
+                                     "int32", "uint64", "int64",  "float32", "float64"};
 
 // The grid of a generator when `size` is not given (as core/generators.h documents): 16^3 for
 // constant and ramp, the paper's 4^3 for corners, Marschner and Lobb's 41^3, 64^3 like the paper's
@@ -318,21 +334,24 @@ struct GeneratorKey {
     const char *key;
     std::vector<std::string> generators;
 };
-const std::vector<GeneratorKey> kGeneratorKeys = {
-    {"value", {"constant", "ramp", "corners"}}, {"axis", {"ramp"}},
-    {"f_m", {"marschner_lobb"}},                {"alpha", {"marschner_lobb"}},
-    {"corners", {"corners"}},                   {"charges", {"molecule"}},
-    {"clamp", {"molecule"}}};
+const std::vector<GeneratorKey> kGeneratorKeys = {{"value", {"constant", "ramp", "corners"}},
+                                                  {"axis", {"ramp"}},
+                                                  {"f_m", {"marschner_lobb"}},
+                                                  {"alpha", {"marschner_lobb"}},
+                                                  {"corners", {"corners"}},
+                                                  {"charges", {"molecule"}},
+                                                  {"clamp", {"molecule"}}};
 const char *const kRawKeys[] = {"dims", "type", "endian", "header_bytes"};
 
 void check_grid_size(const KeyReader &r, const std::string &key, const glm::ivec3 &size, int minimum) {
     for (int a = 0; a < 3; ++a)
         if (size[a] < minimum)
-            throw_input_error(r.location(key), "[{}, {}, {}]: every size must be >= {}", size.x, size.y, size.z,
-                              minimum);
+            throw_input_error(r.location(key), "[{}, {}, {}]: every size must be >= {}", size.x, size.y,
+                              size.z, minimum);
     // 2^30 points is 4 GiB of float32 values: far beyond any grid this tool is for.
     if (static_cast<double>(size.x) * size.y * size.z > double(1 << 30))
-        throw_input_error(r.location(key), "[{}, {}, {}] is more than 2^30 grid points", size.x, size.y, size.z);
+        throw_input_error(r.location(key), "[{}, {}, {}] is more than 2^30 grid points", size.x, size.y,
+                          size.z);
 }
 
 glm::dvec3 read_spacing(const KeyReader &r, const glm::dvec3 &fallback) {
@@ -342,20 +361,23 @@ glm::dvec3 read_spacing(const KeyReader &r, const glm::dvec3 &fallback) {
     return s;
 }
 
-VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset, const std::string &base_directory) {
+VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset,
+                        const std::string &base_directory) {
     if (!top.has("volume")) top.fail_missing("volume");
-    KeyReader r = top.object("volume", {"path", "generator", "data_model", "non_finite", "dims", "type", "spacing",
-                                        "endian", "header_bytes", "size", "value", "axis", "f_m", "alpha",
-                                        "corners", "charges", "clamp"});
+    KeyReader r = top.object(
+        "volume", {"path", "generator", "data_model", "non_finite", "dims", "type", "spacing", "endian",
+                   "header_bytes", "size", "value", "axis", "f_m", "alpha", "corners", "charges", "clamp"});
     r.check_unknown();
     VolumeSpec v;
     std::optional<std::string> path = r.optional_string("path");
     std::optional<std::string> generator = r.optional_string("generator");
     if (path && generator)
-        throw_input_error(r.location(), "give either path or generator, not both (path \"{}\", generator \"{}\")",
-                          *path, *generator);
+        throw_input_error(r.location(),
+                          "give either path or generator, not both (path \"{}\", generator \"{}\")", *path,
+                          *generator);
     if (!path && !generator)
-        throw_input_error(r.location(), "needs path (a .nrrd, .nii, .nii.gz or .raw file) or generator (one of {})",
+        throw_input_error(r.location(),
+                          "needs path (a .nrrd, .nii, .nii.gz or .raw file) or generator (one of {})",
                           join(kGenerators));
 
     v.data_model = read_enum(r, "data_model", preset_data_model(preset.preset));
@@ -370,12 +392,15 @@ VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset, const
         std::string name = lowercase(p.filename().string());
         bool raw = ends_with(name, ".raw");
         if (!raw && !ends_with(name, ".nrrd") && !ends_with(name, ".nii") && !ends_with(name, ".nii.gz"))
-            throw_input_error(r.location("path"), "\"{}\" has an unknown extension; expected .nrrd, .nii, .nii.gz or .raw",
+            throw_input_error(r.location("path"),
+                              "\"{}\" has an unknown extension; expected .nrrd, .nii, .nii.gz or .raw",
                               *path);
         for (const GeneratorKey &g : kGeneratorKeys)
-            if (r.has(g.key)) throw_input_error(r.location(g.key), "applies only to generators, not to files");
+            if (r.has(g.key))
+                throw_input_error(r.location(g.key), "applies only to generators, not to files");
         if (r.has("size"))
-            throw_input_error(r.location("size"), "applies only to generators{}", raw ? "; a .raw file takes dims" : "");
+            throw_input_error(r.location("size"), "applies only to generators{}",
+                              raw ? "; a .raw file takes dims" : "");
         if (raw) {
             if (!r.has("dims")) r.fail_missing("dims");
             if (!r.has("type")) r.fail_missing("type");
@@ -395,7 +420,8 @@ VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset, const
             for (const char *key : kRawKeys)
                 if (r.has(key)) throw_input_error(r.location(key), "applies only to .raw files");
             if (r.has("spacing"))
-                throw_input_error(r.location("spacing"), "applies only to .raw files and generators; \"{}\" holds its own",
+                throw_input_error(r.location("spacing"),
+                                  "applies only to .raw files and generators; \"{}\" holds its own",
                                   p.filename().string());
         }
         return v;
@@ -407,9 +433,11 @@ VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset, const
         throw_input_error(r.location("generator"), "\"{}\" is not one of {}", v.generator, join(kGenerators));
     for (const char *key : kRawKeys)
         if (r.has(key))
-            throw_input_error(r.location(key), "applies only to .raw files{}", std::string(key) == "dims" ? "; generators take size" : "");
+            throw_input_error(r.location(key), "applies only to .raw files{}",
+                              std::string(key) == "dims" ? "; generators take size" : "");
     for (const GeneratorKey &g : kGeneratorKeys)
-        if (r.has(g.key) && std::find(g.generators.begin(), g.generators.end(), v.generator) == g.generators.end()) {
+        if (r.has(g.key) &&
+            std::find(g.generators.begin(), g.generators.end(), v.generator) == g.generators.end()) {
             std::string list;
             for (const std::string &name : g.generators) list += (list.empty() ? "" : ", ") + name;
             throw_input_error(r.location(g.key), "applies only to generator {}, not {}", list, v.generator);
@@ -430,8 +458,8 @@ VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset, const
         glm::ivec3 c(corners[i][0], corners[i][1], corners[i][2]);
         if (glm::any(glm::lessThan(c, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(c, v.size)))
             throw_input_error(fmt::format("{}[{}]", r.location("corners"), i),
-                              "[{}, {}, {}] is not a grid point of size [{}, {}, {}]", c.x, c.y, c.z, v.size.x,
-                              v.size.y, v.size.z);
+                              "[{}, {}, {}] is not a grid point of size [{}, {}, {}]", c.x, c.y, c.z,
+                              v.size.x, v.size.y, v.size.z);
         v.corners.push_back(c);
     }
     for (const std::vector<double> &row : r.number_rows("charges", 4))
@@ -460,11 +488,13 @@ TransferFunction parse_transfer_function(const KeyReader &top) {
             if (row[c] < 0.0 || row[c] > 1.0)
                 throw_input_error(where, "{} = {} is outside [0, 1]", channel[c], format_number(row[c]));
         if (i > 0 && row[0] < rows[i - 1][0])
-            throw_input_error(where, "scalar {} is below the previous point's {}: points must be sorted by scalar",
+            throw_input_error(where,
+                              "scalar {} is below the previous point's {}: points must be sorted by scalar",
                               format_number(row[0]), format_number(rows[i - 1][0]));
         // Two points at one scalar make a step; a third between them would never be used.
         if (i > 1 && row[0] == rows[i - 1][0] && row[0] == rows[i - 2][0])
-            throw_input_error(where, "a third point at scalar {}: at most two points (a step) may share a scalar",
+            throw_input_error(where,
+                              "a third point at scalar {}: at most two points (a step) may share a scalar",
                               format_number(row[0]));
         points.push_back(ControlPoint{row[0], glm::dvec3(row[1], row[2], row[3]), row[4]});
     }
@@ -507,10 +537,10 @@ View parse_view(const KeyReader &top) {
     glm::dvec3 view = v.target - v.eye;
     double distance = glm::length(view);
     if (!(distance > 0.0) || !std::isfinite(distance))
-        throw_input_error(r.location("target"), "{} equals view.eye: no view direction", format_vec(v.target));
+        throw_input_error(r.location("target"), "{} equals view.eye: no view direction",
+                          format_vec(v.target));
     double up_length = glm::length(v.up);
-    if (!(up_length > 0.0))
-        throw_input_error(r.location("up"), "{} has zero length", format_vec(v.up));
+    if (!(up_length > 0.0)) throw_input_error(r.location("up"), "{} has zero length", format_vec(v.up));
     // sin of the angle between up and the view direction; 1e-6 rad leaves a usable frame in double.
     if (glm::length(glm::cross(view / distance, v.up / up_length)) < 1e-6)
         throw_input_error(r.location("up"), "{} is parallel to the view direction (target - eye = {})",
@@ -527,7 +557,9 @@ BackendSpec parse_backend(const KeyReader &top) {
         b.name = read_enum(top, "backend", b.name);
         return b;
     }
-    if (!value->is_object()) top.fail_type("backend", "\"software\", \"gl\" or an object {name, context, framebuffer, gallium_driver}");
+    if (!value->is_object())
+        top.fail_type("backend",
+                      "\"software\", \"gl\" or an object {name, context, framebuffer, gallium_driver}");
     KeyReader r = top.object("backend", {"name", "context", "framebuffer", "gallium_driver"});
     r.check_unknown();
     if (!r.has("name")) r.fail_missing("name");
@@ -536,13 +568,15 @@ BackendSpec parse_backend(const KeyReader &top) {
     b.framebuffer = read_enum(r, "framebuffer", b.framebuffer);
     b.gallium_driver = r.string("gallium_driver", b.gallium_driver);
     if (!b.gallium_driver.empty() && b.gallium_driver != "llvmpipe" && b.gallium_driver != "softpipe")
-        throw_input_error(r.location("gallium_driver"), "\"{}\" is not one of llvmpipe, softpipe (or \"\" for Mesa's default)",
+        throw_input_error(r.location("gallium_driver"),
+                          "\"{}\" is not one of llvmpipe, softpipe (or \"\" for Mesa's default)",
                           b.gallium_driver);
     return b;
 }
 
 MetricsSpec parse_metrics(const KeyReader &top) {
-    KeyReader r = top.object("metrics", {"threshold", "pixel_probe", "cell_probe", "data_probe", "vertex_records"});
+    KeyReader r =
+        top.object("metrics", {"threshold", "pixel_probe", "cell_probe", "data_probe", "vertex_records"});
     r.check_unknown();
     MetricsSpec m;
     for (std::size_t i = 0, n = r.array_size("threshold"); i < n; ++i) {
@@ -609,7 +643,8 @@ void resolve_with_volume(RenderSpec &spec, const Volume &volume) {
         Box box = volume.box(spec.volume.data_model);
         spec.view.extent = glm::length(box.upper - box.lower);  // the bounding sphere's diameter
         if (!(spec.view.extent > 0.0))
-            throw_input_error(where + ": view.extent", "cannot default to the volume's size: its box is empty");
+            throw_input_error(where + ": view.extent",
+                              "cannot default to the volume's size: its box is empty");
     }
     if (spec.algorithm.step == 0.0)
         spec.algorithm.step = 0.5 * std::min({volume.spacing.x, volume.spacing.y, volume.spacing.z});
@@ -620,20 +655,21 @@ void resolve_with_volume(RenderSpec &spec, const Volume &volume) {
         glm::ivec2 p = m.pixel_probe[i];
         if (p.x < 0 || p.y < 0 || p.x >= spec.view.width || p.y >= spec.view.height)
             throw_input_error(fmt::format("{}: metrics.pixel_probe[{}]", where, i),
-                              "[{}, {}] is outside the image: x in 0..{}, y in 0..{}", p.x, p.y, spec.view.width - 1,
-                              spec.view.height - 1);
+                              "[{}, {}] is outside the image: x in 0..{}, y in 0..{}", p.x, p.y,
+                              spec.view.width - 1, spec.view.height - 1);
     }
     bool voxels = spec.volume.data_model == DataModel::voxel;
     glm::ivec3 last = voxels ? volume.dims - 1 : volume.dims - 2;
     const char *what = voxels ? "voxels" : "cells";
     for (const char *key : {"cell_probe", "data_probe"}) {
-        const std::vector<glm::ivec3> &probes = std::string(key) == "cell_probe" ? m.cell_probe : m.data_probe;
+        const std::vector<glm::ivec3> &probes =
+            std::string(key) == "cell_probe" ? m.cell_probe : m.data_probe;
         for (std::size_t i = 0; i < probes.size(); ++i) {
             glm::ivec3 c = probes[i];
             if (glm::any(glm::lessThan(c, glm::ivec3(0))) || glm::any(glm::greaterThan(c, last)))
                 throw_input_error(fmt::format("{}: metrics.{}[{}]", where, key, i),
-                                  "[{}, {}, {}] is outside the grid's {}: i in 0..{}, j in 0..{}, k in 0..{}", c.x,
-                                  c.y, c.z, what, last.x, last.y, last.z);
+                                  "[{}, {}, {}] is outside the grid's {}: i in 0..{}, j in 0..{}, k in 0..{}",
+                                  c.x, c.y, c.z, what, last.x, last.y, last.z);
         }
     }
 }

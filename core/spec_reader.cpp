@@ -1,7 +1,5 @@
 #include "core/spec_reader.h"
 
-#include "core/error.h"
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -11,6 +9,8 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "core/error.h"
 
 namespace dvr {
 
@@ -111,9 +111,11 @@ json parse_json_text(const std::string &text, const std::string &where) {
             message = message.substr(bracket + 2);
         throw InputError(where + ": " + message);
     } catch (const json::out_of_range &e) {
-        // A number too large for a double: "[json.exception.out_of_range.406] number overflow parsing '1e999'".
+        // A number too large for a double: "[json.exception.out_of_range.406] number overflow parsing
+        // '1e999'".
         std::string message = e.what();
-        if (std::size_t bracket = message.find("] "); bracket != std::string::npos) message = message.substr(bracket + 2);
+        if (std::size_t bracket = message.find("] "); bracket != std::string::npos)
+            message = message.substr(bracket + 2);
         throw InputError(where + ": " + message);
     }
 }
@@ -178,7 +180,8 @@ void make_paths_absolute(json &document, const std::string &directory, const Pat
         if (!node || !node->is_string()) continue;
         std::string value = node->get<std::string>();
         if (value.empty() || fs::path(value).is_absolute()) continue;
-        *node = (fs::absolute(fs::path(directory.empty() ? "." : directory)) / value).lexically_normal().string();
+        *node =
+            (fs::absolute(fs::path(directory.empty() ? "." : directory)) / value).lexically_normal().string();
     }
 }
 
@@ -195,12 +198,15 @@ SpecDocument resolve_document(json document, const std::string &name, const std:
     if (auto base = document.find("base"); base != document.end()) {
         if (!base->is_null()) {
             if (!base->is_string() || base->get<std::string>().empty())
-                throw_input_error(name + ": base", "expected a spec file name, got {}", describe_value(*base));
+                throw_input_error(name + ": base", "expected a spec file name, got {}",
+                                  describe_value(*base));
             fs::path relative = base->get<std::string>();
-            fs::path file = relative.is_absolute() ? relative : fs::path(directory.empty() ? "." : directory) / relative;
-            std::string base_name = relative.is_absolute()
-                                        ? relative.string()
-                                        : (fs::path(name).parent_path() / relative).lexically_normal().string();
+            fs::path file =
+                relative.is_absolute() ? relative : fs::path(directory.empty() ? "." : directory) / relative;
+            std::string base_name =
+                relative.is_absolute()
+                    ? relative.string()
+                    : (fs::path(name).parent_path() / relative).lexically_normal().string();
             result = load_document(file.string(), base_name, path_keys, chain, name + ": base");
             result.origins.set_default_file(name);
         }
@@ -277,7 +283,8 @@ std::string closest_match(const std::string &word, const std::vector<std::string
         std::string lc = lower(c);
         std::size_t d = edit_distance(w, lc);
         // A prefix ("interp" for "interpolation") is close whatever its length.
-        if (lc.size() > w.size() && w.size() >= 3 && lc.compare(0, w.size(), w) == 0) d = std::min<std::size_t>(d, 1);
+        if (lc.size() > w.size() && w.size() >= 3 && lc.compare(0, w.size(), w) == 0)
+            d = std::min<std::size_t>(d, 1);
         if (d < best_distance) {
             best_distance = d;
             best = c;
@@ -335,7 +342,8 @@ const json *KeyReader::find(const std::string &key) const {
 
 void KeyReader::fail_type(const std::string &key, const char *expected) const {
     const json *value = find(key);
-    throw_input_error(location(key), "expected {}, got {}", expected, value ? describe_value(*value) : "nothing");
+    throw_input_error(location(key), "expected {}, got {}", expected,
+                      value ? describe_value(*value) : "nothing");
 }
 
 void KeyReader::fail_missing(const std::string &key) const {
@@ -473,8 +481,10 @@ std::vector<std::vector<long long>> KeyReader::integer_rows(const std::string &k
         for (std::size_t a = 0; a < width; ++a) {
             bool ok = false;
             numbers[a] = as_integer(row[a], ok);
-            if (!ok || numbers[a] < std::numeric_limits<int>::min() || numbers[a] > std::numeric_limits<int>::max())
-                throw_input_error(where, "expected an array of {} integers, got {}", width, describe_value(row));
+            if (!ok || numbers[a] < std::numeric_limits<int>::min() ||
+                numbers[a] > std::numeric_limits<int>::max())
+                throw_input_error(where, "expected an array of {} integers, got {}", width,
+                                  describe_value(row));
         }
         rows.push_back(std::move(numbers));
     }
@@ -496,11 +506,13 @@ std::size_t KeyReader::array_size(const std::string &key) const {
     return value->size();
 }
 
-KeyReader KeyReader::element(const std::string &key, std::size_t index, std::vector<std::string> accepted) const {
+KeyReader KeyReader::element(const std::string &key, std::size_t index,
+                             std::vector<std::string> accepted) const {
     const json &value = find(key)->at(index);
     std::string path = fmt::format("{}[{}]", path_of(key), index);
     if (!value.is_object())
-        throw_input_error(origins_.file_of(path) + ": " + path, "expected an object, got {}", describe_value(value));
+        throw_input_error(origins_.file_of(path) + ": " + path, "expected an object, got {}",
+                          describe_value(value));
     return KeyReader(value, path, origins_, std::move(accepted));
 }
 

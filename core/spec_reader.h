@@ -5,9 +5,8 @@
 #pragma once
 
 #include <glm/glm.hpp>
-#include <nlohmann/json.hpp>
-
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>

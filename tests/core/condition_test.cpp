@@ -2,13 +2,13 @@
 // expressions against an independent tree evaluator, and an error with a position for every malformed form.
 #include "core/condition.h"
 
-#include "core/error.h"
-
 #include <gtest/gtest.h>
 
 #include <functional>
 #include <random>
 #include <string>
+
+#include "core/error.h"
 
 namespace dvr {
 namespace {
@@ -22,7 +22,7 @@ TEST(Condition, EachOperatorOnBothSidesOfItsNumber) {
         const char *op;
         bool below, equal, above;
     };
-    const Case cases[] = {{">=", false, true, true}, {">", false, false, true}, {"<=", true, true, false},
+    const Case cases[] = {{">=", false, true, true}, {">", false, false, true},  {"<=", true, true, false},
                           {"<", true, false, false}, {"==", false, true, false}, {"!=", true, false, true}};
     for (const Case &c : cases) {
         Condition cond = Condition::parse(std::string("a ") + c.op + " 0.5", kWhere);
@@ -59,8 +59,10 @@ TEST(Condition, AndBindsTighterThanOr) {
 }
 
 TEST(Condition, ParenthesesOverridePrecedence) {
-    expect_truth_table("(r > 0.5 || g > 0.5) && b > 0.5", [](bool r, bool g, bool b) { return (r || g) && b; });
-    expect_truth_table("r > 0.5 && (g > 0.5 || b > 0.5)", [](bool r, bool g, bool b) { return r && (g || b); });
+    expect_truth_table("(r > 0.5 || g > 0.5) && b > 0.5",
+                       [](bool r, bool g, bool b) { return (r || g) && b; });
+    expect_truth_table("r > 0.5 && (g > 0.5 || b > 0.5)",
+                       [](bool r, bool g, bool b) { return r && (g || b); });
     expect_truth_table("((r > 0.5))", [](bool r, bool, bool) { return r; });
     expect_truth_table("(r>0.5||(g>0.5&&(b>0.5)))", [](bool r, bool g, bool b) { return r || (g && b); });
 }
@@ -110,12 +112,18 @@ RandomExpression random_expression(std::mt19937 &rng, int depth) {
         return {text, [c, o, value](const glm::vec4 &v) {
                     float x = v[c];
                     switch (o) {
-                        case 0: return x >= value;
-                        case 1: return x > value;
-                        case 2: return x <= value;
-                        case 3: return x < value;
-                        case 4: return x == value;
-                        default: return x != value;
+                        case 0:
+                            return x >= value;
+                        case 1:
+                            return x > value;
+                        case 2:
+                            return x <= value;
+                        case 3:
+                            return x < value;
+                        case 4:
+                            return x == value;
+                        default:
+                            return x != value;
                     }
                 }};
     }
@@ -139,7 +147,8 @@ TEST(Condition, RandomExpressionsMatchTreeEvaluation) {
         Condition canonical = Condition::parse(c.to_string(), kWhere);
         EXPECT_EQ(canonical.to_string(), c.to_string());
         for (int s = 0; s < 40; ++s) {
-            glm::vec4 v(quarter(rng) * 0.25f, quarter(rng) * 0.25f, quarter(rng) * 0.25f, quarter(rng) * 0.25f);
+            glm::vec4 v(quarter(rng) * 0.25f, quarter(rng) * 0.25f, quarter(rng) * 0.25f,
+                        quarter(rng) * 0.25f);
             ASSERT_EQ(c(v), e.evaluate(v)) << e.text;
             ASSERT_EQ(canonical(v), e.evaluate(v)) << c.to_string();
         }

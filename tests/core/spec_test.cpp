@@ -4,19 +4,19 @@
 // the same spec; resolution against the volume.
 #include "core/spec.h"
 
-#include "core/error.h"
-#include "core/spec_reader.h"
-
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "core/error.h"
+#include "core/spec_reader.h"
 
 namespace dvr {
 namespace {
@@ -63,8 +63,9 @@ std::string input_error(F &&f) {
     return "";
 }
 
-#define EXPECT_CONTAINS(haystack, needle) \
-    EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "\"" << (needle) << "\" not in: " << (haystack)
+#define EXPECT_CONTAINS(haystack, needle)                            \
+    EXPECT_NE(std::string(haystack).find(needle), std::string::npos) \
+        << "\"" << (needle) << "\" not in: " << (haystack)
 
 // A small valid spec; tests patch it with RFC 7386 merge patches (which merge like `base`).
 json minimal_spec() {
@@ -278,7 +279,8 @@ TEST(SpecBase, ObjectReplacesScalarAndScalarReplacesObject) {
     json base = minimal_spec();
     base["backend"] = {{"name", "gl"}, {"context", "osmesa"}};
     dir.write("base.json", base.dump());
-    RenderSpec to_software = parse_spec_file(dir.write("a.json", R"({"base": "base.json", "backend": "software"})"));
+    RenderSpec to_software =
+        parse_spec_file(dir.write("a.json", R"({"base": "base.json", "backend": "software"})"));
     EXPECT_EQ(to_software.backend.name, BackendName::software);
     EXPECT_EQ(to_software.backend.context, GlContext::egl);  // the object is gone, not merged
     dir.write("b.json", R"({"base": "a.json", "backend": {"name": "gl", "framebuffer": "rgba8"}})");
@@ -305,7 +307,9 @@ TEST(SpecBase, NestedBasesWithPathsRelativeToTheFileHoldingThem) {
     dir.write("mid/mid2.json", R"({"base": "../grand/grand.json", "volume": {"path": "../data/ct.nrrd"}})");
     EXPECT_EQ(parse_spec_file(dir.file("mid/mid2.json")).volume.path, dir.file("data/ct.nrrd"));
     // An absolute path stays.
-    dir.write("abs.json", R"({"base": "grand/grand.json", "volume": {"path": "/elsewhere/v.raw", "dims": [2,2,2], "type": "uint8"}})");
+    dir.write(
+        "abs.json",
+        R"({"base": "grand/grand.json", "volume": {"path": "/elsewhere/v.raw", "dims": [2,2,2], "type": "uint8"}})");
     EXPECT_EQ(parse_spec_file(dir.file("abs.json")).volume.path, "/elsewhere/v.raw");
     // parse_spec resolves its own paths and bases against base_directory.
     json in_memory = {{"base", "grand/grand.json"}, {"volume", {{"path", "v.nrrd"}}}};
@@ -317,8 +321,9 @@ TEST(SpecBase, GeneratorInBaseCanBeSwitchedToAFileWithNull) {
     json base = minimal_spec();
     base["volume"] = {{"generator", "corners"}, {"size", {4, 4, 4}}, {"value", 2}};
     dir.write("base.json", base.dump());
-    dir.write("top.json",
-              R"({"base": "base.json", "volume": {"generator": null, "size": null, "value": null, "path": "v.nrrd"}})");
+    dir.write(
+        "top.json",
+        R"({"base": "base.json", "volume": {"generator": null, "size": null, "value": null, "path": "v.nrrd"}})");
     RenderSpec s = parse_spec_file(dir.file("top.json"));
     EXPECT_EQ(s.volume.generator, "");
     EXPECT_EQ(s.volume.path, dir.file("v.nrrd"));
@@ -347,7 +352,8 @@ TEST(SpecBase, MissingOrBadBaseNamesTheIncludingFile) {
     EXPECT_CONTAINS(m, top + ": base: cannot open");
     EXPECT_CONTAINS(m, "nowhere.json");
     dir.write("num.json", R"({"base": 3})");
-    EXPECT_CONTAINS(input_error([&] { parse_spec_file(dir.file("num.json")); }), "num.json: base: expected a spec file name");
+    EXPECT_CONTAINS(input_error([&] { parse_spec_file(dir.file("num.json")); }),
+                    "num.json: base: expected a spec file name");
     EXPECT_CONTAINS(input_error([&] { parse_spec_file(dir.file("absent.json")); }), "cannot open");
 }
 
@@ -380,7 +386,9 @@ TEST(SpecJson, KeysGivenTwiceAreErrors) {
     SpecDir dir;
     std::string f = dir.write("dup.json", R"({"algorithm": {"step": 1, "preset": "raycast", "step": 2}})");
     EXPECT_CONTAINS(input_error([&] { parse_spec_file(f); }), "dup.json: algorithm.step: key given twice");
-    f = dir.write("dup2.json", R"({"metrics": {"threshold": [{"condition": "a > 0"}, {"on": "sample", "on": "sample"}]}})");
+    f = dir.write(
+        "dup2.json",
+        R"({"metrics": {"threshold": [{"condition": "a > 0"}, {"on": "sample", "on": "sample"}]}})");
     EXPECT_CONTAINS(input_error([&] { parse_spec_file(f); }), "metrics.threshold[1].on: key given twice");
     // The same key in two different objects is fine.
     EXPECT_NO_THROW(parse_json_text(R"({"a": {"x": 1}, "b": {"x": 2}, "c": [{"x": 1}, {"x": 2}]})", "t"));
@@ -415,18 +423,29 @@ TEST(SpecErrors, EveryBadValueNamesFileKeyAndProblem) {
         {R"({"algorithm": "raycast"})", "algorithm", "expected an object"},
         {R"({"algorithm": {"step": -1}})", "algorithm.step", "-1 is out of range: must be > 0"},
         {R"({"algorithm": {"step": 0}})", "algorithm.step", "must be > 0"},
-        {R"({"algorithm": {"intermediate_image": 1}})", "algorithm.intermediate_image", "expected true or false"},
-        {R"({"transfer_function": {"points": [[0, 0, 0, 0, 1.5]]}})", "transfer_function.points[0]", "opacity = 1.5 is outside [0, 1]"},
-        {R"({"transfer_function": {"points": [[0, 0, -0.1, 0, 0]]}})", "transfer_function.points[0]", "g = -0.1 is outside [0, 1]"},
-        {R"({"transfer_function": {"points": [[0, 1.01, 0, 0, 0]]}})", "transfer_function.points[0]", "r = 1.01"},
-        {R"({"transfer_function": {"points": [[5, 0, 0, 0, 0], [3, 0, 0, 0, 0]]}})", "transfer_function.points[1]", "sorted by scalar"},
-        {R"({"transfer_function": {"points": [[1, 0, 0, 0, 0], [1, 0, 0, 0, 0], [1, 0, 0, 0, 0]]}})", "transfer_function.points[2]", "at most two"},
+        {R"({"algorithm": {"intermediate_image": 1}})", "algorithm.intermediate_image",
+         "expected true or false"},
+        {R"({"transfer_function": {"points": [[0, 0, 0, 0, 1.5]]}})", "transfer_function.points[0]",
+         "opacity = 1.5 is outside [0, 1]"},
+        {R"({"transfer_function": {"points": [[0, 0, -0.1, 0, 0]]}})", "transfer_function.points[0]",
+         "g = -0.1 is outside [0, 1]"},
+        {R"({"transfer_function": {"points": [[0, 1.01, 0, 0, 0]]}})", "transfer_function.points[0]",
+         "r = 1.01"},
+        {R"({"transfer_function": {"points": [[5, 0, 0, 0, 0], [3, 0, 0, 0, 0]]}})",
+         "transfer_function.points[1]", "sorted by scalar"},
+        {R"({"transfer_function": {"points": [[1, 0, 0, 0, 0], [1, 0, 0, 0, 0], [1, 0, 0, 0, 0]]}})",
+         "transfer_function.points[2]", "at most two"},
         {R"({"transfer_function": {"points": []}})", "transfer_function.points", "at least 1 control point"},
-        {R"({"transfer_function": {"points": [[0, 0, 0, 0]]}})", "transfer_function.points[0]", "expected an array of 5 numbers"},
-        {R"({"transfer_function": {"points": [[0, 0, 0, 0, 0, 0]]}})", "transfer_function.points[0]", "5 numbers"},
-        {R"({"transfer_function": {"points": 3}})", "transfer_function.points", "expected an array of rows of 5 numbers"},
-        {R"({"transfer_function": {"opacity_unit_length": 0}})", "transfer_function.opacity_unit_length", "must be > 0"},
-        {R"({"transfer_function": {"opacity_unit_length": -2}})", "transfer_function.opacity_unit_length", "must be > 0"},
+        {R"({"transfer_function": {"points": [[0, 0, 0, 0]]}})", "transfer_function.points[0]",
+         "expected an array of 5 numbers"},
+        {R"({"transfer_function": {"points": [[0, 0, 0, 0, 0, 0]]}})", "transfer_function.points[0]",
+         "5 numbers"},
+        {R"({"transfer_function": {"points": 3}})", "transfer_function.points",
+         "expected an array of rows of 5 numbers"},
+        {R"({"transfer_function": {"opacity_unit_length": 0}})", "transfer_function.opacity_unit_length",
+         "must be > 0"},
+        {R"({"transfer_function": {"opacity_unit_length": -2}})", "transfer_function.opacity_unit_length",
+         "must be > 0"},
         {R"({"view": {"width": 0}})", "view.width", "in 1..16384"},
         {R"({"view": {"height": -3}})", "view.height", "in 1..16384"},
         {R"({"view": {"height": 16385}})", "view.height", "in 1..16384"},
@@ -441,7 +460,8 @@ TEST(SpecErrors, EveryBadValueNamesFileKeyAndProblem) {
         {R"({"view": {"extent": -1}})", "view.extent", "must be > 0"},
         {R"({"view": {"pixel_center": 1}})", "view.pixel_center", "in [0, 1)"},
         {R"({"view": {"pixel_center": -0.5}})", "view.pixel_center", "in [0, 1)"},
-        {R"({"view": {"projection": "ortho"}})", "view.projection", "\"ortho\" is not one of orthographic, perspective"},
+        {R"({"view": {"projection": "ortho"}})", "view.projection",
+         "\"ortho\" is not one of orthographic, perspective"},
         {R"({"algorithm": {"kernel_radius": 0}})", "algorithm.kernel_radius", "must be > 0"},
         {R"({"algorithm": {"kernel_sigma": -0.7}})", "algorithm.kernel_sigma", "must be > 0"},
         {R"({"algorithm": {"early_termination": 0}})", "algorithm.early_termination", "in (0, 1]"},
@@ -450,7 +470,8 @@ TEST(SpecErrors, EveryBadValueNamesFileKeyAndProblem) {
         {R"({"algorithm": {"tolerance": 0}})", "algorithm.tolerance", "must be > 0"},
         {R"({"algorithm": {"sampling": "regualr"}})", "algorithm.sampling",
          "\"regualr\" is not one of cell_face, regular, slices, object_slices, splat"},
-        {R"({"algorithm": {"preset": "raytrace"}})", "algorithm.preset", "is not one of raycast, raycast_cellface"},
+        {R"({"algorithm": {"preset": "raytrace"}})", "algorithm.preset",
+         "is not one of raycast, raycast_cellface"},
         {R"({"algorithm": {"sampling": 3}})", "algorithm.sampling", "expected one of cell_face, regular"},
         {R"({"algorithm": {"sampling": "splat"}})", "algorithm.sampling",
          "\"splat\" contradicts algorithm.preset \"raycast\" (the default), which uses sampling regular"},
@@ -458,7 +479,8 @@ TEST(SpecErrors, EveryBadValueNamesFileKeyAndProblem) {
          "contradicts algorithm.preset \"raycast\", which uses scan_conversion volume"},
         {R"({"algorithm": {"preset": "splatting"}, "volume": {"data_model": "cell"}})", "volume.data_model",
          "\"cell\" contradicts algorithm.preset \"splatting\", which uses data_model voxel"},
-        {R"({"algorithm": {"preset": "shear_warp", "sampling": "slices"}})", "algorithm.sampling", "object_slices"},
+        {R"({"algorithm": {"preset": "shear_warp", "sampling": "slices"}})", "algorithm.sampling",
+         "object_slices"},
         {R"({"volume": {"generator": "ramp"}})", "volume", "not both"},
         {R"({"volume": {"path": null}})", "volume", "needs path"},
         {R"({"volume": {"path": ""}})", "volume.path", "empty file name"},
@@ -466,36 +488,54 @@ TEST(SpecErrors, EveryBadValueNamesFileKeyAndProblem) {
         {R"({"volume": {"path": "ct.nrrd.bak"}})", "volume.path", "unknown extension"},
         {R"({"volume": {"path": "v.raw"}})", "volume.dims", "required key is missing"},
         {R"({"volume": {"path": "v.raw", "dims": [2, 2, 2]}})", "volume.type", "required key is missing"},
-        {R"({"volume": {"path": "v.raw", "dims": [2, 2, 2], "type": "int128"}})", "volume.type", "is not one of uint8"},
-        {R"({"volume": {"path": "v.raw", "dims": [2, 0, 2], "type": "uint8"}})", "volume.dims", "must be >= 1"},
-        {R"({"volume": {"path": "v.raw", "dims": [2, 2, 2], "type": "uint8", "endian": "middle"}})", "volume.endian", "little, big"},
-        {R"({"volume": {"path": "v.raw", "dims": [2, 2, 2], "type": "uint8", "header_bytes": -1}})", "volume.header_bytes", ">= 0"},
-        {R"({"volume": {"path": "v.raw", "dims": [2, 2, 2], "type": "uint8", "spacing": [1, 0, 1]}})", "volume.spacing", "must be > 0"},
+        {R"({"volume": {"path": "v.raw", "dims": [2, 2, 2], "type": "int128"}})", "volume.type",
+         "is not one of uint8"},
+        {R"({"volume": {"path": "v.raw", "dims": [2, 0, 2], "type": "uint8"}})", "volume.dims",
+         "must be >= 1"},
+        {R"({"volume": {"path": "v.raw", "dims": [2, 2, 2], "type": "uint8", "endian": "middle"}})",
+         "volume.endian", "little, big"},
+        {R"({"volume": {"path": "v.raw", "dims": [2, 2, 2], "type": "uint8", "header_bytes": -1}})",
+         "volume.header_bytes", ">= 0"},
+        {R"({"volume": {"path": "v.raw", "dims": [2, 2, 2], "type": "uint8", "spacing": [1, 0, 1]}})",
+         "volume.spacing", "must be > 0"},
         {R"({"volume": {"dims": [2, 2, 2]}})", "volume.dims", "applies only to .raw files"},
         {R"({"volume": {"spacing": [1, 1, 1]}})", "volume.spacing", "holds its own"},
         {R"({"volume": {"f_m": 6}})", "volume.f_m", "applies only to generators"},
         {R"({"volume": {"non_finite": "nan"}})", "volume.non_finite", "is not one of error, zero"},
-        {R"({"volume": {"path": null, "generator": "sphere"}})", "volume.generator", "is not one of constant, ramp"},
-        {R"({"volume": {"path": null, "generator": "ramp", "axis": 3}})", "volume.axis", "0 (x), 1 (y) or 2 (z)"},
-        {R"({"volume": {"path": null, "generator": "ramp", "size": [1, 4, 4]}})", "volume.size", "must be >= 2"},
-        {R"({"volume": {"path": null, "generator": "ramp", "f_m": 3}})", "volume.f_m", "applies only to generator marschner_lobb, not ramp"},
-        {R"({"volume": {"path": null, "generator": "constant", "dims": [4, 4, 4]}})", "volume.dims", "generators take size"},
-        {R"({"volume": {"path": null, "generator": "marschner_lobb", "f_m": 0}})", "volume.f_m", "must be > 0"},
-        {R"({"volume": {"path": null, "generator": "corners", "corners": [[4, 0, 0]]}})", "volume.corners[0]", "not a grid point"},
-        {R"({"volume": {"path": null, "generator": "corners", "corners": [[1, 0]]}})", "volume.corners[0]", "3 integers"},
-        {R"({"volume": {"path": null, "generator": "molecule", "charges": [[1, 2, 3]]}})", "volume.charges[0]", "4 numbers"},
+        {R"({"volume": {"path": null, "generator": "sphere"}})", "volume.generator",
+         "is not one of constant, ramp"},
+        {R"({"volume": {"path": null, "generator": "ramp", "axis": 3}})", "volume.axis",
+         "0 (x), 1 (y) or 2 (z)"},
+        {R"({"volume": {"path": null, "generator": "ramp", "size": [1, 4, 4]}})", "volume.size",
+         "must be >= 2"},
+        {R"({"volume": {"path": null, "generator": "ramp", "f_m": 3}})", "volume.f_m",
+         "applies only to generator marschner_lobb, not ramp"},
+        {R"({"volume": {"path": null, "generator": "constant", "dims": [4, 4, 4]}})", "volume.dims",
+         "generators take size"},
+        {R"({"volume": {"path": null, "generator": "marschner_lobb", "f_m": 0}})", "volume.f_m",
+         "must be > 0"},
+        {R"({"volume": {"path": null, "generator": "corners", "corners": [[4, 0, 0]]}})", "volume.corners[0]",
+         "not a grid point"},
+        {R"({"volume": {"path": null, "generator": "corners", "corners": [[1, 0]]}})", "volume.corners[0]",
+         "3 integers"},
+        {R"({"volume": {"path": null, "generator": "molecule", "charges": [[1, 2, 3]]}})",
+         "volume.charges[0]", "4 numbers"},
         {R"({"volume": {"path": null, "generator": "molecule", "clamp": 0}})", "volume.clamp", "must be > 0"},
         {R"({"backend": "vulkan"})", "backend", "\"vulkan\" is not one of software, gl"},
         {R"({"backend": 1})", "backend", "expected \"software\", \"gl\" or an object"},
         {R"({"backend": {"context": "egl"}})", "backend.name", "required key is missing"},
         {R"({"backend": {"name": "gl", "context": "glx"}})", "backend.context", "is not one of egl, osmesa"},
         {R"({"backend": {"name": "gl", "framebuffer": "rgb8"}})", "backend.framebuffer", "rgba32f, rgba8"},
-        {R"({"backend": {"name": "gl", "gallium_driver": "zink"}})", "backend.gallium_driver", "llvmpipe, softpipe"},
+        {R"({"backend": {"name": "gl", "gallium_driver": "zink"}})", "backend.gallium_driver",
+         "llvmpipe, softpipe"},
         {R"({"backend": {"name": "gl", "ctx": "egl"}})", "backend.ctx", "unknown key"},
         {R"({"metrics": {"threshold": [{"condition": "a >= 0.1"}, {"condition": "a >> 0.1"}]}})",
-         "metrics.threshold[1].condition", "\"a >> 0.1\": malformed comparison operator; expected >=, >, <=, <, == or != at character 3"},
-        {R"({"metrics": {"threshold": [{"on": "sample"}]}})", "metrics.threshold[0].condition", "required key is missing"},
-        {R"({"metrics": {"threshold": [{"condition": "a > 0", "on": "both"}]}})", "metrics.threshold[0].on", "accumulated, sample"},
+         "metrics.threshold[1].condition",
+         "\"a >> 0.1\": malformed comparison operator; expected >=, >, <=, <, == or != at character 3"},
+        {R"({"metrics": {"threshold": [{"on": "sample"}]}})", "metrics.threshold[0].condition",
+         "required key is missing"},
+        {R"({"metrics": {"threshold": [{"condition": "a > 0", "on": "both"}]}})", "metrics.threshold[0].on",
+         "accumulated, sample"},
         {R"({"metrics": {"threshold": ["a > 0"]}})", "metrics.threshold[0]", "expected an object"},
         {R"({"metrics": {"threshold": {"condition": "a > 0"}}})", "metrics.threshold", "expected an array"},
         {R"({"metrics": {"pixel_probe": [[1, 2, 3]]}})", "metrics.pixel_probe[0]", "2 integers"},
@@ -514,8 +554,11 @@ TEST(SpecErrors, EveryBadValueNamesFileKeyAndProblem) {
 }
 
 TEST(SpecErrors, TheStyleGuideMessageExactly) {
-    std::string m = input_error([] { parse_patched(json::parse(R"({"algorithm": {"sampling": "regualr"}})"), "stent.json"); });
-    EXPECT_EQ(m, "stent.json: algorithm.sampling: \"regualr\" is not one of cell_face, regular, slices, object_slices, splat");
+    std::string m = input_error(
+        [] { parse_patched(json::parse(R"({"algorithm": {"sampling": "regualr"}})"), "stent.json"); });
+    EXPECT_EQ(m,
+              "stent.json: algorithm.sampling: \"regualr\" is not one of cell_face, regular, slices, "
+              "object_slices, splat");
 }
 
 TEST(SpecErrors, RequiredKeysAreNamed) {
@@ -532,7 +575,8 @@ TEST(SpecErrors, RequiredKeysAreNamed) {
         document.at(json::json_pointer(pointer).parent_pointer()).erase(json::json_pointer(pointer).back());
         EXPECT_EQ(input_error([&] { parse_spec(document, "test.json", "/"); }), message);
     }
-    EXPECT_CONTAINS(input_error([] { parse_spec(json::array(), "test.json", "/"); }), "test.json: a spec is a JSON object");
+    EXPECT_CONTAINS(input_error([] { parse_spec(json::array(), "test.json", "/"); }),
+                    "test.json: a spec is a JSON object");
 }
 
 TEST(SpecErrors, NaNAndInfinityAnywhereAreErrors) {
@@ -598,12 +642,11 @@ TEST(SpecPresets, FillTable1) {
                   row.interpolation == I::data ? CellFaceRule::average_data : CellFaceRule::average_color);
         EXPECT_EQ(s.algorithm.step, 0.0);  // resolved from the volume
         // The explicit preset defaults agree with what parsing fills.
-        EXPECT_EQ(to_json(s)["algorithm"],
-                  [&] {
-                      RenderSpec t = s;
-                      t.algorithm = preset_defaults(s.algorithm.preset);
-                      return to_json(t)["algorithm"];
-                  }());
+        EXPECT_EQ(to_json(s)["algorithm"], [&] {
+            RenderSpec t = s;
+            t.algorithm = preset_defaults(s.algorithm.preset);
+            return to_json(t)["algorithm"];
+        }());
     }
 }
 
@@ -626,18 +669,19 @@ TEST(SpecPresets, TheAxesEachPresetSetsBeyondTheTable) {
 }
 
 TEST(SpecPresets, CompatibleOverridesAreAccepted) {
-    RenderSpec color = parse_patched(json::parse(R"({"algorithm": {"preset": "raycast", "interpolation": "color"}})"));
+    RenderSpec color =
+        parse_patched(json::parse(R"({"algorithm": {"preset": "raycast", "interpolation": "color"}})"));
     EXPECT_EQ(color.algorithm.interpolation, Interpolation::color);
     EXPECT_EQ(color.algorithm.cell_face_rule, CellFaceRule::average_color);
     RenderSpec cellface = parse_patched(
         json::parse(R"({"algorithm": {"preset": "raycast_cellface", "cell_face_rule": "preintegrated"}})"));
     EXPECT_EQ(cellface.algorithm.cell_face_rule, CellFaceRule::preintegrated);
-    RenderSpec quad = parse_patched(
-        json::parse(R"({"algorithm": {"preset": "coherent_projection", "polygonalization": "quad", "fill_rule": "exact"}})"));
+    RenderSpec quad = parse_patched(json::parse(
+        R"({"algorithm": {"preset": "coherent_projection", "polygonalization": "quad", "fill_rule": "exact"}})"));
     EXPECT_EQ(quad.algorithm.polygonalization, Polygonalization::quad);
     EXPECT_EQ(quad.algorithm.fill_rule, FillRule::exact);
-    RenderSpec slices_at_entry = parse_patched(
-        json::parse(R"({"algorithm": {"preset": "volume_texture", "sampling_origin": "entry", "opacity_correction": "none"}})"));
+    RenderSpec slices_at_entry = parse_patched(json::parse(
+        R"({"algorithm": {"preset": "volume_texture", "sampling_origin": "entry", "opacity_correction": "none"}})"));
     EXPECT_EQ(slices_at_entry.algorithm.sampling_origin, SamplingOrigin::entry);
     EXPECT_EQ(slices_at_entry.algorithm.opacity_correction, OpacityCorrection::none);
     // Restating what the preset fixes is fine.
@@ -820,20 +864,27 @@ TEST(SpecResolved, ProbesOutsideTheImageOrGridAreErrors) {
         return s;
     };
     // Inside: the last pixel and the last cell.
-    EXPECT_NO_THROW(resolve(R"({"view": {"width": 10, "height": 5}, "metrics": {"pixel_probe": [[9, 4]]}})", {4, 4, 4}));
-    EXPECT_NO_THROW(resolve(R"({"metrics": {"cell_probe": [[2, 2, 2]], "data_probe": [[0, 1, 2]]}})", {4, 4, 4}));
+    EXPECT_NO_THROW(
+        resolve(R"({"view": {"width": 10, "height": 5}, "metrics": {"pixel_probe": [[9, 4]]}})", {4, 4, 4}));
+    EXPECT_NO_THROW(
+        resolve(R"({"metrics": {"cell_probe": [[2, 2, 2]], "data_probe": [[0, 1, 2]]}})", {4, 4, 4}));
     std::string m = input_error([&] {
-        resolve(R"({"view": {"width": 10, "height": 5}, "metrics": {"pixel_probe": [[0, 0], [10, 4]]}})", {4, 4, 4});
+        resolve(R"({"view": {"width": 10, "height": 5}, "metrics": {"pixel_probe": [[0, 0], [10, 4]]}})",
+                {4, 4, 4});
     });
     EXPECT_EQ(m, "test.json: metrics.pixel_probe[1]: [10, 4] is outside the image: x in 0..9, y in 0..4");
     m = input_error([&] { resolve(R"({"metrics": {"cell_probe": [[3, 0, 0]]}})", {4, 4, 4}); });
-    EXPECT_EQ(m, "test.json: metrics.cell_probe[0]: [3, 0, 0] is outside the grid's cells: i in 0..2, j in 0..2, k in 0..2");
+    EXPECT_EQ(m,
+              "test.json: metrics.cell_probe[0]: [3, 0, 0] is outside the grid's cells: i in 0..2, j in "
+              "0..2, k in 0..2");
     m = input_error([&] { resolve(R"({"metrics": {"data_probe": [[0, 0, 5]]}})", {4, 4, 5}); });
     EXPECT_CONTAINS(m, "test.json: metrics.data_probe[0]: [0, 0, 5] is outside the grid's cells");
     // The voxel model's probes name voxels: 0..dims-1.
-    EXPECT_NO_THROW(resolve(R"({"algorithm": {"preset": "splatting"}, "metrics": {"cell_probe": [[3, 3, 3]]}})", {4, 4, 4}));
+    EXPECT_NO_THROW(resolve(
+        R"({"algorithm": {"preset": "splatting"}, "metrics": {"cell_probe": [[3, 3, 3]]}})", {4, 4, 4}));
     m = input_error([&] {
-        resolve(R"({"algorithm": {"preset": "splatting"}, "metrics": {"cell_probe": [[4, 0, 0]]}})", {4, 4, 4});
+        resolve(R"({"algorithm": {"preset": "splatting"}, "metrics": {"cell_probe": [[4, 0, 0]]}})",
+                {4, 4, 4});
     });
     EXPECT_CONTAINS(m, "outside the grid's voxels: i in 0..3");
 }
