@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 namespace dvr {
@@ -22,6 +23,7 @@ void Classifier::classify_corners(CellCorners &corners) const {
 template <typename Real>
 Sample<Real> Classifier::at(const CellCorners &corners, const glm::vec<3, Real> &p) const {
     if (interpolation_ == Interpolation::data) {
+        if constexpr (std::is_same_v<Real, float>) return classify(trilinear(corners.values, p));
         Real v[8];
         for (int c = 0; c < 8; ++c) v[c] = Real(corners.values[c]);
         return classify(trilinear(v, p));

@@ -194,6 +194,10 @@ AlgorithmSpec preset_defaults(Preset preset) {
     a.cell_face_rule = default_cell_face_rule(n.interpolation);
     a.opacity_correction = OpacityCorrection::per_ray;
     a.polygonalization = Polygonalization::coherent;
+    // Volume scan conversion simulates ray casting, which has no sub-pixel snapping: snapped
+    // coverage with exact per-pixel depths would count samples in slivers twice or not at all
+    // (docs/rendering-model.md). Polygon scan conversion emulates the hardware: top-left, 8 bits.
+    a.fill_rule = n.scan_conversion == ScanConversion::volume ? FillRule::exact : FillRule::top_left;
     a.kernel_radius = 2.0;  // Westover's footprint radius, in voxels
     a.kernel_sigma = 0.7;
     a.accumulator = n.accumulator;

@@ -2,11 +2,50 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dvr {
 
 TransferFunction::TransferFunction(std::vector<ControlPoint> points, double opacity_unit_length)
-    : points_(std::move(points)), unit_(opacity_unit_length) {}
+    : points_(std::move(points)), unit_(opacity_unit_length) {
+    prepare();
+}
+
+void TransferFunction::prepare() {
+    scalars_f_.clear();
+    values_f_.clear();
+    for (const ControlPoint &p : points_) {
+        scalars_f_.push_back(float(p.scalar));
+        values_f_.push_back(glm::vec4(glm::vec3(p.rgb), float(p.opacity)));
+    }
+    // Opacity is piecewise linear, so it is 0 on a maximal run of consecutive zero-opacity points
+    // [s_a, s_b] and nowhere else (isolated scalars aside). At the run's upper end, a step to a
+    // non-zero point at the same scalar makes that scalar non-zero (the later point holds): the
+    // interval is open there.
+    zero_intervals_.clear();
+    const double inf = std::numeric_limits<double>::infinity();
+    const size_t n = points_.size();
+    for (size_t a = 0; a < n;) {
+        if (points_[a].opacity != 0.0) {
+            ++a;
+            continue;
+        }
+        size_t b = a;
+        while (b + 1 < n && points_[b + 1].opacity == 0.0) ++b;
+        ZeroInterval z;
+        z.lo = a == 0 ? -inf : points_[a].scalar;
+        z.hi = b + 1 == n ? inf : points_[b].scalar;
+        z.hi_open = b + 1 < n && points_[b + 1].scalar == points_[b].scalar;
+        zero_intervals_.push_back(z);
+        a = b + 1;
+    }
+}
+
+bool TransferFunction::transparent_over(double lo, double hi) const {
+    for (const ZeroInterval &z : zero_intervals_)
+        if (lo >= z.lo && (z.hi_open ? hi < z.hi : hi <= z.hi)) return true;
+    return false;
+}
 
 namespace {
 
@@ -32,15 +71,15 @@ glm::dvec4 TransferFunction::evaluate(double f) const {
 }
 
 glm::vec4 TransferFunction::evaluate(float f) const {
-    if (points_.empty()) return glm::vec4(0.0f);
-    int i = segment_index(points_, f);
-    if (i < 0) return glm::vec4(glm::vec3(points_.front().rgb), float(points_.front().opacity));
-    if (i + 1 >= static_cast<int>(points_.size()))
-        return glm::vec4(glm::vec3(points_.back().rgb), float(points_.back().opacity));
-    const ControlPoint &a = points_[i], &b = points_[i + 1];
-    float w = float((f - a.scalar) / (b.scalar - a.scalar));
-    glm::vec4 va(glm::vec3(a.rgb), float(a.opacity)), vb(glm::vec3(b.rgb), float(b.opacity));
-    return va + (vb - va) * w;
+    const int n = static_cast<int>(scalars_f_.size());
+    if (n == 0) return glm::vec4(0.0f);
+    // Linear scan: transfer functions have a handful of points. i = last point with scalar <= f.
+    int i = -1;
+    while (i + 1 < n && scalars_f_[i + 1] <= f) ++i;
+    if (i < 0) return values_f_.front();
+    if (i + 1 >= n) return values_f_.back();
+    float w = (f - scalars_f_[i]) / (scalars_f_[i + 1] - scalars_f_[i]);
+    return values_f_[i] + (values_f_[i + 1] - values_f_[i]) * w;
 }
 
 double TransferFunction::extinction_of_opacity(double o) const {

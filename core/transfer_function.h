@@ -39,10 +39,24 @@ class TransferFunction {
     // The largest opacity over scalars in [lo, hi]; 0 means every scalar there is fully transparent,
     // so a cell whose corner values lie in [lo, hi] contributes nothing under data interpolation.
     double max_opacity(double lo, double hi) const;
+    // Whether opacity is 0 for every scalar in [lo, hi] (the same answer as max_opacity == 0, from
+    // precomputed zero-opacity intervals: the renderers ask once per cell).
+    bool transparent_over(double lo, double hi) const;
 
   private:
+    void prepare();
+
     std::vector<ControlPoint> points_;
     double unit_ = 1.0;
+    // float copies for the renderers' inner loops
+    std::vector<float> scalars_f_;
+    std::vector<glm::vec4> values_f_;
+    // maximal closed scalar intervals with opacity 0 (infinite ends beyond the end points)
+    struct ZeroInterval {
+        double lo, hi;
+        bool hi_open;
+    };
+    std::vector<ZeroInterval> zero_intervals_;
 };
 
 }  // namespace dvr

@@ -135,7 +135,7 @@ class VolumeScanConversion {
                 lo = std::min(lo, v[n]);
                 hi = std::max(hi, v[n]);
             }
-            return tf.max_opacity(lo, hi) <= 0.0;
+            return tf.transparent_over(lo, hi);
         }
         for (int n = 0; n < 8; ++n)
             if (tf.evaluate(v[n]).a > 0.0f) return false;
@@ -246,7 +246,7 @@ class VolumeScanConversion {
             }
             if (grid_.orthographic()) {
                 projection.corners = cs;
-                projection.polygons = template_.polygons;  // same ids, same faces
+                if (projection.polygons.empty()) projection.polygons = template_.polygons;  // same ids, same faces
                 projection.crossings.resize(template_.crossings.size());
                 glm::dvec2 offset = cs[0] - template_.corners[0];
                 for (size_t n = 0; n < template_.crossings.size(); ++n)
