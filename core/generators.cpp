@@ -1,12 +1,12 @@
 #include "core/generators.h"
 
-#include "core/error.h"
-
 #include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+
+#include "core/error.h"
 
 namespace dvr {
 
@@ -49,7 +49,8 @@ template <typename F>
 void fill(Volume &volume, F &&f) {
     for (int k = 0; k < volume.dims.z; ++k)
         for (int j = 0; j < volume.dims.y; ++j)
-            for (int i = 0; i < volume.dims.x; ++i) volume.values[volume.index(i, j, k)] = static_cast<float>(f(i, j, k));
+            for (int i = 0; i < volume.dims.x; ++i)
+                volume.values[volume.index(i, j, k)] = static_cast<float>(f(i, j, k));
 }
 
 // Coordinate of index idx on [-1, 1] for n points.
@@ -58,7 +59,8 @@ double unit_coordinate(int idx, int n) { return -1.0 + 2.0 * idx / (n - 1); }
 }  // namespace
 
 const std::vector<std::string> &generator_names() {
-    static const std::vector<std::string> names = {"constant", "ramp", "marschner_lobb", "corners", "molecule"};
+    static const std::vector<std::string> names = {"constant", "ramp", "marschner_lobb", "corners",
+                                                   "molecule"};
     return names;
 }
 
@@ -110,8 +112,8 @@ Volume generate_volume(const VolumeSpec &spec) {
         if (corners.empty()) corners = {glm::ivec3(0), glm::ivec3(n.x - 1, n.y - 1, 0)};
         for (const glm::ivec3 &c : corners) {
             if (glm::any(glm::lessThan(c, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(c, n)))
-                throw_input_error(kWhere, "corners: grid point ({}, {}, {}) is outside the {} x {} x {} grid", c.x,
-                                  c.y, c.z, n.x, n.y, n.z);
+                throw_input_error(kWhere, "corners: grid point ({}, {}, {}) is outside the {} x {} x {} grid",
+                                  c.x, c.y, c.z, n.x, n.y, n.z);
             volume.values[volume.index(c.x, c.y, c.z)] = static_cast<float>(spec.value);
         }
     } else {  // molecule

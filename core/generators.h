@@ -7,8 +7,8 @@
 //                   (0 = x, 1 = y, 2 = z): 0 at the first plane, `value` at the last. Default 16^3.
 //   marschner_lobb  Marschner & Lobb (1994), sampled on [-1,1]^3 at the grid points
 //                   (x = -1 + 2i/(nx-1), likewise y, z):
-//                     rho(x,y,z) = (1 - sin(pi z / 2) + alpha (1 + rho_r(sqrt(x^2 + y^2)))) / (2 (1 + alpha)),
-//                     rho_r(r)   = cos(2 pi f_M cos(pi r / 2)),
+//                     rho(x,y,z) = (1 - sin(pi z / 2) + alpha (1 + rho_r(sqrt(x^2 + y^2)))) / (2 (1 +
+//                     alpha)), rho_r(r)   = cos(2 pi f_M cos(pi r / 2)),
 //                   with f_M = spec.f_m (6) and alpha = spec.alpha (0.25); values in [0, 1], 0.6 at the
 //                   centre. Default 41^3.
 //   corners         0 everywhere, `value` at each grid point of spec.corners (default (0,0,0) and
@@ -20,11 +20,11 @@
 //                   defined on a 64^3 grid and scaled by (n-1)/63 per axis. Default 64^3.
 #pragma once
 
-#include "core/spec.h"
-#include "core/volume.h"
-
 #include <string>
 #include <vector>
+
+#include "core/spec.h"
+#include "core/volume.h"
 
 namespace dvr {
 

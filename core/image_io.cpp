@@ -1,16 +1,19 @@
 // fmt (through core/error.h) comes before OpenImageIO: OIIO bundles fmt under the same include guards
 // and would otherwise switch fmt to header-only with exceptions off (docs/dependencies.md).
+// clang-format off
 #include "core/error.h"
 #include "core/image_io.h"
 
 #include <OpenImageIO/imageio.h>
+// clang-format on
+
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <system_error>
-#include <unistd.h>
 
 namespace dvr {
 
@@ -35,8 +38,8 @@ void publish(const std::string &temporary, const std::string &path) {
 }
 
 // Writes one image of `spec` from `data` (format `type`) with the writer for `format`, via a temporary.
-void write_image(const std::string &path, const char *format, const OIIO::ImageSpec &spec, OIIO::TypeDesc type,
-                 const void *data) {
+void write_image(const std::string &path, const char *format, const OIIO::ImageSpec &spec,
+                 OIIO::TypeDesc type, const void *data) {
     auto out = OIIO::ImageOutput::create(format);
     if (!out) throw_input_error(path, "no {} writer: {}", format, OIIO::geterror());
     const std::string temporary = temporary_path(path);
@@ -53,7 +56,8 @@ void write_image(const std::string &path, const char *format, const OIIO::ImageS
 }
 
 void check_size(const std::string &path, int width, int height) {
-    if (width <= 0 || height <= 0) throw_input_error(path, "cannot write an empty image ({} x {})", width, height);
+    if (width <= 0 || height <= 0)
+        throw_input_error(path, "cannot write an empty image ({} x {})", width, height);
 }
 
 unsigned char to_byte(float c) {
@@ -109,8 +113,8 @@ void write_png(const std::string &path, const Image &image) {
 void write_rgb8_png(const std::string &path, int width, int height, const std::vector<unsigned char> &rgb) {
     check_size(path, width, height);
     if (rgb.size() != static_cast<std::size_t>(width) * height * 3)
-        throw_input_error(path, "{} bytes given for a {} x {} RGB image ({} expected)", rgb.size(), width, height,
-                          static_cast<std::size_t>(width) * height * 3);
+        throw_input_error(path, "{} bytes given for a {} x {} RGB image ({} expected)", rgb.size(), width,
+                          height, static_cast<std::size_t>(width) * height * 3);
     OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
     write_image(path, "png", spec, OIIO::TypeDesc::UINT8, rgb.data());
 }
@@ -119,8 +123,10 @@ Image read_exr(const std::string &path) {
     auto in = open_input(path);
     const OIIO::ImageSpec &spec = in->spec();
     if (spec.nchannels != 4)
-        throw_input_error(path, "{} channel{}; an RGBA image has 4", spec.nchannels, spec.nchannels == 1 ? "" : "s");
-    if (spec.depth > 1 || spec.deep) throw_input_error(path, "a volume or deep image; expected a flat 2D image");
+        throw_input_error(path, "{} channel{}; an RGBA image has 4", spec.nchannels,
+                          spec.nchannels == 1 ? "" : "s");
+    if (spec.depth > 1 || spec.deep)
+        throw_input_error(path, "a volume or deep image; expected a flat 2D image");
     Image image(spec.width, spec.height);
     read_all(path, *in, 4, &image.pixels[0].x);
     return image;
@@ -130,7 +136,8 @@ Layer read_layer_exr(const std::string &path) {
     auto in = open_input(path);
     const OIIO::ImageSpec &spec = in->spec();
     if (spec.nchannels != 1) throw_input_error(path, "{} channels; a layer has 1", spec.nchannels);
-    if (spec.depth > 1 || spec.deep) throw_input_error(path, "a volume or deep image; expected a flat 2D image");
+    if (spec.depth > 1 || spec.deep)
+        throw_input_error(path, "a volume or deep image; expected a flat 2D image");
     Layer layer(spec.channel_name(0), spec.width, spec.height);
     read_all(path, *in, 1, layer.values.data());
     return layer;

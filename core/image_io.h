@@ -3,10 +3,10 @@
 // directory, renamed into place when complete; errors are InputError naming the file.
 #pragma once
 
-#include "core/image.h"
-
 #include <string>
 #include <vector>
+
+#include "core/image.h"
 
 namespace dvr {
 

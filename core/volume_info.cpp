@@ -95,7 +95,9 @@ std::string format_volume_info(const Volume &volume) {
     const glm::ivec3 cells = volume.cell_dims();
     const std::size_t n = volume.point_count();
     std::string out;
-    auto line = [&out](const char *key, const std::string &value) { out += fmt::format("{:<12} {}\n", key, value); };
+    auto line = [&out](const char *key, const std::string &value) {
+        out += fmt::format("{:<12} {}\n", key, value);
+    };
     line("source", volume.source);
     line("grid", fmt::format("{} x {} x {} points ({}), {} x {} x {} cells", volume.dims.x, volume.dims.y,
                              volume.dims.z, n, cells.x, cells.y, cells.z));
@@ -112,9 +114,11 @@ std::string format_volume_info(const Volume &volume) {
     const std::size_t largest = *std::max_element(s.counts.begin(), s.counts.end());
     constexpr int kBarWidth = 40;
     for (int b = 0; b < kBins; ++b) {
-        const int bar = largest ? static_cast<int>(std::lround(double(kBarWidth) * s.counts[b] / largest)) : 0;
-        out += fmt::format("  [{:>11.5g}, {:>11.5g}{} {:>12}{}\n", s.edges[b], s.edges[b + 1],
-                           b + 1 == kBins ? "]" : ")", s.counts[b], bar > 0 ? "  " + std::string(bar, '#') : "");
+        const int bar =
+            largest ? static_cast<int>(std::lround(double(kBarWidth) * s.counts[b] / largest)) : 0;
+        out +=
+            fmt::format("  [{:>11.5g}, {:>11.5g}{} {:>12}{}\n", s.edges[b], s.edges[b + 1],
+                        b + 1 == kBins ? "]" : ")", s.counts[b], bar > 0 ? "  " + std::string(bar, '#') : "");
     }
     return out;
 }

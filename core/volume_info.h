@@ -2,11 +2,10 @@
 // range, mean, standard deviation, zero count and a 16-bin histogram.
 #pragma once
 
-#include "core/volume.h"
-
 #include <nlohmann/json.hpp>
-
 #include <string>
+
+#include "core/volume.h"
 
 namespace dvr {
 

@@ -1,8 +1,5 @@
 #include "core/volume_io.h"
 
-#include "core/error.h"
-#include "core/generators.h"
-
 #include <nifti1_io.h>
 #include <teem/nrrd.h>
 #include <unistd.h>
@@ -18,9 +15,13 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <type_traits>
 #include <vector>
+
+#include "core/error.h"
+#include "core/generators.h"
 
 namespace dvr {
 
@@ -52,7 +53,8 @@ std::size_t physical_memory_bytes() {
 std::size_t check_grid(const std::string &where, long long nx, long long ny, long long nz) {
     const long long n[3] = {nx, ny, nz};
     for (long long d : n) {
-        if (d <= 0) throw_input_error(where, "dimensions {} x {} x {}: every dimension must be positive", nx, ny, nz);
+        if (d <= 0)
+            throw_input_error(where, "dimensions {} x {} x {}: every dimension must be positive", nx, ny, nz);
     }
     for (long long d : n) {
         if (d < 2)
@@ -60,20 +62,23 @@ std::size_t check_grid(const std::string &where, long long nx, long long ny, lon
                               "dimensions {} x {} x {}: a volume needs at least 2 points per axis "
                               "(a cell spans 2 x 2 x 2 points)",
                               nx, ny, nz);
-        if (d > INT_MAX) throw_input_error(where, "dimensions {} x {} x {}: a dimension exceeds {}", nx, ny, nz, INT_MAX);
+        if (d > INT_MAX)
+            throw_input_error(where, "dimensions {} x {} x {}: a dimension exceeds {}", nx, ny, nz, INT_MAX);
     }
     std::size_t points = 1;
     for (long long d : n) {
         if (__builtin_mul_overflow(points, static_cast<std::size_t>(d), &points))
-            throw_input_error(where, "dimensions {} x {} x {}: the number of points overflows size_t", nx, ny, nz);
+            throw_input_error(where, "dimensions {} x {} x {}: the number of points overflows size_t", nx, ny,
+                              nz);
     }
     std::size_t bytes = 0;
     const std::size_t memory = physical_memory_bytes();
     if (__builtin_mul_overflow(points, sizeof(float), &bytes) || bytes >= memory)
-        throw_input_error(where,
-                          "dimensions {} x {} x {}: {} points need {} bytes as float32, more than the {} bytes "
-                          "of physical memory",
-                          nx, ny, nz, points, points * sizeof(float), memory);
+        throw_input_error(
+            where,
+            "dimensions {} x {} x {}: {} points need {} bytes as float32, more than the {} bytes "
+            "of physical memory",
+            nx, ny, nz, points, points * sizeof(float), memory);
     return points;
 }
 
@@ -98,7 +103,8 @@ struct Scaling {
 // Converts count values of type T to float. Returns the index of the first finite source value that
 // does not fit in float32 (after scaling), or SIZE_MAX if every one fits.
 template <typename T>
-std::size_t convert_typed(const unsigned char *src, std::size_t count, bool swap, Scaling scaling, float *dst) {
+std::size_t convert_typed(const unsigned char *src, std::size_t count, bool swap, Scaling scaling,
+                          float *dst) {
     std::size_t first_overflow = SIZE_MAX;
     for (std::size_t n = 0; n < count; ++n) {
         const T raw = load_scalar<T>(src + n * sizeof(T), swap);
@@ -110,7 +116,8 @@ std::size_t convert_typed(const unsigned char *src, std::size_t count, bool swap
         } else {
             out = static_cast<float>(raw);
             if constexpr (std::is_same_v<T, double>) {
-                if (std::isfinite(raw) && !std::isfinite(out) && first_overflow == SIZE_MAX) first_overflow = n;
+                if (std::isfinite(raw) && !std::isfinite(out) && first_overflow == SIZE_MAX)
+                    first_overflow = n;
             }
         }
         dst[n] = out;
@@ -125,23 +132,34 @@ std::string grid_point_text(const Volume &volume, std::size_t n) {
 }
 
 // Fills volume.values (volume.dims set) from bytes of the named type.
-void convert_values(const std::string &where, Volume &volume, const std::string &type, const unsigned char *src,
-                    bool swap, Scaling scaling = {}) {
+void convert_values(const std::string &where, Volume &volume, const std::string &type,
+                    const unsigned char *src, bool swap, Scaling scaling = {}) {
     const std::size_t count = volume.point_count();
     volume.values.resize(count);
     float *dst = volume.values.data();
     std::size_t overflow = SIZE_MAX;
-    if (type == "uint8") overflow = convert_typed<std::uint8_t>(src, count, swap, scaling, dst);
-    else if (type == "int8") overflow = convert_typed<std::int8_t>(src, count, swap, scaling, dst);
-    else if (type == "uint16") overflow = convert_typed<std::uint16_t>(src, count, swap, scaling, dst);
-    else if (type == "int16") overflow = convert_typed<std::int16_t>(src, count, swap, scaling, dst);
-    else if (type == "uint32") overflow = convert_typed<std::uint32_t>(src, count, swap, scaling, dst);
-    else if (type == "int32") overflow = convert_typed<std::int32_t>(src, count, swap, scaling, dst);
-    else if (type == "uint64") overflow = convert_typed<std::uint64_t>(src, count, swap, scaling, dst);
-    else if (type == "int64") overflow = convert_typed<std::int64_t>(src, count, swap, scaling, dst);
-    else if (type == "float32") overflow = convert_typed<float>(src, count, swap, scaling, dst);
-    else if (type == "float64") overflow = convert_typed<double>(src, count, swap, scaling, dst);
-    else throw_input_error(where, "unsupported scalar type \"{}\"", type);
+    if (type == "uint8")
+        overflow = convert_typed<std::uint8_t>(src, count, swap, scaling, dst);
+    else if (type == "int8")
+        overflow = convert_typed<std::int8_t>(src, count, swap, scaling, dst);
+    else if (type == "uint16")
+        overflow = convert_typed<std::uint16_t>(src, count, swap, scaling, dst);
+    else if (type == "int16")
+        overflow = convert_typed<std::int16_t>(src, count, swap, scaling, dst);
+    else if (type == "uint32")
+        overflow = convert_typed<std::uint32_t>(src, count, swap, scaling, dst);
+    else if (type == "int32")
+        overflow = convert_typed<std::int32_t>(src, count, swap, scaling, dst);
+    else if (type == "uint64")
+        overflow = convert_typed<std::uint64_t>(src, count, swap, scaling, dst);
+    else if (type == "int64")
+        overflow = convert_typed<std::int64_t>(src, count, swap, scaling, dst);
+    else if (type == "float32")
+        overflow = convert_typed<float>(src, count, swap, scaling, dst);
+    else if (type == "float64")
+        overflow = convert_typed<double>(src, count, swap, scaling, dst);
+    else
+        throw_input_error(where, "unsupported scalar type \"{}\"", type);
     volume.source_type = type;
     if (overflow != SIZE_MAX)
         throw_input_error(where, "the value at grid point {} is outside the float32 range",
@@ -161,12 +179,13 @@ void finish_values(const std::string &where, Volume &volume, NonFinitePolicy pol
     if (count > 0) {
         if (policy == NonFinitePolicy::error) {
             const float v = volume.values[first];
-            throw_input_error(where,
-                              "{} at grid point {} ({}); set volume.non_finite to \"zero\" to replace non-finite "
-                              "values with 0",
-                              std::isnan(v) ? "NaN" : (v > 0 ? "+Inf" : "-Inf"), grid_point_text(volume, first),
-                              count == 1 ? std::string("the only non-finite value")
-                                         : fmt::format("the first of {} non-finite values", count));
+            throw_input_error(
+                where,
+                "{} at grid point {} ({}); set volume.non_finite to \"zero\" to replace non-finite "
+                "values with 0",
+                std::isnan(v) ? "NaN" : (v > 0 ? "+Inf" : "-Inf"), grid_point_text(volume, first),
+                count == 1 ? std::string("the only non-finite value")
+                           : fmt::format("the first of {} non-finite values", count));
         }
         for (float &v : volume.values) {
             if (!std::isfinite(v)) v = 0.0f;
@@ -177,7 +196,8 @@ void finish_values(const std::string &where, Volume &volume, NonFinitePolicy pol
 }
 
 std::string lowercase(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(s.begin(), s.end(), s.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return s;
 }
 
@@ -207,17 +227,28 @@ std::string take_teem_error() {
 
 const char *nrrd_type_name(int type) {
     switch (type) {
-        case nrrdTypeChar: return "int8";
-        case nrrdTypeUChar: return "uint8";
-        case nrrdTypeShort: return "int16";
-        case nrrdTypeUShort: return "uint16";
-        case nrrdTypeInt: return "int32";
-        case nrrdTypeUInt: return "uint32";
-        case nrrdTypeLLong: return "int64";
-        case nrrdTypeULLong: return "uint64";
-        case nrrdTypeFloat: return "float32";
-        case nrrdTypeDouble: return "float64";
-        default: return nullptr;
+        case nrrdTypeChar:
+            return "int8";
+        case nrrdTypeUChar:
+            return "uint8";
+        case nrrdTypeShort:
+            return "int16";
+        case nrrdTypeUShort:
+            return "uint16";
+        case nrrdTypeInt:
+            return "int32";
+        case nrrdTypeUInt:
+            return "uint32";
+        case nrrdTypeLLong:
+            return "int64";
+        case nrrdTypeULLong:
+            return "uint64";
+        case nrrdTypeFloat:
+            return "float32";
+        case nrrdTypeDouble:
+            return "float64";
+        default:
+            return nullptr;
     }
 }
 
@@ -231,7 +262,15 @@ using NrrdPtr = std::unique_ptr<Nrrd, NrrdDeleter>;
 
 // Reads the header alone (header_only) or the whole file. `data_bytes` (for a whole read) is what the
 // header describes, quoted when the data turns out short or corrupt.
+// teem's error stack (biff) and its settings are process-wide: one load at a time.
+std::mutex &teem_mutex() {
+    static std::mutex mutex;
+    return mutex;
+}
+
 NrrdPtr nrrd_read(const std::string &path, bool header_only, std::size_t data_bytes = 0) {
+    const std::lock_guard<std::mutex> lock(teem_mutex());
+    nrrdStateVerboseIO = 0;
     NrrdPtr nrrd(nrrdNew());
     std::unique_ptr<NrrdIoState, NrrdIoDeleter> nio(nrrdIoStateNew());
     nio->skipData = header_only ? 1 : 0;
@@ -263,16 +302,17 @@ double nrrd_axis_spacing(const std::string &path, const Nrrd &nrrd, unsigned axi
 
 Volume load_nrrd(const std::string &path, NonFinitePolicy policy, LoadReport *report) {
     require_regular_file(path);
-    nrrdStateVerboseIO = 0;
     // First the header alone, so the grid is checked before teem allocates the data.
     std::size_t data_bytes = 0;
     {
         NrrdPtr header = nrrd_read(path, true);
         if (header->dim != 3)
-            throw_input_error(path, "the data is {}-dimensional; a volume must be 3-dimensional", header->dim);
+            throw_input_error(path, "the data is {}-dimensional; a volume must be 3-dimensional",
+                              header->dim);
         if (!nrrd_type_name(header->type))
-            throw_input_error(path, "unsupported NRRD type \"{}\"; expected a scalar integer or floating-point type",
-                              airEnumStr(nrrdType, header->type));
+            throw_input_error(
+                path, "unsupported NRRD type \"{}\"; expected a scalar integer or floating-point type",
+                airEnumStr(nrrdType, header->type));
         const std::size_t points =
             check_grid(path, static_cast<long long>(std::min<std::size_t>(header->axis[0].size, LLONG_MAX)),
                        static_cast<long long>(std::min<std::size_t>(header->axis[1].size, LLONG_MAX)),
@@ -289,7 +329,8 @@ Volume load_nrrd(const std::string &path, NonFinitePolicy policy, LoadReport *re
         for (unsigned c = 0; c < std::min(3u, nrrd->spaceDim); ++c) volume.origin[c] = nrrd->spaceOrigin[c];
     }
     // teem has already converted the data to the host's byte order.
-    convert_values(path, volume, nrrd_type_name(nrrd->type), static_cast<const unsigned char *>(nrrd->data), false);
+    convert_values(path, volume, nrrd_type_name(nrrd->type), static_cast<const unsigned char *>(nrrd->data),
+                   false);
     nrrd.reset();
     finish_values(path, volume, policy, report);
     return volume;
@@ -301,17 +342,28 @@ namespace {
 
 const char *nifti_type_name(int datatype) {
     switch (datatype) {
-        case NIFTI_TYPE_UINT8: return "uint8";
-        case NIFTI_TYPE_INT8: return "int8";
-        case NIFTI_TYPE_UINT16: return "uint16";
-        case NIFTI_TYPE_INT16: return "int16";
-        case NIFTI_TYPE_UINT32: return "uint32";
-        case NIFTI_TYPE_INT32: return "int32";
-        case NIFTI_TYPE_UINT64: return "uint64";
-        case NIFTI_TYPE_INT64: return "int64";
-        case NIFTI_TYPE_FLOAT32: return "float32";
-        case NIFTI_TYPE_FLOAT64: return "float64";
-        default: return nullptr;
+        case NIFTI_TYPE_UINT8:
+            return "uint8";
+        case NIFTI_TYPE_INT8:
+            return "int8";
+        case NIFTI_TYPE_UINT16:
+            return "uint16";
+        case NIFTI_TYPE_INT16:
+            return "int16";
+        case NIFTI_TYPE_UINT32:
+            return "uint32";
+        case NIFTI_TYPE_INT32:
+            return "int32";
+        case NIFTI_TYPE_UINT64:
+            return "uint64";
+        case NIFTI_TYPE_INT64:
+            return "int64";
+        case NIFTI_TYPE_FLOAT32:
+            return "float32";
+        case NIFTI_TYPE_FLOAT64:
+            return "float64";
+        default:
+            return nullptr;
     }
 }
 
@@ -373,27 +425,36 @@ struct NiftiDeleter {
 
 Volume load_nifti(const std::string &path, NonFinitePolicy policy, LoadReport *report) {
     require_regular_file(path);
-    nifti_set_debug_level(0);
     // nifti_clib reads the header only: it zero-fills truncated gzip data, ignores CRC errors and turns
-    // NaN/Inf into 0, so the voxel bytes are read and checked here.
-    std::unique_ptr<nifti_image, NiftiDeleter> nim(nifti_image_read(path.c_str(), 0));
+    // NaN/Inf into 0, so the voxel bytes are read and checked here. Its debug level is process-wide.
+    std::unique_ptr<nifti_image, NiftiDeleter> nim;
+    {
+        static std::mutex mutex;
+        const std::lock_guard<std::mutex> lock(mutex);
+        nifti_set_debug_level(0);
+        nim.reset(nifti_image_read(path.c_str(), 0));
+    }
     if (!nim) {
         const GzStream probe = read_gz_stream(path, 0);
         if (!probe.error.empty())
-            throw_input_error(path, "corrupt or truncated gzip stream: {}{}", probe.error,
-                              probe.total > 0 ? fmt::format(" (after {} bytes)", probe.total) : std::string());
-        throw_input_error(path, "not a readable NIfTI-1 file (bad or truncated 348-byte header, or not NIfTI-1)");
+            throw_input_error(
+                path, "corrupt or truncated gzip stream: {}{}", probe.error,
+                probe.total > 0 ? fmt::format(" (after {} bytes)", probe.total) : std::string());
+        throw_input_error(path,
+                          "not a readable NIfTI-1 file (bad or truncated 348-byte header, or not NIfTI-1)");
     }
     if (nim->ndim < 3 || nim->ndim > 7)
         throw_input_error(path, "the data is {}-dimensional; a volume must be 3-dimensional", nim->ndim);
     for (int d = 4; d <= nim->ndim; ++d) {
         if (nim->dim[d] != 1)
-            throw_input_error(path, "the data is {}-dimensional (dim[{}] = {}); a volume must be 3-dimensional",
+            throw_input_error(path,
+                              "the data is {}-dimensional (dim[{}] = {}); a volume must be 3-dimensional",
                               nim->ndim, d, nim->dim[d]);
     }
     const char *type = nifti_type_name(nim->datatype);
     if (!type)
-        throw_input_error(path, "unsupported NIfTI datatype {} ({}); expected a scalar integer or float32/float64",
+        throw_input_error(path,
+                          "unsupported NIfTI datatype {} ({}); expected a scalar integer or float32/float64",
                           nim->datatype, nifti_datatype_string(nim->datatype));
     const std::size_t points = check_grid(path, nim->dim[1], nim->dim[2], nim->dim[3]);
     const std::size_t value_bytes = static_cast<std::size_t>(nim->nbyper);
@@ -403,11 +464,13 @@ Volume load_nifti(const std::string &path, NonFinitePolicy policy, LoadReport *r
 
     const GzStream stream = read_gz_stream(path, expected);
     if (!stream.error.empty())
-        throw_input_error(path, "corrupt or truncated gzip stream: {} (expected {} bytes; {} read before the error)",
-                          stream.error, expected, stream.total);
+        throw_input_error(
+            path, "corrupt or truncated gzip stream: {} (expected {} bytes; {} read before the error)",
+            stream.error, expected, stream.total);
     if (stream.total != expected)
-        throw_input_error(path, "data size mismatch: expected {} bytes (vox_offset {} + {} voxels x {} bytes), got {}",
-                          expected, offset, points, value_bytes, stream.total);
+        throw_input_error(
+            path, "data size mismatch: expected {} bytes (vox_offset {} + {} voxels x {} bytes), got {}",
+            expected, offset, points, value_bytes, stream.total);
 
     Volume volume;
     volume.source = path;
@@ -415,7 +478,8 @@ Volume load_nifti(const std::string &path, NonFinitePolicy policy, LoadReport *r
     for (int a = 0; a < 3; ++a) {
         const double spacing = std::fabs(static_cast<double>(nim->pixdim[a + 1]));
         if (!(spacing > 0.0) || !std::isfinite(spacing))
-            throw_input_error(path, "pixdim[{}] is {}; the spacing must be positive", a + 1, nim->pixdim[a + 1]);
+            throw_input_error(path, "pixdim[{}] is {}; the spacing must be positive", a + 1,
+                              nim->pixdim[a + 1]);
         volume.spacing[a] = spacing;
     }
     Scaling scaling;
@@ -445,8 +509,9 @@ Volume load_raw(const VolumeSpec &spec, LoadReport *report) {
     require_regular_file(path);
     const std::size_t value_bytes = scalar_type_size(spec.raw_type);
     if (value_bytes == 0)
-        throw_input_error(path, "raw_type \"{}\" is not one of uint8, int8, uint16, int16, uint32, int32, uint64, "
-                                "int64, float32, float64",
+        throw_input_error(path,
+                          "raw_type \"{}\" is not one of uint8, int8, uint16, int16, uint32, int32, uint64, "
+                          "int64, float32, float64",
                           spec.raw_type);
     if (spec.raw_endian != "little" && spec.raw_endian != "big")
         throw_input_error(path, "raw_endian \"{}\" is not one of little, big", spec.raw_endian);
@@ -465,9 +530,9 @@ Volume load_raw(const VolumeSpec &spec, LoadReport *report) {
     const std::uintmax_t size = fs::file_size(path, ec);
     if (ec) throw_input_error(path, "cannot read the file size: {}", ec.message());
     if (size != expected)
-        throw_input_error(path,
-                          "file size is {} bytes but header {} + {} points x {} bytes = {} bytes were expected", size,
-                          spec.raw_header_bytes, points, value_bytes, expected);
+        throw_input_error(
+            path, "file size is {} bytes but header {} + {} points x {} bytes = {} bytes were expected", size,
+            spec.raw_header_bytes, points, value_bytes, expected);
 
     std::vector<unsigned char> bytes(data_bytes);
     std::ifstream in(path, std::ios::binary);
@@ -498,10 +563,13 @@ Volume load_volume(const VolumeSpec &spec, LoadReport *report) {
     }
     if (spec.path.empty()) throw_input_error("volume", "neither path nor generator is given");
     const std::string name = lowercase(fs::path(spec.path).filename().string());
-    if (ends_with(name, ".nrrd") || ends_with(name, ".nhdr")) return load_nrrd(spec.path, spec.non_finite, report);
-    if (ends_with(name, ".nii") || ends_with(name, ".nii.gz")) return load_nifti(spec.path, spec.non_finite, report);
+    if (ends_with(name, ".nrrd") || ends_with(name, ".nhdr"))
+        return load_nrrd(spec.path, spec.non_finite, report);
+    if (ends_with(name, ".nii") || ends_with(name, ".nii.gz"))
+        return load_nifti(spec.path, spec.non_finite, report);
     if (ends_with(name, ".raw")) return load_raw(spec, report);
-    throw_input_error(spec.path, "unknown volume file extension; expected .nrrd, .nhdr, .nii, .nii.gz or .raw");
+    throw_input_error(spec.path,
+                      "unknown volume file extension; expected .nrrd, .nhdr, .nii, .nii.gz or .raw");
 }
 
 }  // namespace dvr

@@ -3,11 +3,11 @@
 // Every failure is one InputError naming the file and the cause.
 #pragma once
 
-#include "core/spec.h"
-#include "core/volume.h"
-
 #include <cstddef>
 #include <string>
+
+#include "core/spec.h"
+#include "core/volume.h"
 
 namespace dvr {
 

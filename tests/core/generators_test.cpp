@@ -1,12 +1,13 @@
 // Generators against their closed forms: ramp and constant exactly, Marschner-Lobb at points where
 // the formula reduces to a rational number, corners exactly, the molecule field from single charges.
-#include "core/error.h"
 #include "core/generators.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+
+#include "core/error.h"
 
 namespace dvr {
 namespace {

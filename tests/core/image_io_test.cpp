@@ -1,18 +1,19 @@
 // Image files: EXR round trips bit for bit (NaN and Inf included), PNG bytes checked with an
 // independent decoder (zlib + the PNG filters), and writes that fail leave nothing behind.
-#include "core/error.h"
 #include "core/image_io.h"
-#include "io_test_util.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
+
+#include "core/error.h"
+#include "io_test_util.h"
 
 namespace dvr {
 namespace {
@@ -71,16 +72,25 @@ Png decode_png(const std::string &path) {
             const int c = (up && x >= static_cast<std::size_t>(bpp)) ? up[x - bpp] : 0;
             int predictor = 0;
             switch (filter) {
-                case 0: predictor = 0; break;
-                case 1: predictor = a; break;
-                case 2: predictor = b; break;
-                case 3: predictor = (a + b) / 2; break;
+                case 0:
+                    predictor = 0;
+                    break;
+                case 1:
+                    predictor = a;
+                    break;
+                case 2:
+                    predictor = b;
+                    break;
+                case 3:
+                    predictor = (a + b) / 2;
+                    break;
                 case 4: {
                     const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
                     predictor = (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
                     break;
                 }
-                default: throw std::runtime_error("bad PNG filter");
+                default:
+                    throw std::runtime_error("bad PNG filter");
             }
             out[x] = static_cast<unsigned char>(in[x] + predictor);
         }
@@ -96,7 +106,8 @@ void expect_input_error(const std::function<void()> &f, const std::vector<std::s
         ADD_FAILURE() << "no InputError thrown";
     } catch (const InputError &e) {
         const std::string m = e.what();
-        for (const std::string &part : parts) EXPECT_NE(m.find(part), std::string::npos) << m << " lacks " << part;
+        for (const std::string &part : parts)
+            EXPECT_NE(m.find(part), std::string::npos) << m << " lacks " << part;
     }
 }
 
@@ -116,7 +127,8 @@ Image test_image() {
     Image image(7, 5);
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x)
-            image.at(x, y) = glm::vec4(x * 0.1f + 1e-3f * y, y * 0.3f - 0.2f, 1.0f / (1 + x + y), 0.125f * (x % 4));
+            image.at(x, y) =
+                glm::vec4(x * 0.1f + 1e-3f * y, y * 0.3f - 0.2f, 1.0f / (1 + x + y), 0.125f * (x % 4));
     image.at(0, 0) = glm::vec4(nan, inf, -inf, 1e-40f);  // 1e-40: a denormal
     image.at(6, 4) = glm::vec4(3.0e38f, -0.0f, 1.0f + 1.2e-7f, 1.0f);
     return image;
@@ -134,7 +146,8 @@ TEST(ImageIo, ExrRoundTripIsBitExact) {
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x)
             for (int c = 0; c < 4; ++c)
-                EXPECT_TRUE(same_bits(back.at(x, y)[c], image.at(x, y)[c])) << x << "," << y << " channel " << c;
+                EXPECT_TRUE(same_bits(back.at(x, y)[c], image.at(x, y)[c]))
+                    << x << "," << y << " channel " << c;
     // Overwriting an existing file replaces it.
     Image other(2, 3);
     other.at(1, 2) = glm::vec4(0.25f);
@@ -170,9 +183,9 @@ TEST(ImageIo, PngIsPremultipliedColourOverBlack) {
     TempDir dir;
     Image image(3, 2);
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    image.at(0, 0) = glm::vec4(0.0f, 1.0f, 0.5f, 1.0f);    // 0.5 * 255 = 127.5 rounds to 128
-    image.at(1, 0) = glm::vec4(0.2f, 0.4f, 0.05f, 0.2f);   // premultiplied: written as is, 51 102 13
-    image.at(2, 0) = glm::vec4(-0.1f, 1.5f, nan, 0.0f);     // clamped; NaN as 0
+    image.at(0, 0) = glm::vec4(0.0f, 1.0f, 0.5f, 1.0f);        // 0.5 * 255 = 127.5 rounds to 128
+    image.at(1, 0) = glm::vec4(0.2f, 0.4f, 0.05f, 0.2f);       // premultiplied: written as is, 51 102 13
+    image.at(2, 0) = glm::vec4(-0.1f, 1.5f, nan, 0.0f);        // clamped; NaN as 0
     image.at(0, 1) = glm::vec4(0.998f, 0.003f, 0.999f, 0.5f);  // 254.49 -> 254, 0.765 -> 1, 254.7 -> 255
     image.at(1, 1) = glm::vec4(1.0f / 255, 2.0f / 255, 254.0f / 255, 0.0f);
     const std::string path = dir.file("image.png");
@@ -195,7 +208,8 @@ TEST(ImageIo, Rgb8Png) {
     EXPECT_EQ(png.width, 5);
     EXPECT_EQ(png.height, 4);
     EXPECT_EQ(png.pixels, rgb);
-    expect_input_error([&] { write_rgb8_png(dir.file("bad.png"), 5, 5, rgb); }, {"bad.png", "60 bytes", "75"});
+    expect_input_error([&] { write_rgb8_png(dir.file("bad.png"), 5, 5, rgb); },
+                       {"bad.png", "60 bytes", "75"});
     expect_only_files(dir, {"map.png"});
 }
 
@@ -204,7 +218,8 @@ TEST(ImageIo, FailedWritesLeaveNothing) {
     const std::string missing = dir.file("no_such_dir/image.exr");
     expect_input_error([&] { write_exr(missing, test_image()); }, {"no_such_dir/image.exr"});
     expect_input_error([&] { write_png(dir.file("no_such_dir/image.png"), test_image()); }, {"image.png"});
-    expect_input_error([&] { write_layer_exr(dir.file("unnamed.exr"), Layer("", 2, 2)); }, {"unnamed.exr", "name"});
+    expect_input_error([&] { write_layer_exr(dir.file("unnamed.exr"), Layer("", 2, 2)); },
+                       {"unnamed.exr", "name"});
     expect_input_error([&] { write_exr(dir.file("empty.exr"), Image()); }, {"empty.exr", "empty"});
     // The target is a directory: the temporary is written, the rename fails, the temporary goes.
     std::filesystem::create_directory(dir.file("taken.exr"));

@@ -59,7 +59,8 @@ inline void append(Bytes &to, const std::string &text) { to.insert(to.end(), tex
 // One gzip member (RFC 1952) holding `data`.
 inline Bytes gzip(const Bytes &data) {
     z_stream zs{};
-    if (deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::runtime_error("deflate");
+    if (deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+        throw std::runtime_error("deflate");
     Bytes out(deflateBound(&zs, data.size()) + 64);
     zs.next_in = const_cast<unsigned char *>(data.data());
     zs.avail_in = static_cast<uInt>(data.size());

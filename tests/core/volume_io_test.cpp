@@ -1,8 +1,6 @@
 // Volume loaders: the bundled files against an independent decoder (zlib + a hand-parsed header),
 // hand-written NRRD / NIfTI / raw files of every type and byte order, and every kind of bad input.
-#include "core/error.h"
 #include "core/volume_io.h"
-#include "io_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +10,9 @@
 #include <limits>
 #include <map>
 #include <sstream>
+
+#include "core/error.h"
+#include "io_test_util.h"
 
 namespace dvr {
 namespace {
@@ -30,8 +31,9 @@ void expect_input_error(const std::function<void()> &f, const std::vector<std::s
         ADD_FAILURE() << "no InputError thrown; expected one mentioning " << parts.front();
     } catch (const InputError &e) {
         const std::string message = e.what();
-        for (const std::string &part : parts) EXPECT_NE(message.find(part), std::string::npos)
-            << "message \"" << message << "\" lacks \"" << part << "\"";
+        for (const std::string &part : parts)
+            EXPECT_NE(message.find(part), std::string::npos)
+                << "message \"" << message << "\" lacks \"" << part << "\"";
         EXPECT_EQ(message.find('\n'), std::string::npos) << "message is not one line: " << message;
     }
 }
@@ -172,12 +174,13 @@ Bytes known_payload(bool big_endian) {
 
 std::string nrrd_header(const std::string &type, const std::string &sizes, bool big_endian, bool gz,
                         const std::string &extra = "spacings: 1 1 1\n", int dimension = 3) {
-    return "NRRD0004\ntype: " + type + "\ndimension: " + std::to_string(dimension) + "\nsizes: " + sizes + "\n" +
-           extra + "endian: " + (big_endian ? "big" : "little") + "\nencoding: " + (gz ? "gzip" : "raw") + "\n\n";
+    return "NRRD0004\ntype: " + type + "\ndimension: " + std::to_string(dimension) + "\nsizes: " + sizes +
+           "\n" + extra + "endian: " + (big_endian ? "big" : "little") +
+           "\nencoding: " + (gz ? "gzip" : "raw") + "\n\n";
 }
 
-std::string write_nrrd(const TempDir &dir, const std::string &name, const std::string &header, const Bytes &payload,
-                       bool gz) {
+std::string write_nrrd(const TempDir &dir, const std::string &name, const std::string &header,
+                       const Bytes &payload, bool gz) {
     Bytes file;
     test::append(file, header);
     test::append(file, gz ? test::gzip(payload) : payload);
@@ -192,16 +195,17 @@ void nrrd_round_trip(const std::string &nrrd_type, const std::string &type_name)
     for (bool big : {false, true}) {
         for (bool gz : {false, true}) {
             SCOPED_TRACE(nrrd_type + (big ? " big" : " little") + (gz ? " gzip" : " raw"));
-            const std::string path = write_nrrd(dir, "v.nrrd", nrrd_header(nrrd_type, "3 4 5", big, gz,
-                                                                           "spacings: 0.5 2 3\n"),
-                                                known_payload<T>(big), gz);
+            const std::string path =
+                write_nrrd(dir, "v.nrrd", nrrd_header(nrrd_type, "3 4 5", big, gz, "spacings: 0.5 2 3\n"),
+                           known_payload<T>(big), gz);
             const Volume v = load_nrrd(path, NonFinitePolicy::error);
             ASSERT_EQ(v.dims, kDims);
             EXPECT_EQ(v.spacing, glm::dvec3(0.5, 2.0, 3.0));
             EXPECT_EQ(v.source_type, type_name);
             ASSERT_EQ(v.values.size(), kCount);
             for (std::size_t n = 0; n < kCount; ++n)
-                EXPECT_EQ(v.values[n], static_cast<float>(known_value<T>(n))) << "n = " << n;  // exact conversions
+                EXPECT_EQ(v.values[n], static_cast<float>(known_value<T>(n)))
+                    << "n = " << n;  // exact conversions
             float lo = v.values[0], hi = v.values[0];
             for (float x : v.values) lo = std::min(lo, x), hi = std::max(hi, x);
             EXPECT_EQ(v.min_value, lo);
@@ -228,8 +232,8 @@ TEST(VolumeIoNrrd, SpaceDirectionsAndOrigin) {
     const std::string extra =
         "space: right-anterior-superior\nspace directions: (0.6,0.8,0) (0,3,0) (0,0,-0.5)\n"
         "space origin: (1.5,-2,3)\n";
-    const std::string path =
-        write_nrrd(dir, "s.nrrd", nrrd_header("float", "3 4 5", false, false, extra), known_payload<float>(false), false);
+    const std::string path = write_nrrd(dir, "s.nrrd", nrrd_header("float", "3 4 5", false, false, extra),
+                                        known_payload<float>(false), false);
     const Volume v = load_nrrd(path, NonFinitePolicy::error);
     // Norms of the direction vectors; 0.6^2 + 0.8^2 rounds to within an ulp of 1.
     EXPECT_NEAR(v.spacing.x, 1.0, 1e-15);
@@ -256,7 +260,9 @@ TEST(VolumeIoNrrd, DetachedHeader) {
 
 TEST(VolumeIoNrrd, BadInput) {
     TempDir dir;
-    const auto load = [](const std::string &path) { return [path] { load_nrrd(path, NonFinitePolicy::error); }; };
+    const auto load = [](const std::string &path) {
+        return [path] { load_nrrd(path, NonFinitePolicy::error); };
+    };
 
     expect_input_error(load(dir.file("missing.nrrd")), {"missing.nrrd", "not found"});
 
@@ -298,22 +304,31 @@ TEST(VolumeIoNrrd, BadInput) {
         expect_input_error(load(dir.file("garbage.nrrd")), {"garbage.nrrd"});
     }
     // Dimensions other than 3.
-    write_nrrd(dir, "4d.nrrd", nrrd_header("float", "3 4 5 2", false, false, "", 4),
-               [] { Bytes b = known_payload<float>(false); test::append(b, known_payload<float>(false)); return b; }(),
-               false);
+    write_nrrd(
+        dir, "4d.nrrd", nrrd_header("float", "3 4 5 2", false, false, "", 4),
+        [] {
+            Bytes b = known_payload<float>(false);
+            test::append(b, known_payload<float>(false));
+            return b;
+        }(),
+        false);
     expect_input_error(load(dir.file("4d.nrrd")), {"4d.nrrd", "4-dimensional"});
-    write_nrrd(dir, "2d.nrrd", nrrd_header("float", "12 5", false, false, "", 2), known_payload<float>(false), false);
+    write_nrrd(dir, "2d.nrrd", nrrd_header("float", "12 5", false, false, "", 2), known_payload<float>(false),
+               false);
     expect_input_error(load(dir.file("2d.nrrd")), {"2d.nrrd", "2-dimensional"});
     // Block type.
-    write_nrrd(dir, "block.nrrd",
-               "NRRD0004\ntype: block\nblock size: 4\ndimension: 3\nsizes: 3 4 5\nendian: little\nencoding: raw\n\n",
-               known_payload<float>(false), false);
+    write_nrrd(
+        dir, "block.nrrd",
+        "NRRD0004\ntype: block\nblock size: 4\ndimension: 3\nsizes: 3 4 5\nendian: little\nencoding: raw\n\n",
+        known_payload<float>(false), false);
     expect_input_error(load(dir.file("block.nrrd")), {"block.nrrd", "unsupported", "block"});
     // One point along an axis: no cells.
-    write_nrrd(dir, "flat.nrrd", nrrd_header("float", "12 5 1", false, false), known_payload<float>(false), false);
+    write_nrrd(dir, "flat.nrrd", nrrd_header("float", "12 5 1", false, false), known_payload<float>(false),
+               false);
     expect_input_error(load(dir.file("flat.nrrd")), {"flat.nrrd", "12 x 5 x 1", "at least 2 points"});
     // Sizes whose product overflows size_t, and sizes too big for memory (data never read).
-    write_nrrd(dir, "overflow.nrrd", nrrd_header("uint8", "4294967296 4294967296 4294967296", false, false), {}, false);
+    write_nrrd(dir, "overflow.nrrd", nrrd_header("uint8", "4294967296 4294967296 4294967296", false, false),
+               {}, false);
     expect_input_error(load(dir.file("overflow.nrrd")), {"overflow.nrrd", "size_t"});
     write_nrrd(dir, "huge.nrrd", nrrd_header("uint8", "100000 100000 100000", false, false), {}, false);
     expect_input_error(load(dir.file("huge.nrrd")), {"huge.nrrd", "physical memory"});
@@ -332,11 +347,13 @@ TEST(VolumeIoNrrd, NonFiniteValues) {
         Bytes payload;
         for (std::size_t n = 0; n < kCount; ++n) {
             float v = static_cast<float>(n);
-            if (n == 1 + 3 * (2 + 4 * 3)) v = std::numeric_limits<float>::quiet_NaN();  // grid point (1, 2, 3)
+            if (n == 1 + 3 * (2 + 4 * 3))
+                v = std::numeric_limits<float>::quiet_NaN();  // grid point (1, 2, 3)
             if (n == kCount - 1) v = -std::numeric_limits<float>::infinity();
             test::put<float>(payload, v);
         }
-        const std::string path = write_nrrd(dir, "nan.nrrd", nrrd_header("float", "3 4 5", false, gz), payload, gz);
+        const std::string path =
+            write_nrrd(dir, "nan.nrrd", nrrd_header("float", "3 4 5", false, gz), payload, gz);
         expect_input_error([&] { load_nrrd(path, NonFinitePolicy::error); },
                            {"nan.nrrd", "NaN", "(1, 2, 3)", "2 non-finite"});
         LoadReport report;
@@ -351,8 +368,10 @@ TEST(VolumeIoNrrd, NonFiniteValues) {
     // Inf first: the message says which.
     Bytes payload;
     for (std::size_t n = 0; n < kCount; ++n) test::put<double>(payload, n == 5 ? HUGE_VAL : 1.0);
-    const std::string path = write_nrrd(dir, "inf.nrrd", nrrd_header("double", "3 4 5", false, false), payload, false);
-    expect_input_error([&] { load_nrrd(path, NonFinitePolicy::error); }, {"inf.nrrd", "+Inf", "(2, 1, 0)", "the only non-finite value"});
+    const std::string path =
+        write_nrrd(dir, "inf.nrrd", nrrd_header("double", "3 4 5", false, false), payload, false);
+    expect_input_error([&] { load_nrrd(path, NonFinitePolicy::error); },
+                       {"inf.nrrd", "+Inf", "(2, 1, 0)", "the only non-finite value"});
     // A finite float64 beyond the float32 range is an error too (it would become Inf).
     payload.clear();
     for (std::size_t n = 0; n < kCount; ++n) test::put<double>(payload, n == 7 ? 1e300 : 1.0);
@@ -392,8 +411,8 @@ Bytes nifti_bytes(const NiftiHeader &h, const Bytes &payload, bool big) {
     return b;
 }
 
-std::string write_nifti(const TempDir &dir, const std::string &name, const NiftiHeader &h, const Bytes &payload,
-                        bool big = false) {
+std::string write_nifti(const TempDir &dir, const std::string &name, const NiftiHeader &h,
+                        const Bytes &payload, bool big = false) {
     const Bytes file = nifti_bytes(h, payload, big);
     const bool gz = name.size() > 3 && name.substr(name.size() - 3) == ".gz";
     test::write_bytes(dir.file(name), gz ? test::gzip(file) : file);
@@ -439,25 +458,31 @@ TEST(VolumeIoNifti, TypesWithoutScaling) {
         EXPECT_EQ(v.source_type, type);
         for (std::size_t n = 0; n < kCount; ++n) EXPECT_EQ(v.values[n], expected(n)) << n;
     };
-    check(2, 8, known_payload<std::uint8_t>(false), "uint8", [](std::size_t n) { return known_value<std::uint8_t>(n); });
-    check(256, 8, known_payload<std::int8_t>(false), "int8", [](std::size_t n) { return known_value<std::int8_t>(n); });
+    check(2, 8, known_payload<std::uint8_t>(false), "uint8",
+          [](std::size_t n) { return known_value<std::uint8_t>(n); });
+    check(256, 8, known_payload<std::int8_t>(false), "int8",
+          [](std::size_t n) { return known_value<std::int8_t>(n); });
     check(512, 16, known_payload<std::uint16_t>(false), "uint16",
           [](std::size_t n) { return known_value<std::uint16_t>(n); });
-    check(8, 32, known_payload<std::int32_t>(false), "int32", [](std::size_t n) { return known_value<std::int32_t>(n); });
+    check(8, 32, known_payload<std::int32_t>(false), "int32",
+          [](std::size_t n) { return known_value<std::int32_t>(n); });
     check(768, 32, known_payload<std::uint32_t>(false), "uint32",
           [](std::size_t n) { return known_value<std::uint32_t>(n); });
     check(1024, 64, known_payload<std::int64_t>(false), "int64",
           [](std::size_t n) { return static_cast<float>(known_value<std::int64_t>(n)); });
     check(1280, 64, known_payload<std::uint64_t>(false), "uint64",
           [](std::size_t n) { return static_cast<float>(known_value<std::uint64_t>(n)); });
-    check(16, 32, known_payload<float>(false), "float32", [](std::size_t n) { return known_value<float>(n); });
+    check(16, 32, known_payload<float>(false), "float32",
+          [](std::size_t n) { return known_value<float>(n); });
     check(64, 64, known_payload<double>(false), "float64",
           [](std::size_t n) { return static_cast<float>(known_value<double>(n)); });
 }
 
 TEST(VolumeIoNifti, BadInput) {
     TempDir dir;
-    const auto load = [](const std::string &path) { return [path] { load_nifti(path, NonFinitePolicy::error); }; };
+    const auto load = [](const std::string &path) {
+        return [path] { load_nifti(path, NonFinitePolicy::error); };
+    };
     const NiftiHeader h;  // float32 3 x 4 x 5
     const Bytes payload = known_payload<float>(false);
     const std::size_t expected = 352 + kCount * 4;
@@ -469,8 +494,8 @@ TEST(VolumeIoNifti, BadInput) {
         Bytes gz = test::gzip(nifti_bytes(h, payload, false));
         gz.resize(gz.size() - 40);
         test::write_bytes(dir.file("cut.nii.gz"), gz);
-        expect_input_error(load(dir.file("cut.nii.gz")),
-                           {"cut.nii.gz", "unexpected end of file", "expected " + std::to_string(expected) + " bytes"});
+        expect_input_error(load(dir.file("cut.nii.gz")), {"cut.nii.gz", "unexpected end of file",
+                                                          "expected " + std::to_string(expected) + " bytes"});
     }
     // Corrupt CRC: nifti_clib never reads it.
     {
@@ -483,13 +508,14 @@ TEST(VolumeIoNifti, BadInput) {
     {
         Bytes short_payload(payload.begin(), payload.end() - 4);
         write_nifti(dir, "short.nii", h, short_payload);
-        expect_input_error(load(dir.file("short.nii")),
-                           {"short.nii", "expected " + std::to_string(expected), "got " + std::to_string(expected - 4)});
+        expect_input_error(load(dir.file("short.nii")), {"short.nii", "expected " + std::to_string(expected),
+                                                         "got " + std::to_string(expected - 4)});
         Bytes long_payload = payload;
         long_payload.resize(payload.size() + 8);
         write_nifti(dir, "long.nii.gz", h, long_payload);
-        expect_input_error(load(dir.file("long.nii.gz")),
-                           {"long.nii.gz", "expected " + std::to_string(expected), "got " + std::to_string(expected + 8)});
+        expect_input_error(
+            load(dir.file("long.nii.gz")),
+            {"long.nii.gz", "expected " + std::to_string(expected), "got " + std::to_string(expected + 8)});
     }
     // Unsupported types: complex64, RGB24.
     {
@@ -556,8 +582,9 @@ TEST(VolumeIoNifti, CorruptCrcAfterReadableHeader) {
     EXPECT_EQ(load_nifti(path, NonFinitePolicy::error).dims, glm::ivec3(24));
     gz[gz.size() - 6] ^= 0x01;  // a CRC-32 byte
     test::write_bytes(path, gz);
-    expect_input_error([&] { load_nifti(path, NonFinitePolicy::error); },
-                       {"noise.nii.gz", "incorrect data check", "expected " + std::to_string(352 + 24 * 24 * 24 * 4)});
+    expect_input_error(
+        [&] { load_nifti(path, NonFinitePolicy::error); },
+        {"noise.nii.gz", "incorrect data check", "expected " + std::to_string(352 + 24 * 24 * 24 * 4)});
 }
 
 TEST(VolumeIoNifti, NonFiniteValues) {
@@ -567,7 +594,8 @@ TEST(VolumeIoNifti, NonFiniteValues) {
         test::put<float>(payload, n == 2 + 3 * (3 + 4 * 1) ? std::numeric_limits<float>::infinity() : 1.5f);
     const std::string path = write_nifti(dir, "inf.nii.gz", NiftiHeader{}, payload);
     // nifti_clib would silently turn this into 0.
-    expect_input_error([&] { load_nifti(path, NonFinitePolicy::error); }, {"inf.nii.gz", "+Inf", "(2, 3, 1)"});
+    expect_input_error([&] { load_nifti(path, NonFinitePolicy::error); },
+                       {"inf.nii.gz", "+Inf", "(2, 3, 1)"});
     LoadReport report;
     VolumeSpec spec;
     spec.path = path;
