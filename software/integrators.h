@@ -6,6 +6,7 @@
 #include "core/cell_geometry.h"
 #include "core/classification.h"
 #include "core/spec.h"
+#include "software/compositor.h"
 
 #include <glm/glm.hpp>
 
@@ -23,14 +24,6 @@ struct Fragment {
     glm::ivec3 cell{0};
     const CellBox *box = nullptr;
     const CellCorners *corners = nullptr;
-};
-
-// One composite step: the ray interval it stands for, its position, its sample and its associated
-// colour C = rgb * alpha.
-struct Step {
-    double t = 0.0, t_front = 0.0, t_back = 0.0;
-    glm::vec4 sample{0.0f};  // (r, g, b, alpha), not premultiplied
-    glm::dvec4 color{0.0};   // associated
 };
 
 // Regular sampling (raycast, volume texture slices): samples at t_k = t_0 + k dt_ray with

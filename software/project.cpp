@@ -4,6 +4,7 @@
 #include "core/classification.h"
 #include "core/error.h"
 #include "software/cell_traversal.h"
+#include "software/compositor.h"
 #include "software/integrators.h"
 #include "software/scan_converter.h"
 #include "software/visibility_order.h"
@@ -59,18 +60,6 @@ class GridProjection {
     glm::dvec2 axis_[3]{};
 };
 
-// Per-pixel state of the compositor (DESIGN 5): the accumulated associated RGBA in the accumulator's
-// precision, and what the metrics need.
-template <typename Acc>
-struct PixelState {
-    glm::vec<4, Acc> accumulated{Acc(0)};
-    double t_entry = 0.0;
-    glm::ivec3 last_cell{-1};
-    int cells_entered = 0;
-    bool has_entry = false;
-    bool terminated = false;
-};
-
 struct BandStats {
     std::int64_t fragments = 0;
     std::int64_t steps = 0;
@@ -84,9 +73,9 @@ class VolumeScanConversion {
         : spec_(spec), volume_(volume), view_(spec.view), integrator_(integrator), classifier_(classifier),
           options_(options), grid_(spec.view, volume), traversal_(volume),
           scan_(spec.algorithm.fill_rule, spec.view.pixel_center), box_(volume.box(DataModel::cell)) {
-        early_ = spec.algorithm.early_termination;
-        observer_ = options.observer;
-        need_cells_ = observer_ && observer_->needs_cells_entered();
+        compositor_.observer = options.observer;
+        compositor_.early_termination = spec.algorithm.early_termination;
+        need_cells_ = options.observer && options.observer->needs_cells_entered();
     }
 
     Frame render() {
@@ -326,30 +315,7 @@ class VolumeScanConversion {
         }
         integrator_.integrate(f, [&](const Step &step) {
             ++stats.steps;
-            glm::vec<4, Acc> before = px.accumulated;
-            glm::vec<4, Acc> color(step.color);
-            Acc transparency = Acc(1) - before.a;
-            px.accumulated = before + transparency * color;
-            if (observer_) {
-                CompositeEvent e;
-                e.x = x;
-                e.y = y;
-                e.cell = c;
-                e.t = step.t;
-                e.t_front = step.t_front;
-                e.t_back = step.t_back;
-                e.t_entry = px.t_entry;
-                e.cells_entered = px.cells_entered;
-                e.sample = step.sample;
-                e.absolute = glm::vec4(color);
-                e.accumulated_before = glm::vec4(before);
-                observer_->on_step(e);
-            }
-            if (early_ && px.accumulated.a >= Acc(*early_)) {
-                px.terminated = true;
-                return false;
-            }
-            return true;
+            return compositor_.composite(px, x, y, c, step);
         });
     }
 
@@ -363,8 +329,7 @@ class VolumeScanConversion {
     CellTraversal traversal_;
     ScanConverter scan_;
     Box box_;
-    std::optional<double> early_;
-    CompositeObserver *observer_ = nullptr;
+    Compositor compositor_;
     bool need_cells_ = false;
     CellProjection template_;
     VisibilityOrder order_;

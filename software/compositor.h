@@ -1,0 +1,66 @@
+// The compositor (DESIGN 5): front-to-back "over" of associated colours into a pixel's state, in the
+// accumulator's precision, emitting one CompositeEvent per step to the observer when there is one.
+// The per-pixel state is something a brick could start from (not only zero), as the distributed
+// design needs.
+#pragma once
+
+#include "software/composite_event.h"
+
+#include <glm/glm.hpp>
+
+#include <optional>
+
+namespace dvr {
+
+// One composite step: the ray interval it stands for, its position, its sample and its associated
+// colour C = rgb * alpha.
+struct Step {
+    double t = 0.0, t_front = 0.0, t_back = 0.0;
+    glm::vec4 sample{0.0f};  // (r, g, b, alpha), not premultiplied
+    glm::dvec4 color{0.0};   // associated
+};
+
+template <typename Acc>
+struct PixelState {
+    glm::vec<4, Acc> accumulated{Acc(0)};
+    double t_entry = 0.0;
+    glm::ivec3 last_cell{-1};
+    int cells_entered = 0;  // maintained only when an observer needs it
+    bool has_entry = false;
+    bool terminated = false;
+};
+
+struct Compositor {
+    CompositeObserver *observer = nullptr;
+    std::optional<double> early_termination;
+
+    // Composites one step; returns false when the pixel has terminated (early termination).
+    template <typename Acc>
+    bool composite(PixelState<Acc> &px, int x, int y, const glm::ivec3 &cell, const Step &step) const {
+        glm::vec<4, Acc> before = px.accumulated;
+        glm::vec<4, Acc> color(step.color);
+        px.accumulated = before + (Acc(1) - before.a) * color;
+        if (observer) {
+            CompositeEvent e;
+            e.x = x;
+            e.y = y;
+            e.cell = cell;
+            e.t = step.t;
+            e.t_front = step.t_front;
+            e.t_back = step.t_back;
+            e.t_entry = px.t_entry;
+            e.cells_entered = px.cells_entered;
+            e.sample = step.sample;
+            e.absolute = glm::vec4(color);
+            e.accumulated_before = glm::vec4(before);
+            observer->on_step(e);
+        }
+        if (early_termination && px.accumulated.a >= Acc(*early_termination)) {
+            px.terminated = true;
+            return false;
+        }
+        return true;
+    }
+};
+
+}  // namespace dvr
