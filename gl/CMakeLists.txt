@@ -3,12 +3,13 @@
 set(DVR_GLAD_DIR ${CMAKE_CURRENT_BINARY_DIR}/glad)
 add_custom_command(OUTPUT ${DVR_GLAD_DIR}/src/gl.c ${DVR_GLAD_DIR}/include/glad/gl.h
   COMMAND ${GLAD_EXECUTABLE} --api gl:core=4.5 --extensions "" --reproducible --quiet --out-path ${DVR_GLAD_DIR} c
-  COMMENT "Generating the glad GL 4.5 core loader")
+  COMMENT "Generating the glad GL 4.5 core loader" VERBATIM)
 add_library(dvr_glad STATIC ${DVR_GLAD_DIR}/src/gl.c)
 set_target_properties(dvr_glad PROPERTIES LINKER_LANGUAGE C POSITION_INDEPENDENT_CODE ON)
 target_include_directories(dvr_glad PUBLIC ${DVR_GLAD_DIR}/include)
 
 file(GLOB DVR_GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(dvr_gl STATIC ${DVR_GL_SOURCES})
-target_link_libraries(dvr_gl PUBLIC dvr_core PRIVATE dvr_glad dvr_shaders PkgConfig::OSMESA PkgConfig::EGL)
+# glad is public: gl/objects.h (and tests that issue GL calls) include <glad/gl.h>.
+target_link_libraries(dvr_gl PUBLIC dvr_core dvr_glad PRIVATE dvr_shaders PkgConfig::OSMESA PkgConfig::EGL)
 target_compile_definitions(dvr_gl PRIVATE EGL_NO_X11)

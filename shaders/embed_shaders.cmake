@@ -1,4 +1,6 @@
-# Writes OUTPUT: one `inline constexpr const char *NAME = R"glsl(...)glsl";` per file in INPUTS.
+# Writes OUTPUT: one `inline constexpr const char *NAME = R"glsl(...)glsl";` per file in INPUTS
+# (file names separated by "|").
+string(REPLACE "|" ";" INPUTS "${INPUTS}")
 set(_content "// Generated from shaders/*.glsl by embed_shaders.cmake; do not edit.\n#pragma once\nnamespace dvr::shaders {\n")
 foreach(_file ${INPUTS})
   get_filename_component(_name ${_file} NAME_WE)

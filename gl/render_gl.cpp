@@ -1,0 +1,90 @@
+#include "gl/render_gl.h"
+
+#include "core/error.h"
+#include "gl/context.h"
+#include "gl/framebuffer.h"
+#include "gl/raycaster.h"
+#include "gl/texture_slicing.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace dvr {
+
+namespace {
+
+const char *preset_name(Preset preset) {
+    switch (preset) {
+        case Preset::raycast: return "raycast";
+        case Preset::raycast_cellface: return "raycast_cellface";
+        case Preset::volume_texture: return "volume_texture";
+        case Preset::shear_warp: return "shear_warp";
+        case Preset::coherent_projection: return "coherent_projection";
+        case Preset::splatting: return "splatting";
+        case Preset::reference: return "reference";
+    }
+    return "?";
+}
+
+// The checks every gl renderer shares.
+void check_common(const RenderSpec &spec, const Volume &volume) {
+    const View &view = spec.view;
+    if (view.width <= 0 || view.height <= 0)
+        throw_input_error("view.width", "the image must have at least one pixel, not {} x {}", view.width,
+                          view.height);
+    if (!(view.view_height() > 0.0))
+        throw_input_error("view.extent", "the view height is {}; resolve the spec with the volume first",
+                          view.view_height());
+    if (spec.algorithm.accumulator != Accumulator::float32)
+        throw_input_error("algorithm.accumulator",
+                          "backend gl accumulates in its float32 framebuffer; float64 is not available");
+    if (volume.point_count() == 0 || volume.values.size() != volume.point_count())
+        throw_input_error(volume.source.empty() ? std::string("volume") : volume.source,
+                          "the volume holds {} values for a {} x {} x {} grid", volume.values.size(), volume.dims.x,
+                          volume.dims.y, volume.dims.z);
+    if (spec.algorithm.preset == Preset::raycast || spec.algorithm.preset == Preset::volume_texture) {
+        if (spec.volume.data_model != DataModel::cell)
+            throw_input_error("volume.data_model", "preset {} on backend gl uses the cell model (trilinear); not {}",
+                              preset_name(spec.algorithm.preset), to_string(spec.volume.data_model));
+        if (!(spec.algorithm.step > 0.0))
+            throw_input_error("algorithm.step", "must be > 0, not {}", spec.algorithm.step);
+    }
+}
+
+}  // namespace
+
+Frame render_gl(const RenderSpec &spec, const Volume &volume, gl::GlContext &context) {
+    check_common(spec, volume);
+    context.make_current();
+    auto start = std::chrono::steady_clock::now();
+    Frame frame;
+    switch (spec.algorithm.preset) {
+        case Preset::raycast: gl::render_raycast(spec, volume, frame); break;
+        case Preset::volume_texture: gl::render_texture_slicing(spec, volume, frame); break;
+        default:
+            throw_input_error("algorithm.preset", "backend gl supports volume_texture and raycast, not {}",
+                              preset_name(spec.algorithm.preset));
+    }
+    frame.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const gl::GlContextInfo &info = context.info();
+    frame.backend_info["backend"] = "gl";
+    frame.backend_info["context"] = gl::context_kind_name(context.kind());
+    frame.backend_info["provider"] = info.provider;
+    frame.backend_info["renderer"] = info.renderer;
+    frame.backend_info["version"] = info.version;
+    frame.backend_info["shading_language_version"] = info.shading_language_version;
+    frame.backend_info["gallium_driver"] = info.gallium_driver;
+    frame.backend_info["framebuffer"] = gl::framebuffer_name(spec.backend.framebuffer);
+    frame.backend_info["limits"] = gl::query_limits().to_json();
+    return frame;
+}
+
+Frame render_gl(const RenderSpec &spec, const Volume &volume) {
+    check_common(spec, volume);
+    // The default framebuffer is never drawn into (every renderer has its own framebuffer object).
+    auto context = gl::GlContext::create(spec.backend.context, std::min(spec.view.width, 1024),
+                                         std::min(spec.view.height, 1024), spec.backend.gallium_driver);
+    return render_gl(spec, volume, *context);
+}
+
+}  // namespace dvr

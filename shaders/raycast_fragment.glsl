@@ -1,0 +1,77 @@
+// The GLSL ray caster (preset raycast on backend gl): per fragment the ray of DESIGN's view
+// model (2), samples t_k = t_0 + k*step for t_entry <= t_k < t_exit (6), trilinear through the
+// 3D texture, exact transfer function, alpha = 1 - (1 - o)^(step/unit), front-to-back
+// compositing in float (5). A volume split into bricks is cast one brick per pass: each pass
+// continues from the previous pass's accumulation (u_previous) with the samples in its brick.
+uniform int u_perspective;
+uniform vec3 u_eye, u_target, u_right, u_upward, u_direction;
+uniform float u_pixel_size, u_target_distance, u_pixel_center;
+uniform vec2 u_image_size;
+uniform ivec2 u_tile_origin;
+uniform int u_tile_height;
+
+uniform vec3 u_box_lower, u_box_upper;      // the volume's box (cell model)
+uniform vec3 u_brick_lower, u_brick_upper;  // this pass's brick
+uniform vec3 u_texture_scale, u_texture_offset;
+uniform float u_step;
+uniform int u_sampling_from_entry;          // 1: t_0 = t_entry; 0: t_0 = 0 (the eye)
+uniform float u_early_termination;          // > 1: off
+uniform int u_has_previous;
+uniform sampler2D u_previous;
+
+out vec4 o_color;
+
+// [t0, t1] of the ray in the box, t0 clamped to 0; false if missed or empty (as core/view.cpp).
+bool intersect_box(vec3 o, vec3 d, vec3 lower, vec3 upper, out float t0, out float t1) {
+    t0 = -3.0e38;
+    t1 = 3.0e38;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0) {
+            if (o[a] < lower[a] || o[a] > upper[a]) return false;
+            continue;
+        }
+        float inv = 1.0 / d[a];
+        float ta = (lower[a] - o[a]) * inv, tb = (upper[a] - o[a]) * inv;
+        t0 = max(t0, min(ta, tb));
+        t1 = min(t1, max(ta, tb));
+    }
+    t0 = max(t0, 0.0);
+    return t1 > t0;
+}
+
+void main() {
+    ivec2 f = ivec2(gl_FragCoord.xy);
+    vec4 acc = u_has_previous != 0 ? texelFetch(u_previous, f, 0) : vec4(0.0);
+    o_color = acc;
+    float sx = float(u_tile_origin.x + f.x) + u_pixel_center;
+    float sy = float(u_tile_origin.y + (u_tile_height - 1 - f.y)) + u_pixel_center;
+    vec3 q = u_target + (sx - 0.5 * u_image_size.x) * u_pixel_size * u_right +
+             (0.5 * u_image_size.y - sy) * u_pixel_size * u_upward;
+    vec3 origin, dir;
+    if (u_perspective != 0) {
+        origin = u_eye;
+        dir = normalize(q - u_eye);
+    } else {
+        dir = u_direction;
+        origin = q - u_target_distance * u_direction;
+    }
+    float t_entry, t_exit, b_entry, b_exit;
+    if (!intersect_box(origin, dir, u_box_lower, u_box_upper, t_entry, t_exit)) return;
+    if (!intersect_box(origin, dir, u_brick_lower, u_brick_upper, b_entry, b_exit)) return;
+    float t0 = u_sampling_from_entry != 0 ? t_entry : 0.0;
+    float lo = max(t_entry, b_entry), hi = min(t_exit, b_exit);
+    // The first k with t_k >= lo (ceil, then corrected for rounding).
+    int k = int(max(0.0, ceil((lo - t0) / u_step)));
+    while (k > 0 && t0 + float(k - 1) * u_step >= lo) --k;
+    while (t0 + float(k) * u_step < lo) ++k;
+    while (acc.a < u_early_termination) {
+        float t = t0 + float(k) * u_step;
+        if (t >= hi) break;
+        vec3 p = origin + t * dir;
+        vec4 c = classify_sample(p * u_texture_scale + u_texture_offset, u_step);
+        acc.rgb += (1.0 - acc.a) * c.rgb;
+        acc.a += (1.0 - acc.a) * c.a;
+        ++k;
+    }
+    o_color = acc;
+}
