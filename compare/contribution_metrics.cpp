@@ -16,6 +16,12 @@ namespace {
 nlohmann::json number(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
 nlohmann::json rgba_json(const glm::dvec4 &v) { return {number(v.x), number(v.y), number(v.z), number(v.w)}; }
 nlohmann::json ivec3_json(const glm::ivec3 &v) { return {v.x, v.y, v.z}; }
+double number_from(const nlohmann::json &v) { return v.is_null() ? kUndefined : v.get<double>(); }
+glm::dvec4 rgba_from(const nlohmann::json &v) {
+    return glm::dvec4(number_from(v.at(0)), number_from(v.at(1)), number_from(v.at(2)), number_from(v.at(3)));
+}
+glm::ivec3 ivec3_from(const nlohmann::json &v) { return glm::ivec3(v.at(0).get<int>(), v.at(1).get<int>(), v.at(2).get<int>()); }
+glm::ivec2 ivec2_from(const nlohmann::json &v) { return glm::ivec2(v.at(0).get<int>(), v.at(1).get<int>()); }
 bool nonzero(const glm::dvec4 &v) { return v.x != 0.0 || v.y != 0.0 || v.z != 0.0 || v.w != 0.0; }
 
 }  // namespace
@@ -46,6 +52,26 @@ nlohmann::json PixelProbeResult::to_json() const {
             {"composite", rgba_json(composite)},
             {"additive_sum", rgba_json(additive_sum())},
             {"cells", std::move(cells)}};
+}
+
+PixelProbeResult PixelProbeResult::from_json(const nlohmann::json &json) {
+    PixelProbeResult r;
+    r.pixel = ivec2_from(json.at("pixel"));
+    r.steps = json.at("steps").get<int>();
+    r.cells_with_steps = json.at("cells_with_steps").get<int>();
+    r.t_entry = number_from(json.at("t_entry"));
+    r.composite = rgba_from(json.at("composite"));
+    for (const nlohmann::json &cell : json.at("cells")) {
+        CellContribution c;
+        c.cell = ivec3_from(cell.at("cell"));
+        c.t_front = number_from(cell.at("t_front"));
+        c.t_back = number_from(cell.at("t_back"));
+        c.steps = cell.at("steps").get<int>();
+        c.absolute = rgba_from(cell.at("absolute"));
+        c.accumulated_before = rgba_from(cell.at("accumulated_before"));
+        r.contributions.push_back(c);
+    }
+    return r;
 }
 
 PixelProbe::PixelProbe(const std::vector<glm::ivec2> &pixels, int width, int height)
@@ -136,6 +162,30 @@ nlohmann::json CellProbeResult::to_json() const {
               {"coefficient_of_variation", number(spread.coefficient_of_variation)},
               {"lower", pixel_count > 0 ? nlohmann::json{spread.lower.x, spread.lower.y} : nlohmann::json(nullptr)},
               {"upper", pixel_count > 0 ? nlohmann::json{spread.upper.x, spread.upper.y} : nlohmann::json(nullptr)}}}};
+}
+
+CellProbeResult CellProbeResult::from_json(const nlohmann::json &json) {
+    static const char *const kNames[4] = {"r", "g", "b", "a"};
+    CellProbeResult r;
+    r.cell = ivec3_from(json.at("cell"));
+    r.pixel_count = json.at("pixel_count").get<std::int64_t>();
+    for (int c = 0; c < 4; ++c) {
+        for (auto [key, stats] : {std::pair{"absolute", &r.absolute}, std::pair{"additive", &r.additive}}) {
+            const nlohmann::json &s = json.at(key).at(kNames[c]);
+            stats->channels[c] = {number_from(s.at("average")), number_from(s.at("min")), number_from(s.at("max")),
+                                  number_from(s.at("standard_deviation"))};
+        }
+    }
+    const nlohmann::json &spread = json.at("spread");
+    r.spread.total_additive_alpha = number_from(spread.at("total_additive_alpha"));
+    r.spread.centroid = glm::dvec2(number_from(spread.at("centroid").at(0)), number_from(spread.at("centroid").at(1)));
+    r.spread.radius = number_from(spread.at("radius"));
+    r.spread.coefficient_of_variation = number_from(spread.at("coefficient_of_variation"));
+    if (!spread.at("lower").is_null()) {
+        r.spread.lower = ivec2_from(spread.at("lower"));
+        r.spread.upper = ivec2_from(spread.at("upper"));
+    }
+    return r;
 }
 
 namespace {

@@ -48,6 +48,8 @@ struct PixelProbeResult {
     // {"pixel", "steps", "cells_with_steps", "t_entry", "composite", "additive_sum", "cells": [{"cell",
     //  "t_front", "t_back", "steps", "absolute", "additive", "accumulated_before"}]}
     nlohmann::json to_json() const;
+    // Reads to_json()'s output back (e.g. from probes.json); to_json(from_json(j)) == j.
+    static PixelProbeResult from_json(const nlohmann::json &json);
 };
 
 // The pixel probe for a list of pixels (all inside the image; the caller checks). Repeated pixels
@@ -162,6 +164,8 @@ struct CellProbeResult {
     RgbaStatistics additive;
     ContributionSpread spread;
     nlohmann::json to_json() const;
+    // Reads to_json()'s output back; to_json(from_json(j)) == j.
+    static CellProbeResult from_json(const nlohmann::json &json);
 };
 
 CellProbeResult cell_probe(const CellContributionMap &map);

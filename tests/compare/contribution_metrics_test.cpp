@@ -371,6 +371,18 @@ TEST(MetricCollection, ProbesFromTwoThreadsEqualSerial) {
     // The cell probe and data probe of the same cell agree (they share one map).
     EXPECT_EQ(probes["cell_probe"][0]["pixel_count"], probes["data_probe"][1]["pixel_count"]);
     EXPECT_EQ(serial->cell_probe_results()[0].pixel_count, static_cast<std::int64_t>(expected_contributions(streams).per_pixel.size()));
+    // The probes read back from their JSON, also through text (as from probes.json).
+    for (const nlohmann::json &j : probes["pixel_probe"]) {
+        EXPECT_EQ(PixelProbeResult::from_json(j).to_json(), j);
+        EXPECT_EQ(PixelProbeResult::from_json(nlohmann::json::parse(j.dump())).to_json().dump(), j.dump());
+    }
+    for (const nlohmann::json &j : probes["cell_probe"]) {
+        EXPECT_EQ(CellProbeResult::from_json(j).to_json(), j);
+        EXPECT_EQ(CellProbeResult::from_json(nlohmann::json::parse(j.dump())).to_json().dump(), j.dump());
+    }
+    CellContributionMap empty(kProbed, 2, 2);
+    const nlohmann::json undefined = cell_probe(empty).to_json();
+    EXPECT_EQ(CellProbeResult::from_json(undefined).to_json(), undefined);
     // Every probed pixel: additive contributions sum to its colour (tolerance as above, fewer steps).
     for (const PixelProbeResult &r : serial->pixel_probe_results()) {
         const PixelStream &s = streams[static_cast<std::size_t>(r.pixel.y) * kWidth + r.pixel.x];

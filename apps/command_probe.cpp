@@ -1,0 +1,215 @@
+// dvrcompare probe SPEC --pixel X,Y | --cell I,J,K -o DIR: renders the spec with the probe added to
+// its metrics, prints the probe as a table and writes DIR/probe.json, DIR/probe.csv and pictures:
+// for a pixel, the contributing cells seen from the side (the paper's Fig. 5 d/e), absolute and
+// additive alpha, as SVG and PNG, framing the whole volume and (*_cells) zoomed onto the cells; for a cell, its data probe (its contribution on every pixel) as EXR
+// layers and colormapped PNGs. DIR is written whole or not at all.
+#include "apps/commands.h"
+#include "compare/colormap.h"
+#include "compare/contribution_metrics.h"
+#include "compare/probe_picture.h"
+#include "compare/render_job.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "core/volume_io.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace dvr::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+void write_text(const fs::path &path, const std::string &text) {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) throw_input_error(path.string(), "cannot write");
+}
+
+std::string number(double v) { return std::isnan(v) ? "nan" : fmt::format("{:.9g}", v); }
+
+std::string rgba_columns(const glm::dvec4 &v) {
+    return fmt::format("{},{},{},{}", number(v.x), number(v.y), number(v.z), number(v.w));
+}
+
+const Layer &find_layer(const Frame &frame, const std::string &name) {
+    for (const Layer &layer : frame.layers) {
+        if (layer.name == name) return layer;
+    }
+    throw std::logic_error("missing layer " + name);
+}
+
+// ---- pixel probe --------------------------------------------------------------------------------
+
+std::string pixel_probe_csv(const PixelProbeResult &probe) {
+    std::string out =
+        "order,cell_i,cell_j,cell_k,t_front,t_back,steps,absolute_r,absolute_g,absolute_b,absolute_a,"
+        "additive_r,additive_g,additive_b,additive_a\n";
+    int order = 0;
+    for (const CellContribution &c : probe.contributions) {
+        out += fmt::format("{},{},{},{},{},{},{},{},{}\n", order++, c.cell.x, c.cell.y, c.cell.z, number(c.t_front),
+                           number(c.t_back), c.steps, rgba_columns(c.absolute), rgba_columns(c.additive()));
+    }
+    return out;
+}
+
+void print_pixel_probe(const PixelProbeResult &probe, const glm::vec4 &pixel) {
+    fmt::print("pixel ({}, {}): {} steps in {} cells, {} contributing (front to back)\n", probe.pixel.x, probe.pixel.y,
+               probe.steps, probe.cells_with_steps, probe.contributions.size());
+    fmt::print("{:>4}  {:>16}  {:>10}  {:>10}  {:>35}  {:>35}\n", "#", "cell", "t_front", "t_back",
+               "absolute r g b a", "additive r g b a");
+    auto rgba = [](const glm::dvec4 &v) { return fmt::format("{:8.5f} {:8.5f} {:8.5f} {:8.5f}", v.x, v.y, v.z, v.w); };
+    int order = 0;
+    for (const CellContribution &c : probe.contributions) {
+        fmt::print("{:>4}  {:>16}  {:>10.4f}  {:>10.4f}  {:>35}  {:>35}\n", order++,
+                   fmt::format("({}, {}, {})", c.cell.x, c.cell.y, c.cell.z), c.t_front, c.t_back, rgba(c.absolute),
+                   rgba(c.additive()));
+    }
+    fmt::print("{:>76}  {:>35}\n", "sum of additive", rgba(probe.additive_sum()));
+    fmt::print("{:>76}  {:>35}\n", "rendered pixel", rgba(glm::dvec4(pixel)));
+}
+
+void write_pixel_probe(const fs::path &dir, const RenderResult &result, const Volume &volume,
+                       const PixelProbeResult &probe) {
+    const glm::vec4 pixel = result.frame.image.at(probe.pixel.x, probe.pixel.y);
+    nlohmann::json json = {{"spec", result.spec.source_file},
+                           {"preset", to_string(result.spec.algorithm.preset)},
+                           {"pixel_probe", probe.to_json()},
+                           {"rendered_pixel", {pixel.x, pixel.y, pixel.z, pixel.w}}};
+    write_text(dir / "probe.json", json.dump(2) + "\n");
+    write_text(dir / "probe.csv", pixel_probe_csv(probe));
+    const ProbeGeometry geometry = probe_geometry(result.spec.view, volume, result.spec.volume.data_model);
+    for (ContributionKind kind : {ContributionKind::absolute, ContributionKind::additive}) {
+        for (bool frame_cells : {false, true}) {
+            ProbePictureOptions options;
+            options.kind = kind;
+            options.channel = 3;
+            options.frame_cells = frame_cells;
+            const std::string stem = fmt::format("probe_{}{}", to_string(kind), frame_cells ? "_cells" : "");
+            write_text(dir / (stem + ".svg"), probe_picture_svg(probe, geometry, options));
+            write_rgb8_png((dir / (stem + ".png")).string(), options.width, options.height,
+                           probe_picture_rgb(probe, geometry, options));
+        }
+    }
+}
+
+// ---- cell probe ---------------------------------------------------------------------------------
+
+std::string cell_probe_csv(const CellProbeResult &probe) {
+    std::string out = "quantity,channel,average,min,max,standard_deviation\n";
+    static const char *const kChannels[4] = {"r", "g", "b", "a"};
+    for (const auto &[name, stats] : {std::pair{"absolute", &probe.absolute}, std::pair{"additive", &probe.additive}}) {
+        for (int c = 0; c < 4; ++c) {
+            const ChannelStatistics &s = stats->channels[c];
+            out += fmt::format("{},{},{},{},{},{}\n", name, kChannels[c], number(s.average), number(s.min),
+                               number(s.max), number(s.standard_deviation));
+        }
+    }
+    return out;
+}
+
+void print_cell_probe(const CellProbeResult &probe) {
+    fmt::print("cell ({}, {}, {}): contributes to {} pixels\n", probe.cell.x, probe.cell.y, probe.cell.z,
+               probe.pixel_count);
+    fmt::print("{:>10}  {:>7}  {:>12}  {:>12}  {:>12}  {:>12}\n", "", "channel", "average", "min", "max", "std dev");
+    static const char *const kChannels[4] = {"r", "g", "b", "a"};
+    for (const auto &[name, stats] : {std::pair{"absolute", &probe.absolute}, std::pair{"additive", &probe.additive}}) {
+        for (int c = 0; c < 4; ++c) {
+            const ChannelStatistics &s = stats->channels[c];
+            fmt::print("{:>10}  {:>7}  {:>12.6g}  {:>12.6g}  {:>12.6g}  {:>12.6g}\n", c == 0 ? name : "", kChannels[c],
+                       s.average, s.min, s.max, s.standard_deviation);
+        }
+    }
+    const ContributionSpread &s = probe.spread;
+    fmt::print("spread of the additive alpha: total {:.6g}, centroid ({:.3f}, {:.3f}), radius {:.3f} px, "
+               "coefficient of variation {:.4g}\n",
+               s.total_additive_alpha, s.centroid.x, s.centroid.y, s.radius, s.coefficient_of_variation);
+    if (probe.pixel_count > 0) {
+        fmt::print("pixels x {}..{}, y {}..{}\n", s.lower.x, s.upper.x, s.lower.y, s.upper.y);
+    }
+}
+
+void write_cell_probe(const fs::path &dir, const RenderResult &result, const CellProbeResult &probe, int data_index) {
+    nlohmann::json json = {{"spec", result.spec.source_file},
+                           {"preset", to_string(result.spec.algorithm.preset)},
+                           {"cell_probe", probe.to_json()}};
+    write_text(dir / "probe.json", json.dump(2) + "\n");
+    write_text(dir / "probe.csv", cell_probe_csv(probe));
+    for (const char *kind : {"absolute", "additive"}) {
+        const Layer &layer = find_layer(result.frame, fmt::format("data_probe{}_{}", data_index, kind));
+        write_layer_exr((dir / fmt::format("data_probe_{}.exr", kind)).string(), layer);
+        const ValueRange range = display_range(layer, Colormap::viridis);
+        write_rgb8_png((dir / fmt::format("data_probe_{}.png", kind)).string(), layer.width, layer.height,
+                       colormap_rgb(layer, range.lo, range.hi, Colormap::viridis));
+    }
+}
+
+// Writes into a temporary sibling of `dir`, then renames it into place, so DIR is complete or absent.
+// An existing DIR is replaced only when it is empty or a probe directory (holds probe.json).
+template <typename Write>
+void write_directory(const std::string &dir, Write write) {
+    const fs::path target = fs::absolute(dir);
+    if (fs::exists(target) && !fs::is_directory(target)) throw_input_error(dir, "exists and is not a directory");
+    if (fs::is_directory(target) && !fs::is_empty(target) && !fs::exists(target / "probe.json")) {
+        throw_input_error(dir, "exists and is not a probe directory (no probe.json); not replacing it");
+    }
+    std::error_code ec;
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw_input_error(target.parent_path().string(), "cannot create directory: {}", ec.message());
+    std::random_device random;
+    const fs::path temp = target.parent_path() / fmt::format(".{}.tmp-{:08x}", target.filename().string(), random());
+    fs::create_directories(temp);
+    try {
+        write(temp);
+        if (fs::exists(target)) fs::remove_all(target);
+        fs::rename(temp, target);
+    } catch (...) {
+        fs::remove_all(temp, ec);
+        throw;
+    }
+}
+
+}  // namespace
+
+int probe(const ProbeOptions &options) {
+    const bool by_pixel = options.pixel.size() == 2, by_cell = options.cell.size() == 3;
+    if (by_pixel == by_cell) throw_input_error("dvrcompare probe", "give exactly one of --pixel X,Y and --cell I,J,K");
+    RenderSpec spec = parse_spec_file(options.spec);
+    // The probe is added to whatever the spec already asks for; its results are the last entries.
+    const int pixel_index = static_cast<int>(spec.metrics.pixel_probe.size());
+    const int cell_index = static_cast<int>(spec.metrics.cell_probe.size());
+    const int data_index = static_cast<int>(spec.metrics.data_probe.size());
+    if (by_pixel) {
+        spec.metrics.pixel_probe.emplace_back(options.pixel[0], options.pixel[1]);
+    } else {
+        const glm::ivec3 cell(options.cell[0], options.cell[1], options.cell[2]);
+        spec.metrics.cell_probe.push_back(cell);
+        spec.metrics.data_probe.push_back(cell);
+    }
+    const Volume volume = load_volume(spec.volume);
+    const RenderResult result = render_spec(std::move(spec), volume, options.threads);
+
+    if (by_pixel) {
+        const PixelProbeResult probe =
+            PixelProbeResult::from_json(result.frame.probes.at("pixel_probe").at(pixel_index));
+        print_pixel_probe(probe, result.frame.image.at(probe.pixel.x, probe.pixel.y));
+        write_directory(options.output_dir, [&](const fs::path &dir) { write_pixel_probe(dir, result, volume, probe); });
+        fmt::print("wrote {}/probe.json, probe.csv, probe_{{absolute,additive}}{{,_cells}}.{{svg,png}}\n",
+                   fs::absolute(options.output_dir).string());
+    } else {
+        const CellProbeResult probe = CellProbeResult::from_json(result.frame.probes.at("cell_probe").at(cell_index));
+        print_cell_probe(probe);
+        write_directory(options.output_dir, [&](const fs::path &dir) { write_cell_probe(dir, result, probe, data_index); });
+        fmt::print("wrote {}/probe.json, probe.csv, data_probe_absolute.exr/.png, data_probe_additive.exr/.png\n",
+                   fs::absolute(options.output_dir).string());
+    }
+    return 0;
+}
+
+}  // namespace dvr::cli
