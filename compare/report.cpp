@@ -49,6 +49,14 @@ std::string number(double v) {
     return fmt::format("{:.6g}", v);
 }
 
+// A tolerance as k/255 when it is a whole number of 8-bit steps (the defaults are), else as is.
+std::string tolerance_text(double t) {
+    const double steps = t * 255.0;
+    if (steps >= 1.0 && std::abs(steps - std::round(steps)) < 1e-9)
+        return fmt::format("{:g}/255", std::round(steps));
+    return number(t);
+}
+
 std::string png_img(int width, int height, const std::vector<unsigned char> &rgb, const std::string &alt) {
     // Small renderings are shown enlarged, without smoothing, so single pixels stay visible.
     const int shown_w = width >= 256 ? width : 256;
@@ -67,11 +75,12 @@ std::string image_figure(const Image &image, const std::string &caption) {
     return figure(png_img(image.width, image.height, rgb8_from_image(image), caption), xml_escape(caption));
 }
 
-std::string layer_figure(const Layer &layer, ValueRange range, Colormap map, const std::string &caption) {
+std::string layer_figure(const Layer &layer, ValueRange range, Colormap map, const std::string &caption,
+                         const std::string &bar_label) {
     if (layer.width <= 0 || layer.height <= 0) return figure("<p>(empty layer)</p>", xml_escape(caption));
     const std::string img =
         png_img(layer.width, layer.height, colormap_rgb(layer, range.lo, range.hi, map), caption);
-    return figure(img + "<br>" + colorbar_svg(range.lo, range.hi, map, caption), xml_escape(caption));
+    return figure(img + "<br>" + colorbar_svg(range.lo, range.hi, map, bar_label), xml_escape(caption));
 }
 
 std::string metrics_table(const ImageMetrics &m) {
@@ -94,7 +103,7 @@ std::string metrics_table(const ImageMetrics &m) {
     row("SSIM", [](const ChannelMetrics &c) { return number(c.ssim); });
     row("mean A&minus;B", [](const ChannelMetrics &c) { return number(c.mean_signed_difference); });
     for (std::size_t i = 0; i < m.tolerances.size(); ++i) {
-        t += fmt::format("<tr><th>pixels |A&minus;B| &gt; {}</th>", number(m.tolerances[i]));
+        t += fmt::format("<tr><th>pixels |A&minus;B| &gt; {}</th>", tolerance_text(m.tolerances[i]));
         for (const ChannelMetrics &c : m.channels)
             t += fmt::format("<td>{}</td>", c.pixels_over_tolerance[i]);
         t += "</tr>\n";
@@ -102,7 +111,7 @@ std::string metrics_table(const ImageMetrics &m) {
     t += "</table>\n";
     t += fmt::format("<p>Mean SSIM over r, g, b, a: {}.", number(m.ssim_mean));
     for (std::size_t i = 0; i < m.tolerances.size(); ++i) {
-        t += fmt::format(" Pixels with any channel over {}: {} of {}.", number(m.tolerances[i]),
+        t += fmt::format(" Pixels with any channel over {}: {} of {}.", tolerance_text(m.tolerances[i]),
                          m.pixels_over_tolerance[i], static_cast<long long>(m.width) * m.height);
     }
     t += "</p>\n";
@@ -242,10 +251,11 @@ std::string make_report_html(const ReportSide &a, const ReportSide &b, const Fra
             shared = rb;
         else if (lc.statistics_b.count > 0)
             shared = {std::min(ra.lo, rb.lo), std::max(ra.hi, rb.hi)};
-        h += layer_figure(*la, shared, Colormap::viridis, na + ": " + lc.name);
-        h += layer_figure(*lb, shared, Colormap::viridis, nb + ": " + lc.name);
+        h += layer_figure(*la, shared, Colormap::viridis, na + ": " + lc.name, lc.name);
+        h += layer_figure(*lb, shared, Colormap::viridis, nb + ": " + lc.name, lc.name);
         const ValueRange rd = display_range(lc.difference.layer, Colormap::diverging);
-        h += layer_figure(lc.difference.layer, rd, Colormap::diverging, "A \u2212 B: " + lc.name);
+        h += layer_figure(lc.difference.layer, rd, Colormap::diverging, "A \u2212 B: " + lc.name,
+                          "A \u2212 B");
         h += figure(histogram_svg(lc.difference.layer, rd.lo, rd.hi, options.histogram_bins, "A \u2212 B"),
                     "histogram of A \u2212 B where both are defined");
         h += "<p>Black: not defined (for threshold metrics: not reached).</p>\n";

@@ -1,0 +1,230 @@
+// dvrcompare compare A B -o DIR: A and B are spec files (rendered here) or render directories (read
+// back). Writes DIR/report.json, DIR/report.html (self-contained), the difference images
+// (difference.png: |A - B| x magnify, difference_signed.png, difference.exr: A - B in float), the
+// A - B metric layers (layers/NAME.exr), and for each side rendered here its render directory
+// (a/, b/). DIR is written whole or not at all.
+// Exit status: without --fail, 0 when the images are identical and 1 when they differ (as diff);
+// with --fail T, 1 when more than --failpercent % of the pixels differ by more than T in some
+// channel. --warn T only prints how many pixels differ by more than T. Bad input: 2.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <random>
+
+#include "apps/commands.h"
+#include "compare/render_job.h"
+#include "compare/report.h"
+#include "core/error.h"
+#include "core/image_io.h"
+
+namespace dvr::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// One side: rendered from a spec file, or read from a render directory.
+struct Side {
+    std::string source;                  // the path given on the command line
+    bool rendered = false;               // true: rendered here from a spec file
+    std::optional<RenderResult> result;  // when rendered
+    nlohmann::json resolved;
+    Frame frame;
+    std::string name;
+};
+
+Side load_side(const std::string &path, int threads) {
+    Side side;
+    side.source = path;
+    if (is_render_directory(path)) {
+        RenderDirectory dir = read_render_directory(path);
+        side.resolved = std::move(dir.resolved);
+        side.frame = std::move(dir.frame);
+    } else {
+        if (fs::is_directory(path))
+            throw_input_error(path, "is a directory but not a render directory (no render.json)");
+        side.rendered = true;
+        side.result = render_spec_file(path, threads);
+        side.resolved = side.result->resolved;
+        side.frame = side.result->frame;
+    }
+    fs::path p(path);
+    std::string stem = p.filename().empty() ? p.parent_path().filename().string() : p.stem().string();
+    if (side.resolved.is_object() && side.resolved.contains("algorithm") &&
+        side.resolved["algorithm"].contains("preset")) {
+        const std::string preset = side.resolved["algorithm"]["preset"].get<std::string>();
+        if (preset != stem) stem += " (" + preset + ")";
+    }
+    side.name = stem;
+    return side;
+}
+
+// Writes into a temporary sibling of `dir`, then renames it into place.
+template <typename Write>
+void write_directory_atomic(const std::string &dir, Write &&write) {
+    const fs::path target = fs::absolute(dir);
+    if (fs::exists(target) && !fs::is_directory(target))
+        throw_input_error(dir, "exists and is not a directory");
+    if (fs::is_directory(target) && !fs::is_empty(target) && !fs::exists(target / "report.json")) {
+        throw_input_error(dir, "exists and is not a comparison directory (no report.json); not replacing it");
+    }
+    std::error_code ec;
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw_input_error(target.parent_path().string(), "cannot create directory: {}", ec.message());
+    std::random_device random;
+    const fs::path temp =
+        target.parent_path() / fmt::format(".{}.tmp-{:08x}", target.filename().string(), random());
+    fs::create_directories(temp, ec);
+    if (ec) throw_input_error(temp.string(), "cannot create directory: {}", ec.message());
+    try {
+        write(temp);
+        if (fs::exists(target)) fs::remove_all(target);
+        fs::rename(temp, target);
+    } catch (...) {
+        fs::remove_all(temp, ec);
+        throw;
+    }
+}
+
+// A - B in float RGBA (for EXR; not clamped, not magnified).
+Image signed_difference(const Image &a, const Image &b) {
+    Image d(a.width, a.height);
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) d.pixels[i] = a.pixels[i] - b.pixels[i];
+    return d;
+}
+
+// A layer name as a file name: path separators and other odd characters become '_'.
+std::string file_stem(const std::string &name) {
+    std::string out = name;
+    for (char &c : out) {
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) c = '_';
+    }
+    return out.empty() ? "layer" : out;
+}
+
+std::string figure(double v) {
+    return std::isnan(v) ? "-" : std::isinf(v) ? "inf" : fmt::format("{:.6g}", v);
+}
+
+void print_summary(const Side &a, const Side &b, const FrameComparison &c) {
+    auto side_line = [](const char *which, const Side &s) {
+        fmt::print("{}: {} {}, {}x{}", which, s.rendered ? "rendered" : "read", s.source, s.frame.image.width,
+                   s.frame.image.height);
+        if (s.rendered) fmt::print(" in {:.3f} s", s.frame.stats.seconds);
+        fmt::print("\n");
+    };
+    side_line("A", a);
+    side_line("B", b);
+    const ImageMetrics &m = c.image_metrics;
+    fmt::print("{:>8} {:>12} {:>12} {:>12} {:>12} {:>14} {:>10} {:>10}\n", "channel", "MSE", "RMSE",
+               "MSE(255)", "RMSE(255)", "max |A-B|", "PSNR dB", "SSIM");
+    for (int ch = 0; ch < 4; ++ch) {
+        const ChannelMetrics &cm = m.channels[static_cast<std::size_t>(ch)];
+        fmt::print(
+            "{:>8} {:>12} {:>12} {:>12} {:>12} {:>14} {:>10} {:>10}\n", kChannelNames[ch], figure(cm.mse),
+            figure(cm.rmse), figure(cm.mse_255), figure(cm.rmse_255),
+            fmt::format("{} ({},{})", figure(cm.max_abs_difference), cm.max_location.x, cm.max_location.y),
+            figure(cm.psnr_db), figure(cm.ssim));
+    }
+    for (const LayerComparison &lc : c.layers) {
+        const LayerStatistics &s = lc.difference.statistics;
+        fmt::print(
+            "layer {}: A-B average {} min {} max {} std {} over {} pixels; only A {}, only B {}; "
+            "correlation {}{}\n",
+            lc.name, figure(s.average), figure(s.minimum), figure(s.maximum), figure(s.standard_deviation),
+            lc.difference.count_both, lc.difference.count_only_a, lc.difference.count_only_b,
+            figure(lc.correlation.value), lc.correlation.defined() ? "" : " (" + lc.correlation.reason + ")");
+    }
+    for (const std::string &n : c.layers_only_in_a) fmt::print("layer {}: only in A\n", n);
+    for (const std::string &n : c.layers_only_in_b) fmt::print("layer {}: only in B\n", n);
+}
+
+}  // namespace
+
+int compare(const CompareOptions &options) {
+    if (options.fail_percent < 0.0 || options.fail_percent > 100.0) {
+        throw_input_error("--failpercent", "{} is not a percentage in [0, 100]", options.fail_percent);
+    }
+    const Side a = load_side(options.a, options.threads);
+    const Side b = load_side(options.b, options.threads);
+
+    ReportOptions report_options;
+    report_options.title = fmt::format("dvrcompare: {} versus {}", a.name, b.name);
+    // The report always counts the default tolerances; --fail and --warn add theirs.
+    std::vector<double> &tolerances = report_options.image.tolerances;
+    const auto tolerance_index = [&](double t) {
+        const auto it = std::find(tolerances.begin(), tolerances.end(), t);
+        if (it != tolerances.end()) return static_cast<std::size_t>(it - tolerances.begin());
+        tolerances.push_back(t);
+        return tolerances.size() - 1;
+    };
+    const std::size_t fail_at = options.fail >= 0.0 ? tolerance_index(options.fail) : 0;
+    const std::size_t warn_at = options.warn >= 0.0 ? tolerance_index(options.warn) : 0;
+
+    const FrameComparison comparison = compare_frames(a.frame, b.frame, report_options);
+    const ReportSide side_a{a.name, a.resolved, &a.frame};
+    const ReportSide side_b{b.name, b.resolved, &b.frame};
+    nlohmann::json report = make_report_json(side_a, side_b, comparison, report_options);
+    report["a"]["source"] = fs::absolute(a.source).string();
+    report["b"]["source"] = fs::absolute(b.source).string();
+
+    const ImageMetrics &m = comparison.image_metrics;
+    const std::int64_t pixels = static_cast<std::int64_t>(m.width) * m.height;
+    int status = 0;
+    std::string verdict;
+    if (options.fail >= 0.0) {
+        const std::int64_t over = m.pixels_over_tolerance[fail_at];
+        const double percent =
+            pixels > 0 ? 100.0 * static_cast<double>(over) / static_cast<double>(pixels) : 0.0;
+        status = percent > options.fail_percent ? 1 : 0;
+        verdict = fmt::format("{}: {} pixels ({:.4g}%) differ by more than {:g} (allowed: {:g}%)",
+                              status ? "FAIL" : "PASS", over, percent, options.fail, options.fail_percent);
+    } else {
+        bool identical = true;
+        for (const ChannelMetrics &cm : m.channels) identical = identical && cm.identical();
+        status = identical ? 0 : 1;
+        verdict = identical ? "identical images" : "the images differ";
+    }
+    report["verdict"] = {{"status", status},
+                         {"text", verdict},
+                         {"fail", options.fail},
+                         {"fail_percent", options.fail_percent},
+                         {"warn", options.warn}};
+
+    write_directory_atomic(options.output_dir, [&](const fs::path &dir) {
+        write_report_json((dir / "report.json").string(), report);
+        write_report_html((dir / "report.html").string(), side_a, side_b, comparison, report_options);
+        if (m.width > 0 && m.height > 0) {
+            write_png((dir / "difference.png").string(),
+                      difference_image(a.frame.image, b.frame.image, report_options.magnify, false));
+            write_png((dir / "difference_signed.png").string(),
+                      difference_image(a.frame.image, b.frame.image, report_options.magnify, true));
+            write_exr((dir / "difference.exr").string(), signed_difference(a.frame.image, b.frame.image));
+        }
+        if (!comparison.layers.empty()) fs::create_directories(dir / "layers");
+        for (const LayerComparison &lc : comparison.layers) {
+            Layer layer = lc.difference.layer;
+            layer.name = lc.name;  // the channel keeps the metric's name; the file says it is A - B
+            write_layer_exr((dir / "layers" / (file_stem(lc.name) + ".difference.exr")).string(), layer);
+        }
+        if (a.rendered) write_render_directory((dir / "a").string(), *a.result);
+        if (b.rendered) write_render_directory((dir / "b").string(), *b.result);
+    });
+
+    print_summary(a, b, comparison);
+    if (options.warn >= 0.0 && m.pixels_over_tolerance[warn_at] > 0) {
+        fmt::print("WARNING: {} pixels differ by more than {:g}\n", m.pixels_over_tolerance[warn_at],
+                   options.warn);
+    }
+    fmt::print("{}\n", verdict);
+    fmt::print(
+        "wrote {}/report.html, report.json, difference.png, difference_signed.png, difference.exr{}{}\n",
+        fs::absolute(options.output_dir).string(), comparison.layers.empty() ? "" : ", layers/",
+        a.rendered || b.rendered ? ", render directories a/ b/ of the sides rendered here" : "");
+    return status;
+}
+
+}  // namespace dvr::cli
