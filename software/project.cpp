@@ -3,11 +3,13 @@
 #include "core/cell_geometry.h"
 #include "core/classification.h"
 #include "core/error.h"
+#include "core/grid_projection.h"
+#include "core/cell_shading.h"
 #include "software/cell_traversal.h"
 #include "software/compositor.h"
 #include "software/integrators.h"
 #include "software/scan_converter.h"
-#include "software/visibility_order.h"
+#include "core/visibility_order.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -17,52 +19,27 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace dvr {
 
 namespace {
 
-// Screen positions of grid points. Orthographic: an affine map evaluated in one fixed order, so a
-// grid point shared by neighbouring cells gets the same bits from each; perspective: the view's
-// projection of the grid point, likewise a function of the grid index alone.
-class GridProjection {
-  public:
-    GridProjection(const View &view, const Volume &volume) : view_(view), volume_(volume) {
-        orthographic_ = view.projection == Projection::orthographic;
-        if (orthographic_) {
-            ScreenPoint o = view.project(volume.origin);
-            base_ = {o.x, o.y};
-            for (int a = 0; a < 3; ++a) {
-                glm::dvec3 p = volume.origin;
-                p[a] += volume.spacing[a];
-                ScreenPoint s = view.project(p);
-                axis_[a] = glm::dvec2(s.x, s.y) - base_;
-            }
-        }
-    }
-    bool orthographic() const { return orthographic_; }
-    // Screen position and view depth (dot(p - eye, d)) of grid point (i, j, k).
-    glm::dvec3 operator()(int i, int j, int k) const {
-        if (orthographic_) {
-            glm::dvec2 s = base_ + ((double(i) * axis_[0] + double(j) * axis_[1]) + double(k) * axis_[2]);
-            return {s.x, s.y, 1.0};
-        }
-        ScreenPoint s = view_.project(volume_.grid_point(i, j, k));
-        return {s.x, s.y, s.view_depth};
-    }
-
-  private:
-    const View &view_;
-    const Volume &volume_;
-    bool orthographic_ = true;
-    glm::dvec2 base_{0.0};
-    glm::dvec2 axis_[3]{};
+struct GouraudValue {
+    glm::dvec4 rgba{0.0};
+    double t_front = 0.0, t_back = 0.0;
 };
 
 struct BandStats {
     std::int64_t fragments = 0;
     std::int64_t steps = 0;
+};
+
+// The "integrator" of polygon scan conversion: colours come from the vertices.
+struct PolygonShading {
+    CellFaceRule rule;
+    Polygonalization policy;
 };
 
 template <typename Acc, typename Integrator>
@@ -211,8 +188,6 @@ class VolumeScanConversion {
         const int W = view_.width;
         const PixelRect clip{0, band * rows, W, std::min(view_.height, (band + 1) * rows)};
         std::vector<PixelState<Acc>> pixels(size_t(W) * (clip.y1 - clip.y0));
-        std::vector<Span> spans;
-        std::vector<glm::dvec2> polygon;
         CellCorners corners;
         CellProjection projection;
 
@@ -230,7 +205,10 @@ class VolumeScanConversion {
                 cs[n] = {s.x, s.y};
             }
             if (near) {
-                render_near_cell(c, box, corners, clip, pixels, stats);
+                // Polygon projection cannot draw a cell reaching behind the eye; volume scan
+                // conversion clips each ray against it.
+                if constexpr (!std::is_same_v<Integrator, PolygonShading>)
+                    render_near_cell(c, box, corners, clip, pixels, stats);
                 continue;
             }
             if (grid_.orthographic()) {
@@ -244,7 +222,27 @@ class VolumeScanConversion {
                 projection = decompose_cell(cs, classify_faces(view_, box));
             }
 
-            // Procedure composite sub-volume: scan convert each projected polygon.
+            if constexpr (std::is_same_v<Integrator, PolygonShading>) {
+                polygon_scan_conversion(c, box, corners, projection, clip, pixels, stats);
+            } else {
+                volume_scan_conversion(c, box, corners, projection, clip, pixels, stats);
+            }
+        }
+
+        for (int y = clip.y0; y < clip.y1; ++y)
+            for (int x = 0; x < W; ++x)
+                image.at(x, y) = glm::vec4(pixels[size_t(y - clip.y0) * W + x].accumulated);
+    }
+
+    // Procedure composite sub-volume: scan convert each projected polygon and integrate between the
+    // front and back points at every covered pixel.
+    void volume_scan_conversion(const glm::ivec3 &c, const CellBox &box, const CellCorners &corners,
+                                const CellProjection &projection, const PixelRect &clip,
+                                std::vector<PixelState<Acc>> &pixels, BandStats &stats) const {
+        const int W = view_.width;
+        std::vector<Span> spans;
+        std::vector<glm::dvec2> polygon;
+        {
             for (const ProjectedPolygon &poly : projection.polygons) {
                 polygon.clear();
                 for (int id : poly.vertices) polygon.push_back(projection.vertex(id));
@@ -260,10 +258,124 @@ class VolumeScanConversion {
                     }
             }
         }
+    }
 
-        for (int y = clip.y0; y < clip.y1; ++y)
-            for (int x = 0; x < W; ++x)
-                image.at(x, y) = glm::vec4(pixels[size_t(y - clip.y0) * W + x].accumulated);
+    // Polygon scan conversion (coherent projection, DESIGN 9): the vertex colours of each projected
+    // polygon, Gouraud-interpolated in screen space over the triangles of the polygonalization
+    // policy (or over the whole polygon, scanline by scanline, for `quad`).
+    void polygon_scan_conversion(const glm::ivec3 &c, const CellBox &box, const CellCorners &corners,
+                                 const CellProjection &projection, const PixelRect &clip,
+                                 std::vector<PixelState<Acc>> &pixels, BandStats &stats) const {
+        const PolygonShading &shading = integrator_;
+        std::vector<ShadedPolygon> shaded =
+            shade_cell(projection, view_, box, corners, classifier_, shading.rule);
+        std::vector<Span> spans;
+        std::vector<glm::dvec2> pts;
+        for (const ShadedPolygon &sp : shaded) {
+            auto shade_pixel = [&](int x, int y, const GouraudValue &g) {
+                PixelState<Acc> &px = pixels[size_t(y - clip.y0) * view_.width + x];
+                if (px.terminated) return;
+                ++stats.fragments;
+                if (!px.has_entry) {
+                    std::optional<Interval> iv = intersect_box(view_.pixel_ray(x, y), box_);
+                    px.t_entry = iv ? std::min(iv->t_entry, g.t_front) : g.t_front;
+                    px.has_entry = true;
+                }
+                if (need_cells_) {
+                    Ray ray = view_.pixel_ray(x, y);
+                    if (px.cells_entered == 0) {
+                        px.last_cell = traversal_.cell_at(ray, px.t_entry);
+                        px.cells_entered = 1;
+                    }
+                    px.cells_entered += traversal_.cells_between(ray, px.last_cell, c);
+                    px.last_cell = c;
+                }
+                Step step;
+                step.t = g.t_back;
+                step.t_front = g.t_front;
+                step.t_back = g.t_back;
+                step.color = glm::clamp(g.rgba, 0.0, 1.0);
+                glm::dvec3 rgb = step.color.a > 0.0 ? glm::dvec3(step.color) / step.color.a : glm::dvec3(0.0);
+                step.sample = glm::vec4(glm::vec3(rgb), float(step.color.a));
+                ++stats.steps;
+                compositor_.composite(px, x, y, c, step);
+            };
+            if (shading.policy == Polygonalization::quad) {
+                gouraud_polygon(sp, clip, shade_pixel);
+                continue;
+            }
+            for (const std::array<int, 3> &tri : triangulate(sp, shading.policy))
+                gouraud_triangle(sp.vertices[tri[0]], sp.vertices[tri[1]], sp.vertices[tri[2]], clip, shade_pixel);
+        }
+    }
+
+    template <typename Shade>
+    void gouraud_triangle(const ShadedVertex &a, const ShadedVertex &b, const ShadedVertex &c,
+                          const PixelRect &clip, Shade &&shade) const {
+        glm::dvec2 p0 = scan_.snap(a.screen), p1 = scan_.snap(b.screen), p2 = scan_.snap(c.screen);
+        double area = (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
+        if (area == 0.0) return;
+        std::vector<Span> spans;
+        scan_.spans({p0, p1, p2}, clip, spans);
+        const double pc = view_.pixel_center;
+        for (const Span &s : spans)
+            for (int x = s.x_begin; x < s.x_end; ++x) {
+                glm::dvec2 q(x + pc, s.y + pc);
+                double w1 = ((q.x - p0.x) * (p2.y - p0.y) - (q.y - p0.y) * (p2.x - p0.x)) / area;
+                double w2 = ((p1.x - p0.x) * (q.y - p0.y) - (p1.y - p0.y) * (q.x - p0.x)) / area;
+                double w0 = 1.0 - w1 - w2;
+                GouraudValue g;
+                g.rgba = w0 * a.rgba + w1 * b.rgba + w2 * c.rgba;
+                g.t_front = w0 * a.t_front + w1 * b.t_front + w2 * c.t_front;
+                g.t_back = w0 * a.t_back + w1 * b.t_back + w2 * c.t_back;
+                shade(x, s.y, g);
+            }
+    }
+
+    // Scanline Gouraud over a whole convex polygon: attributes interpolated along the two edges a
+    // row crosses, then along the span (the result depends on the polygon's orientation on screen,
+    // the classic artefact of quad shading).
+    template <typename Shade>
+    void gouraud_polygon(const ShadedPolygon &sp, const PixelRect &clip, Shade &&shade) const {
+        const size_t n = sp.vertices.size();
+        std::vector<glm::dvec2> p(n);
+        for (size_t k = 0; k < n; ++k) p[k] = scan_.snap(sp.vertices[k].screen);
+        std::vector<Span> spans;
+        scan_.spans(p, clip, spans);
+        const double pc = view_.pixel_center;
+        for (const Span &s : spans) {
+            double yc = s.y + pc;
+            // the edge crossings of this row, with their interpolated attributes
+            GouraudValue side[2];
+            double xs[2];
+            int found = 0;
+            for (size_t k = 0; k < n && found < 2; ++k) {
+                size_t l = (k + 1) % n;
+                double y0 = p[k].y, y1 = p[l].y;
+                if (y0 == y1 || yc < std::min(y0, y1) || yc > std::max(y0, y1)) continue;
+                double w = (yc - y0) / (y1 - y0);
+                xs[found] = p[k].x + w * (p[l].x - p[k].x);
+                const ShadedVertex &a = sp.vertices[k], &b = sp.vertices[l];
+                side[found].rgba = a.rgba + w * (b.rgba - a.rgba);
+                side[found].t_front = a.t_front + w * (b.t_front - a.t_front);
+                side[found].t_back = a.t_back + w * (b.t_back - a.t_back);
+                ++found;
+            }
+            if (found < 2) continue;
+            if (xs[1] < xs[0]) {
+                std::swap(xs[0], xs[1]);
+                std::swap(side[0], side[1]);
+            }
+            double width = xs[1] - xs[0];
+            for (int x = s.x_begin; x < s.x_end; ++x) {
+                double w = width > 0.0 ? std::clamp((x + pc - xs[0]) / width, 0.0, 1.0) : 0.0;
+                GouraudValue g;
+                g.rgba = side[0].rgba + w * (side[1].rgba - side[0].rgba);
+                g.t_front = side[0].t_front + w * (side[1].t_front - side[0].t_front);
+                g.t_back = side[0].t_back + w * (side[1].t_back - side[0].t_back);
+                shade(x, s.y, g);
+            }
+        }
     }
 
     // A cell reaching behind the eye plane (perspective): its projection is unbounded, so each
@@ -353,6 +465,73 @@ Frame run_with_accumulator(const RenderSpec &spec, const Volume &volume, const I
 }
 
 }  // namespace
+
+Frame project_polygon_scan_conversion(const RenderSpec &spec, const Volume &volume, const ProjectOptions &options) {
+    const AlgorithmSpec &alg = spec.algorithm;
+    if (volume.dims.x < 2 || volume.dims.y < 2 || volume.dims.z < 2)
+        throw_input_error(volume.source, "the cell model needs at least 2 grid points per axis, got {}x{}x{}",
+                          volume.dims.x, volume.dims.y, volume.dims.z);
+    Classifier classifier(spec.transfer_function, alg.interpolation, alg.color_interpolation);
+    PolygonShading shading{alg.cell_face_rule, alg.polygonalization};
+    auto body = [&]() -> Frame {
+        Frame frame = run_with_accumulator(spec, volume, shading, classifier, options);
+        if (spec.metrics.vertex_records) frame.vertex_records = coherent_projection_vertex_records(spec, volume);
+        return frame;
+    };
+    if (options.threads > 0) {
+        tbb::task_arena arena(options.threads);
+        return arena.execute(body);
+    }
+    return body();
+}
+
+std::vector<VertexRecord> coherent_projection_vertex_records(const RenderSpec &spec, const Volume &volume) {
+    const AlgorithmSpec &alg = spec.algorithm;
+    Classifier classifier(spec.transfer_function, alg.interpolation, alg.color_interpolation);
+    std::vector<VertexRecord> records;
+    for_each_projected_cell(spec, volume, [&](const glm::ivec3 &c, const CellBox &box, const CellCorners &corners,
+                                              const CellProjection &projection) {
+        append_vertex_records(c, shade_cell(projection, spec.view, box, corners, classifier, alg.cell_face_rule),
+                              records);
+    });
+    return records;
+}
+
+void for_each_projected_cell(const RenderSpec &spec, const Volume &volume, const ProjectedCellVisitor &visit) {
+    const AlgorithmSpec &alg = spec.algorithm;
+    Classifier classifier(spec.transfer_function, alg.interpolation, alg.color_interpolation);
+    const TransferFunction &tf = spec.transfer_function;
+    GridProjection grid(spec.view, volume);
+    VisibilityOrder order = cell_visibility_order(spec.view, volume);
+    CellCorners corners;
+    for (int k : order.axis[2])
+        for (int j : order.axis[1])
+            for (int i : order.axis[0]) {
+                glm::ivec3 c(i, j, k);
+                for (int n = 0; n < 8; ++n)
+                    corners.values[n] = volume.at(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+                bool transparent = true;
+                if (alg.interpolation == Interpolation::data) {
+                    float lo = *std::min_element(corners.values, corners.values + 8);
+                    float hi = *std::max_element(corners.values, corners.values + 8);
+                    transparent = tf.transparent_over(lo, hi);
+                } else {
+                    for (int n = 0; n < 8; ++n) transparent = transparent && tf.evaluate(corners.values[n]).a <= 0.0f;
+                }
+                if (transparent) continue;
+                std::array<glm::dvec2, kCellCorners> cs;
+                bool near = false;
+                for (int n = 0; n < kCellCorners; ++n) {
+                    glm::dvec3 s = grid(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+                    if (!(s.z > 0.0)) near = true;
+                    cs[n] = {s.x, s.y};
+                }
+                if (near) continue;
+                if (alg.interpolation == Interpolation::color) classifier.classify_corners(corners);
+                CellBox box = cell_box(volume, c);
+                visit(c, box, corners, decompose_cell(cs, classify_faces(spec.view, box)));
+            }
+}
 
 Frame project_volume_scan_conversion(const RenderSpec &spec, const Volume &volume, const ProjectOptions &options) {
     const AlgorithmSpec &alg = spec.algorithm;

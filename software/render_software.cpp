@@ -17,6 +17,7 @@ Frame render_software(const RenderSpec &spec, const Volume &volume, CompositeObs
         case Preset::reference:
             return project_volume_scan_conversion(spec, volume, options);
         case Preset::coherent_projection:
+            return project_polygon_scan_conversion(spec, volume, options);
         case Preset::splatting:
             break;
     }

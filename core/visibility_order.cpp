@@ -1,4 +1,4 @@
-#include "software/visibility_order.h"
+#include "core/visibility_order.h"
 
 #include <algorithm>
 #include <cmath>

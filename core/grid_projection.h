@@ -1,0 +1,49 @@
+// GridProjection: the screen positions of grid points, a function of the grid index alone, so a
+// grid point shared by neighbouring cells gets the same bits from each (and the software base and
+// the GL path get the same bits too). Orthographic: an affine map evaluated in one fixed order;
+// perspective: the view's projection of the grid point.
+#pragma once
+
+#include "core/view.h"
+#include "core/volume.h"
+
+#include <glm/glm.hpp>
+
+namespace dvr {
+
+class GridProjection {
+  public:
+    GridProjection(const View &view, const Volume &volume) : view_(&view), volume_(&volume) {
+        orthographic_ = view.projection == Projection::orthographic;
+        if (orthographic_) {
+            ScreenPoint o = view.project(volume.origin);
+            base_ = {o.x, o.y};
+            for (int a = 0; a < 3; ++a) {
+                glm::dvec3 p = volume.origin;
+                p[a] += volume.spacing[a];
+                ScreenPoint s = view.project(p);
+                axis_[a] = glm::dvec2(s.x, s.y) - base_;
+            }
+        }
+    }
+    bool orthographic() const { return orthographic_; }
+    // Screen position (x, y) and view depth dot(p - eye, d) (z; 1 for orthographic views) of grid
+    // point (i, j, k).
+    glm::dvec3 operator()(int i, int j, int k) const {
+        if (orthographic_) {
+            glm::dvec2 s = base_ + ((double(i) * axis_[0] + double(j) * axis_[1]) + double(k) * axis_[2]);
+            return {s.x, s.y, 1.0};
+        }
+        ScreenPoint s = view_->project(volume_->grid_point(i, j, k));
+        return {s.x, s.y, s.view_depth};
+    }
+
+  private:
+    const View *view_;
+    const Volume *volume_;
+    bool orthographic_ = true;
+    glm::dvec2 base_{0.0};
+    glm::dvec2 axis_[3]{};
+};
+
+}  // namespace dvr
