@@ -1,8 +1,16 @@
 // dvrcompare probe SPEC --pixel X,Y | --cell I,J,K -o DIR: renders the spec with the probe added to
 // its metrics, prints the probe as a table and writes DIR/probe.json, DIR/probe.csv and pictures:
 // for a pixel, the contributing cells seen from the side (the paper's Fig. 5 d/e), absolute and
-// additive alpha, as SVG and PNG, framing the whole volume and (*_cells) zoomed onto the cells; for a cell, its data probe (its contribution on every pixel) as EXR
-// layers and colormapped PNGs. DIR is written whole or not at all.
+// additive alpha, as SVG and PNG, framing the whole volume and (*_cells) zoomed onto the cells; for a cell,
+// its data probe (its contribution on every pixel) as EXR layers and colormapped PNGs. DIR is written whole
+// or not at all.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
 #include "apps/commands.h"
 #include "compare/colormap.h"
 #include "compare/contribution_metrics.h"
@@ -11,13 +19,6 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/volume_io.h"
-
-#include <fmt/format.h>
-
-#include <filesystem>
-#include <fstream>
-#include <random>
-#include <sstream>
 
 namespace dvr::cli {
 
@@ -53,23 +54,26 @@ std::string pixel_probe_csv(const PixelProbeResult &probe) {
         "additive_r,additive_g,additive_b,additive_a\n";
     int order = 0;
     for (const CellContribution &c : probe.contributions) {
-        out += fmt::format("{},{},{},{},{},{},{},{},{}\n", order++, c.cell.x, c.cell.y, c.cell.z, number(c.t_front),
-                           number(c.t_back), c.steps, rgba_columns(c.absolute), rgba_columns(c.additive()));
+        out += fmt::format("{},{},{},{},{},{},{},{},{}\n", order++, c.cell.x, c.cell.y, c.cell.z,
+                           number(c.t_front), number(c.t_back), c.steps, rgba_columns(c.absolute),
+                           rgba_columns(c.additive()));
     }
     return out;
 }
 
 void print_pixel_probe(const PixelProbeResult &probe, const glm::vec4 &pixel) {
-    fmt::print("pixel ({}, {}): {} steps in {} cells, {} contributing (front to back)\n", probe.pixel.x, probe.pixel.y,
-               probe.steps, probe.cells_with_steps, probe.contributions.size());
+    fmt::print("pixel ({}, {}): {} steps in {} cells, {} contributing (front to back)\n", probe.pixel.x,
+               probe.pixel.y, probe.steps, probe.cells_with_steps, probe.contributions.size());
     fmt::print("{:>4}  {:>16}  {:>10}  {:>10}  {:>35}  {:>35}\n", "#", "cell", "t_front", "t_back",
                "absolute r g b a", "additive r g b a");
-    auto rgba = [](const glm::dvec4 &v) { return fmt::format("{:8.5f} {:8.5f} {:8.5f} {:8.5f}", v.x, v.y, v.z, v.w); };
+    auto rgba = [](const glm::dvec4 &v) {
+        return fmt::format("{:8.5f} {:8.5f} {:8.5f} {:8.5f}", v.x, v.y, v.z, v.w);
+    };
     int order = 0;
     for (const CellContribution &c : probe.contributions) {
         fmt::print("{:>4}  {:>16}  {:>10.4f}  {:>10.4f}  {:>35}  {:>35}\n", order++,
-                   fmt::format("({}, {}, {})", c.cell.x, c.cell.y, c.cell.z), c.t_front, c.t_back, rgba(c.absolute),
-                   rgba(c.additive()));
+                   fmt::format("({}, {}, {})", c.cell.x, c.cell.y, c.cell.z), c.t_front, c.t_back,
+                   rgba(c.absolute), rgba(c.additive()));
     }
     fmt::print("{:>76}  {:>35}\n", "sum of additive", rgba(probe.additive_sum()));
     fmt::print("{:>76}  {:>35}\n", "rendered pixel", rgba(glm::dvec4(pixel)));
@@ -104,7 +108,8 @@ void write_pixel_probe(const fs::path &dir, const RenderResult &result, const Vo
 std::string cell_probe_csv(const CellProbeResult &probe) {
     std::string out = "quantity,channel,average,min,max,standard_deviation\n";
     static const char *const kChannels[4] = {"r", "g", "b", "a"};
-    for (const auto &[name, stats] : {std::pair{"absolute", &probe.absolute}, std::pair{"additive", &probe.additive}}) {
+    for (const auto &[name, stats] :
+         {std::pair{"absolute", &probe.absolute}, std::pair{"additive", &probe.additive}}) {
         for (int c = 0; c < 4; ++c) {
             const ChannelStatistics &s = stats->channels[c];
             out += fmt::format("{},{},{},{},{},{}\n", name, kChannels[c], number(s.average), number(s.min),
@@ -117,25 +122,29 @@ std::string cell_probe_csv(const CellProbeResult &probe) {
 void print_cell_probe(const CellProbeResult &probe) {
     fmt::print("cell ({}, {}, {}): contributes to {} pixels\n", probe.cell.x, probe.cell.y, probe.cell.z,
                probe.pixel_count);
-    fmt::print("{:>10}  {:>7}  {:>12}  {:>12}  {:>12}  {:>12}\n", "", "channel", "average", "min", "max", "std dev");
+    fmt::print("{:>10}  {:>7}  {:>12}  {:>12}  {:>12}  {:>12}\n", "", "channel", "average", "min", "max",
+               "std dev");
     static const char *const kChannels[4] = {"r", "g", "b", "a"};
-    for (const auto &[name, stats] : {std::pair{"absolute", &probe.absolute}, std::pair{"additive", &probe.additive}}) {
+    for (const auto &[name, stats] :
+         {std::pair{"absolute", &probe.absolute}, std::pair{"additive", &probe.additive}}) {
         for (int c = 0; c < 4; ++c) {
             const ChannelStatistics &s = stats->channels[c];
-            fmt::print("{:>10}  {:>7}  {:>12.6g}  {:>12.6g}  {:>12.6g}  {:>12.6g}\n", c == 0 ? name : "", kChannels[c],
-                       s.average, s.min, s.max, s.standard_deviation);
+            fmt::print("{:>10}  {:>7}  {:>12.6g}  {:>12.6g}  {:>12.6g}  {:>12.6g}\n", c == 0 ? name : "",
+                       kChannels[c], s.average, s.min, s.max, s.standard_deviation);
         }
     }
     const ContributionSpread &s = probe.spread;
-    fmt::print("spread of the additive alpha: total {:.6g}, centroid ({:.3f}, {:.3f}), radius {:.3f} px, "
-               "coefficient of variation {:.4g}\n",
-               s.total_additive_alpha, s.centroid.x, s.centroid.y, s.radius, s.coefficient_of_variation);
+    fmt::print(
+        "spread of the additive alpha: total {:.6g}, centroid ({:.3f}, {:.3f}), radius {:.3f} px, "
+        "coefficient of variation {:.4g}\n",
+        s.total_additive_alpha, s.centroid.x, s.centroid.y, s.radius, s.coefficient_of_variation);
     if (probe.pixel_count > 0) {
         fmt::print("pixels x {}..{}, y {}..{}\n", s.lower.x, s.upper.x, s.lower.y, s.upper.y);
     }
 }
 
-void write_cell_probe(const fs::path &dir, const RenderResult &result, const CellProbeResult &probe, int data_index) {
+void write_cell_probe(const fs::path &dir, const RenderResult &result, const CellProbeResult &probe,
+                      int data_index) {
     nlohmann::json json = {{"spec", result.spec.source_file},
                            {"preset", to_string(result.spec.algorithm.preset)},
                            {"cell_probe", probe.to_json()}};
@@ -155,7 +164,8 @@ void write_cell_probe(const fs::path &dir, const RenderResult &result, const Cel
 template <typename Write>
 void write_directory(const std::string &dir, Write write) {
     const fs::path target = fs::absolute(dir);
-    if (fs::exists(target) && !fs::is_directory(target)) throw_input_error(dir, "exists and is not a directory");
+    if (fs::exists(target) && !fs::is_directory(target))
+        throw_input_error(dir, "exists and is not a directory");
     if (fs::is_directory(target) && !fs::is_empty(target) && !fs::exists(target / "probe.json")) {
         throw_input_error(dir, "exists and is not a probe directory (no probe.json); not replacing it");
     }
@@ -163,7 +173,8 @@ void write_directory(const std::string &dir, Write write) {
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw_input_error(target.parent_path().string(), "cannot create directory: {}", ec.message());
     std::random_device random;
-    const fs::path temp = target.parent_path() / fmt::format(".{}.tmp-{:08x}", target.filename().string(), random());
+    const fs::path temp =
+        target.parent_path() / fmt::format(".{}.tmp-{:08x}", target.filename().string(), random());
     fs::create_directories(temp);
     try {
         write(temp);
@@ -179,7 +190,8 @@ void write_directory(const std::string &dir, Write write) {
 
 int probe(const ProbeOptions &options) {
     const bool by_pixel = options.pixel.size() == 2, by_cell = options.cell.size() == 3;
-    if (by_pixel == by_cell) throw_input_error("dvrcompare probe", "give exactly one of --pixel X,Y and --cell I,J,K");
+    if (by_pixel == by_cell)
+        throw_input_error("dvrcompare probe", "give exactly one of --pixel X,Y and --cell I,J,K");
     RenderSpec spec = parse_spec_file(options.spec);
     // The probe is added to whatever the spec already asks for; its results are the last entries.
     const int pixel_index = static_cast<int>(spec.metrics.pixel_probe.size());
@@ -199,15 +211,19 @@ int probe(const ProbeOptions &options) {
         const PixelProbeResult probe =
             PixelProbeResult::from_json(result.frame.probes.at("pixel_probe").at(pixel_index));
         print_pixel_probe(probe, result.frame.image.at(probe.pixel.x, probe.pixel.y));
-        write_directory(options.output_dir, [&](const fs::path &dir) { write_pixel_probe(dir, result, volume, probe); });
+        write_directory(options.output_dir,
+                        [&](const fs::path &dir) { write_pixel_probe(dir, result, volume, probe); });
         fmt::print("wrote {}/probe.json, probe.csv, probe_{{absolute,additive}}{{,_cells}}.{{svg,png}}\n",
                    fs::absolute(options.output_dir).string());
     } else {
-        const CellProbeResult probe = CellProbeResult::from_json(result.frame.probes.at("cell_probe").at(cell_index));
+        const CellProbeResult probe =
+            CellProbeResult::from_json(result.frame.probes.at("cell_probe").at(cell_index));
         print_cell_probe(probe);
-        write_directory(options.output_dir, [&](const fs::path &dir) { write_cell_probe(dir, result, probe, data_index); });
-        fmt::print("wrote {}/probe.json, probe.csv, data_probe_absolute.exr/.png, data_probe_additive.exr/.png\n",
-                   fs::absolute(options.output_dir).string());
+        write_directory(options.output_dir,
+                        [&](const fs::path &dir) { write_cell_probe(dir, result, probe, data_index); });
+        fmt::print(
+            "wrote {}/probe.json, probe.csv, data_probe_absolute.exr/.png, data_probe_additive.exr/.png\n",
+            fs::absolute(options.output_dir).string());
     }
     return 0;
 }

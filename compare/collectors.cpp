@@ -1,10 +1,10 @@
 #include "compare/collectors.h"
 
-#include "core/error.h"
-
 #include <fmt/format.h>
 
 #include <stdexcept>
+
+#include "core/error.h"
 
 namespace dvr {
 
@@ -29,8 +29,8 @@ MetricCollection::MetricCollection(const RenderSpec &spec)
     thresholds_.reserve(metrics.threshold.size());
     for (std::size_t n = 0; n < metrics.threshold.size(); ++n) {
         const ThresholdSpec &threshold = metrics.threshold[n];
-        Condition condition =
-            Condition::parse(threshold.condition, fmt::format("{}: metrics.threshold[{}].condition", where, n));
+        Condition condition = Condition::parse(threshold.condition,
+                                               fmt::format("{}: metrics.threshold[{}].condition", where, n));
         thresholds_.emplace_back(static_cast<int>(n), std::move(condition), threshold.on, width_, height_);
     }
     for (std::size_t n = 0; n < metrics.pixel_probe.size(); ++n) {
@@ -41,9 +41,12 @@ MetricCollection::MetricCollection(const RenderSpec &spec)
                               width_, height_, width_ - 1, height_ - 1);
         }
     }
-    if (!metrics.pixel_probe.empty()) pixel_probe_ = std::make_unique<PixelProbe>(metrics.pixel_probe, width_, height_);
-    for (const glm::ivec3 &cell : metrics.cell_probe) cell_probe_maps_.push_back(map_of_cell(cell_maps_, cell, width_, height_));
-    for (const glm::ivec3 &cell : metrics.data_probe) data_probe_maps_.push_back(map_of_cell(cell_maps_, cell, width_, height_));
+    if (!metrics.pixel_probe.empty())
+        pixel_probe_ = std::make_unique<PixelProbe>(metrics.pixel_probe, width_, height_);
+    for (const glm::ivec3 &cell : metrics.cell_probe)
+        cell_probe_maps_.push_back(map_of_cell(cell_maps_, cell, width_, height_));
+    for (const glm::ivec3 &cell : metrics.data_probe)
+        data_probe_maps_.push_back(map_of_cell(cell_maps_, cell, width_, height_));
 }
 
 void MetricCollection::on_step(const CompositeEvent &event) {

@@ -3,16 +3,15 @@
 // then writes their layers into Frame::layers and the probes into Frame::probes.
 #pragma once
 
+#include <glm/glm.hpp>
+#include <memory>
+#include <vector>
+
 #include "compare/contribution_metrics.h"
 #include "compare/threshold_metrics.h"
 #include "core/frame.h"
 #include "core/spec.h"
 #include "software/composite_event.h"
-
-#include <glm/glm.hpp>
-
-#include <memory>
-#include <vector>
 
 namespace dvr {
 

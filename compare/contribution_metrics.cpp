@@ -1,12 +1,12 @@
 #include "compare/contribution_metrics.h"
 
-#include "compare/threshold_metrics.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "compare/threshold_metrics.h"
 
 namespace dvr {
 
@@ -20,7 +20,9 @@ double number_from(const nlohmann::json &v) { return v.is_null() ? kUndefined : 
 glm::dvec4 rgba_from(const nlohmann::json &v) {
     return glm::dvec4(number_from(v.at(0)), number_from(v.at(1)), number_from(v.at(2)), number_from(v.at(3)));
 }
-glm::ivec3 ivec3_from(const nlohmann::json &v) { return glm::ivec3(v.at(0).get<int>(), v.at(1).get<int>(), v.at(2).get<int>()); }
+glm::ivec3 ivec3_from(const nlohmann::json &v) {
+    return glm::ivec3(v.at(0).get<int>(), v.at(1).get<int>(), v.at(2).get<int>());
+}
 glm::ivec2 ivec2_from(const nlohmann::json &v) { return glm::ivec2(v.at(0).get<int>(), v.at(1).get<int>()); }
 bool nonzero(const glm::dvec4 &v) { return v.x != 0.0 || v.y != 0.0 || v.z != 0.0 || v.w != 0.0; }
 
@@ -160,8 +162,10 @@ nlohmann::json CellProbeResult::to_json() const {
               {"centroid", {number(spread.centroid.x), number(spread.centroid.y)}},
               {"radius", number(spread.radius)},
               {"coefficient_of_variation", number(spread.coefficient_of_variation)},
-              {"lower", pixel_count > 0 ? nlohmann::json{spread.lower.x, spread.lower.y} : nlohmann::json(nullptr)},
-              {"upper", pixel_count > 0 ? nlohmann::json{spread.upper.x, spread.upper.y} : nlohmann::json(nullptr)}}}};
+              {"lower",
+               pixel_count > 0 ? nlohmann::json{spread.lower.x, spread.lower.y} : nlohmann::json(nullptr)},
+              {"upper",
+               pixel_count > 0 ? nlohmann::json{spread.upper.x, spread.upper.y} : nlohmann::json(nullptr)}}}};
 }
 
 CellProbeResult CellProbeResult::from_json(const nlohmann::json &json) {
@@ -172,13 +176,14 @@ CellProbeResult CellProbeResult::from_json(const nlohmann::json &json) {
     for (int c = 0; c < 4; ++c) {
         for (auto [key, stats] : {std::pair{"absolute", &r.absolute}, std::pair{"additive", &r.additive}}) {
             const nlohmann::json &s = json.at(key).at(kNames[c]);
-            stats->channels[c] = {number_from(s.at("average")), number_from(s.at("min")), number_from(s.at("max")),
-                                  number_from(s.at("standard_deviation"))};
+            stats->channels[c] = {number_from(s.at("average")), number_from(s.at("min")),
+                                  number_from(s.at("max")), number_from(s.at("standard_deviation"))};
         }
     }
     const nlohmann::json &spread = json.at("spread");
     r.spread.total_additive_alpha = number_from(spread.at("total_additive_alpha"));
-    r.spread.centroid = glm::dvec2(number_from(spread.at("centroid").at(0)), number_from(spread.at("centroid").at(1)));
+    r.spread.centroid =
+        glm::dvec2(number_from(spread.at("centroid").at(0)), number_from(spread.at("centroid").at(1)));
     r.spread.radius = number_from(spread.at("radius"));
     r.spread.coefficient_of_variation = number_from(spread.at("coefficient_of_variation"));
     if (!spread.at("lower").is_null()) {
@@ -195,7 +200,8 @@ template <typename Value>
 RgbaStatistics statistics(const CellContributionMap &map, std::int64_t count, Value value) {
     RgbaStatistics out;
     if (count == 0) return out;
-    glm::dvec4 sum(0.0), lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    glm::dvec4 sum(0.0), lo(std::numeric_limits<double>::infinity()),
+        hi(-std::numeric_limits<double>::infinity());
     for (int y = 0; y < map.height(); ++y) {
         for (int x = 0; x < map.width(); ++x) {
             if (!map.contributes(x, y)) continue;
@@ -277,8 +283,10 @@ std::vector<Layer> data_probe_layers(const CellContributionMap &map, int index) 
     layers.reserve(10);
     layers.emplace_back(fmt::format("data_probe{}_absolute", index), w, h, kNotContributing);
     layers.emplace_back(fmt::format("data_probe{}_additive", index), w, h, kNotContributing);
-    for (char c : kChannels) layers.emplace_back(fmt::format("data_probe{}_absolute_{}", index, c), w, h, kNotContributing);
-    for (char c : kChannels) layers.emplace_back(fmt::format("data_probe{}_additive_{}", index, c), w, h, kNotContributing);
+    for (char c : kChannels)
+        layers.emplace_back(fmt::format("data_probe{}_absolute_{}", index, c), w, h, kNotContributing);
+    for (char c : kChannels)
+        layers.emplace_back(fmt::format("data_probe{}_additive_{}", index, c), w, h, kNotContributing);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             if (!map.contributes(x, y)) continue;

@@ -8,16 +8,15 @@
 // Accumulators: a cell's composite is float64 over the steps' float32 RGBA; statistics are float64.
 #pragma once
 
-#include "core/image.h"
-#include "software/composite_event.h"
-
-#include <glm/glm.hpp>
-#include <nlohmann/json.hpp>
-
 #include <array>
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <vector>
+
+#include "core/image.h"
+#include "software/composite_event.h"
 
 namespace dvr {
 
@@ -28,9 +27,9 @@ inline constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
 // One contributing cell of a probed pixel.
 struct CellContribution {
     glm::ivec3 cell{0};
-    double t_front = 0.0;  // the cell's part of the ray: t_front of its first step,
-    double t_back = 0.0;   // t_back of its last
-    int steps = 0;         // composite steps in the cell (1 for a cell segment or a splat)
+    double t_front = 0.0;                // the cell's part of the ray: t_front of its first step,
+    double t_back = 0.0;                 // t_back of its last
+    int steps = 0;                       // composite steps in the cell (1 for a cell segment or a splat)
     glm::dvec4 absolute{0.0};            // C_cell,i
     glm::dvec4 accumulated_before{0.0};  // the pixel's accumulated RGBA in front of the cell
     glm::dvec4 additive() const { return (1.0 - accumulated_before.w) * absolute; }
@@ -38,10 +37,10 @@ struct CellContribution {
 
 struct PixelProbeResult {
     glm::ivec2 pixel{0};
-    int steps = 0;                 // composite steps of the pixel, zero-alpha ones included
-    int cells_with_steps = 0;      // cells holding at least one step (contributing or not)
-    double t_entry = kUndefined;   // the ray's entry into the volume box; undefined without steps
-    glm::dvec4 composite{0.0};     // the pixel's accumulated RGBA after its last step (float32, as composited)
+    int steps = 0;                // composite steps of the pixel, zero-alpha ones included
+    int cells_with_steps = 0;     // cells holding at least one step (contributing or not)
+    double t_entry = kUndefined;  // the ray's entry into the volume box; undefined without steps
+    glm::dvec4 composite{0.0};    // the pixel's accumulated RGBA after its last step (float32, as composited)
     std::vector<CellContribution> contributions;  // the contributing cells, front to back
 
     glm::dvec4 additive_sum() const;  // sum of the additive contributions (float64)
@@ -105,7 +104,9 @@ class CellContributionMap {
 
     bool contributes(int x, int y) const;
     glm::dvec4 absolute(int x, int y) const { return entry(x, y).absolute; }
-    glm::dvec4 additive(int x, int y) const { return (1.0 - entry(x, y).alpha_before) * entry(x, y).absolute; }
+    glm::dvec4 additive(int x, int y) const {
+        return (1.0 - entry(x, y).alpha_before) * entry(x, y).absolute;
+    }
     int steps(int x, int y) const { return entry(x, y).steps; }
     std::int64_t contributing_pixel_count() const;
 

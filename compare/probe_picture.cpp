@@ -1,8 +1,5 @@
 #include "compare/probe_picture.h"
 
-#include "compare/colormap.h"
-#include "compare/svg_text.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -10,6 +7,9 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+
+#include "compare/colormap.h"
+#include "compare/svg_text.h"
 
 namespace dvr {
 
@@ -22,7 +22,9 @@ ProbeGeometry probe_geometry(const View &view, const Volume &volume, DataModel m
     return g;
 }
 
-const char *to_string(ContributionKind kind) { return kind == ContributionKind::absolute ? "absolute" : "additive"; }
+const char *to_string(ContributionKind kind) {
+    return kind == ContributionKind::absolute ? "absolute" : "additive";
+}
 
 namespace {
 
@@ -64,7 +66,8 @@ Polygon convex_hull(Polygon points) {
 
 std::array<glm::dvec3, 8> box_corners(const glm::dvec3 &lower, const glm::dvec3 &upper) {
     std::array<glm::dvec3, 8> c;
-    for (int n = 0; n < 8; ++n) c[n] = glm::dvec3(n & 1 ? upper.x : lower.x, n & 2 ? upper.y : lower.y, n & 4 ? upper.z : lower.z);
+    for (int n = 0; n < 8; ++n)
+        c[n] = glm::dvec3(n & 1 ? upper.x : lower.x, n & 2 ? upper.y : lower.y, n & 4 ? upper.z : lower.z);
     return c;
 }
 
@@ -87,14 +90,17 @@ struct Scene {
     glm::dvec2 arrow_from{0.0}, arrow_to{0.0};
     double value_max = 0.0;
     double scale = 1.0;  // canvas pixels per world unit
-    glm::dvec2 plot_lower{0.0}, plot_upper{0.0};  // the plot area: the volume, cells, ray and arrow are clipped to it
+    glm::dvec2 plot_lower{0.0},
+        plot_upper{0.0};  // the plot area: the volume, cells, ray and arrow are clipped to it
 };
 
 Scene layout(const PixelProbeResult &probe, const ProbeGeometry &g, const ProbePictureOptions &options) {
     const View &view = g.view;
     const glm::dvec3 d = view.direction(), u = view.upward(), r = view.right();
     // Side coordinates: (depth along d, height along u), relative to the eye.
-    auto side = [&](const glm::dvec3 &p) { return glm::dvec2(glm::dot(p - view.eye, d), glm::dot(p - view.eye, u)); };
+    auto side = [&](const glm::dvec3 &p) {
+        return glm::dvec2(glm::dot(p - view.eye, d), glm::dot(p - view.eye, u));
+    };
 
     Scene s;
     s.width = options.width;
@@ -119,7 +125,8 @@ Scene layout(const PixelProbeResult &probe, const ProbeGeometry &g, const ProbeP
         }
         CellShape shape;
         shape.cell = c.cell;
-        shape.value = options.kind == ContributionKind::absolute ? c.absolute[channel] : c.additive()[channel];
+        shape.value =
+            options.kind == ContributionKind::absolute ? c.absolute[channel] : c.additive()[channel];
         shape.side_depth = glm::dot(centre - view.eye, r);
         cells.push_back(shape);
         cells_side.push_back(convex_hull(points));
@@ -174,7 +181,9 @@ Scene layout(const PixelProbeResult &probe, const ProbeGeometry &g, const ProbeP
     s.scale = std::min(plot_w / (hi.x - lo.x), plot_h / (hi.y - lo.y));
     const glm::dvec2 offset(kMargin + 0.5 * (plot_w - s.scale * (hi.x - lo.x)),
                             kTitleBand + 0.5 * (plot_h - s.scale * (hi.y - lo.y)));
-    auto canvas = [&](const glm::dvec2 &p) { return glm::dvec2(offset.x + s.scale * (p.x - lo.x), offset.y + s.scale * (hi.y - p.y)); };
+    auto canvas = [&](const glm::dvec2 &p) {
+        return glm::dvec2(offset.x + s.scale * (p.x - lo.x), offset.y + s.scale * (hi.y - p.y));
+    };
     auto to_canvas = [&](const Polygon &poly) {
         Polygon out;
         for (const glm::dvec2 &p : poly) out.push_back(canvas(p));
@@ -184,18 +193,21 @@ Scene layout(const PixelProbeResult &probe, const ProbeGeometry &g, const ProbeP
     s.box = to_canvas(box_side);
     for (std::size_t n = 0; n < cells.size(); ++n) {
         cells[n].hull = to_canvas(cells_side[n]);
-        cells[n].colour = colormap_color(s.value_max > 0.0 ? cells[n].value / s.value_max : 0.0, Colormap::viridis);
+        cells[n].colour =
+            colormap_color(s.value_max > 0.0 ? cells[n].value / s.value_max : 0.0, Colormap::viridis);
     }
     // Far to near for the side viewer at +r; ties keep front-to-back order.
-    std::stable_sort(cells.begin(), cells.end(), [](const CellShape &a, const CellShape &b) { return a.side_depth < b.side_depth; });
+    std::stable_sort(cells.begin(), cells.end(),
+                     [](const CellShape &a, const CellShape &b) { return a.side_depth < b.side_depth; });
     s.cells = std::move(cells);
     s.ray_from = canvas(ray_from_side);
     s.ray_to = canvas(ray_to_side);
     s.arrow_from = canvas(arrow_from_side);
     s.arrow_to = canvas(ray_from_side);
-    s.title = fmt::format("pixel ({}, {}): {} contribution, channel {}; {} contributing cell{} of {} on the ray",
-                          probe.pixel.x, probe.pixel.y, to_string(options.kind), kChannelNames[channel],
-                          probe.contributions.size(), probe.contributions.size() == 1 ? "" : "s", probe.cells_with_steps);
+    s.title = fmt::format(
+        "pixel ({}, {}): {} contribution, channel {}; {} contributing cell{} of {} on the ray", probe.pixel.x,
+        probe.pixel.y, to_string(options.kind), kChannelNames[channel], probe.contributions.size(),
+        probe.contributions.size() == 1 ? "" : "s", probe.cells_with_steps);
     return s;
 }
 
@@ -240,7 +252,8 @@ struct Canvas {
     }
     void set(int x, int y, const glm::vec3 &c) {
         unsigned char *px = &rgb[(static_cast<std::size_t>(y) * width + x) * 3];
-        for (int k = 0; k < 3; ++k) px[k] = static_cast<unsigned char>(std::lround(255.0 * std::clamp(c[k], 0.0f, 1.0f)));
+        for (int k = 0; k < 3; ++k)
+            px[k] = static_cast<unsigned char>(std::lround(255.0 * std::clamp(c[k], 0.0f, 1.0f)));
     }
     // Fills a convex polygon (either orientation): the pixels whose centres lie inside or on an edge.
     void fill(const Polygon &poly, const glm::vec3 &colour) {
@@ -271,7 +284,9 @@ struct Canvas {
             }
         }
     }
-    void line(const glm::dvec2 &a, const glm::dvec2 &b, double w, const glm::vec3 &colour) { fill(thick_line(a, b, w), colour); }
+    void line(const glm::dvec2 &a, const glm::dvec2 &b, double w, const glm::vec3 &colour) {
+        fill(thick_line(a, b, w), colour);
+    }
     void outline(const Polygon &poly, double w, const glm::vec3 &colour) {
         for (std::size_t i = 0; i < poly.size(); ++i) line(poly[i], poly[(i + 1) % poly.size()], w, colour);
     }
@@ -292,40 +307,50 @@ std::string probe_picture_svg(const PixelProbeResult &probe, const ProbeGeometry
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
         "font-family=\"sans-serif\" font-size=\"12\">\n",
         s.width, s.height);
-    svg += fmt::format("<rect width=\"{}\" height=\"{}\" fill=\"{}\"/>\n", s.width, s.height, hex(kBackground));
+    svg +=
+        fmt::format("<rect width=\"{}\" height=\"{}\" fill=\"{}\"/>\n", s.width, s.height, hex(kBackground));
     svg += fmt::format("<text x=\"{}\" y=\"21\">{}</text>\n", kMargin, xml_escape(s.title));
     // Clip ids are global in an HTML page holding several pictures: derive one from the content.
-    const std::string clip_id = fmt::format("probe_clip_{:016x}", fnv1a_hash(s.title + points_attribute(s.box)));
-    svg += fmt::format("<defs><clipPath id=\"{}\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n",
-                       clip_id, s.plot_lower.x, s.plot_lower.y, s.plot_upper.x - s.plot_lower.x, s.plot_upper.y - s.plot_lower.y);
+    const std::string clip_id =
+        fmt::format("probe_clip_{:016x}", fnv1a_hash(s.title + points_attribute(s.box)));
+    svg += fmt::format(
+        "<defs><clipPath id=\"{}\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n",
+        clip_id, s.plot_lower.x, s.plot_lower.y, s.plot_upper.x - s.plot_lower.x,
+        s.plot_upper.y - s.plot_lower.y);
     svg += fmt::format("<g clip-path=\"url(#{})\">\n", clip_id);
-    svg += fmt::format("<polygon points=\"{}\" fill=\"{}\" stroke=\"{}\"/>\n", points_attribute(s.box), hex(kBoxFill),
-                       hex(kBoxStroke));
+    svg += fmt::format("<polygon points=\"{}\" fill=\"{}\" stroke=\"{}\"/>\n", points_attribute(s.box),
+                       hex(kBoxFill), hex(kBoxStroke));
     svg += fmt::format("<g stroke=\"{}\" stroke-width=\"0.5\">\n", hex(kCellStroke));
     for (const CellShape &c : s.cells) {
-        svg += fmt::format("<polygon points=\"{}\" fill=\"{}\"><title>cell ({}, {}, {}): {:.6g}</title></polygon>\n",
-                           points_attribute(c.hull), hex(c.colour), c.cell.x, c.cell.y, c.cell.z, c.value);
+        svg += fmt::format(
+            "<polygon points=\"{}\" fill=\"{}\"><title>cell ({}, {}, {}): {:.6g}</title></polygon>\n",
+            points_attribute(c.hull), hex(c.colour), c.cell.x, c.cell.y, c.cell.z, c.value);
     }
     svg += "</g>\n";
     if (s.has_ray) {
-        svg += fmt::format("<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\" stroke-width=\"1\" "
-                           "stroke-dasharray=\"5 3\"/>\n",
-                           s.ray_from.x, s.ray_from.y, s.ray_to.x, s.ray_to.y, hex(kRayColour));
+        svg += fmt::format(
+            "<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\" stroke-width=\"1\" "
+            "stroke-dasharray=\"5 3\"/>\n",
+            s.ray_from.x, s.ray_from.y, s.ray_to.x, s.ray_to.y, hex(kRayColour));
     }
     const Polygon head = arrowhead(s.arrow_from, s.arrow_to, 12.0);
     const glm::dvec2 shaft_end = 0.5 * (head[1] + head[2]);
-    svg += fmt::format("<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\" stroke-width=\"3\"/>\n",
-                       s.arrow_from.x, s.arrow_from.y, shaft_end.x, shaft_end.y, hex(kArrowColour));
+    svg += fmt::format(
+        "<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\" stroke-width=\"3\"/>\n",
+        s.arrow_from.x, s.arrow_from.y, shaft_end.x, shaft_end.y, hex(kArrowColour));
     svg += fmt::format("<polygon points=\"{}\" fill=\"{}\"/>\n", points_attribute(head), hex(kArrowColour));
     svg += "</g>\n";
-    svg += fmt::format("<text x=\"{:.2f}\" y=\"{:.2f}\" font-size=\"11\" fill=\"{}\">viewing direction</text>\n",
-                       s.arrow_from.x, s.arrow_from.y - 8.0, hex(kArrowColour));
+    svg +=
+        fmt::format("<text x=\"{:.2f}\" y=\"{:.2f}\" font-size=\"11\" fill=\"{}\">viewing direction</text>\n",
+                    s.arrow_from.x, s.arrow_from.y - 8.0, hex(kArrowColour));
     const std::string label = fmt::format("{} contribution", to_string(options.kind));
-    svg += fmt::format("<g transform=\"translate({}, {})\">\n{}</g>\n", kMargin - 20.0, s.height - kBottomBand + 8.0,
-                       colorbar_svg(0.0, s.value_max, Colormap::viridis, label));
-    svg += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\" font-size=\"11\" fill=\"#555\">side view: depth along "
-                       "the viewing direction to the right, the view's up vector up ({:.4g} px per world unit)</text>\n",
-                       s.width - kMargin, s.height - 10, s.scale);
+    svg +=
+        fmt::format("<g transform=\"translate({}, {})\">\n{}</g>\n", kMargin - 20.0,
+                    s.height - kBottomBand + 8.0, colorbar_svg(0.0, s.value_max, Colormap::viridis, label));
+    svg += fmt::format(
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"end\" font-size=\"11\" fill=\"#555\">side view: depth along "
+        "the viewing direction to the right, the view's up vector up ({:.4g} px per world unit)</text>\n",
+        s.width - kMargin, s.height - 10, s.scale);
     svg += "</svg>\n";
     return svg;
 }
@@ -340,7 +365,8 @@ std::vector<unsigned char> probe_picture_rgb(const PixelProbeResult &probe, cons
     canvas.outline(s.box, 1.0, kBoxStroke);
     for (const CellShape &c : s.cells) {
         canvas.fill(c.hull, c.colour);
-        if (polygon_extent(c.hull) > 6.0) canvas.outline(c.hull, 1.0, kCellStroke);  // edges only where cells are large
+        if (polygon_extent(c.hull) > 6.0)
+            canvas.outline(c.hull, 1.0, kCellStroke);  // edges only where cells are large
     }
     if (s.has_ray) canvas.line(s.ray_from, s.ray_to, 1.0, kRayColour);
     const Polygon head = arrowhead(s.arrow_from, s.arrow_to, 12.0);
@@ -352,10 +378,15 @@ std::vector<unsigned char> probe_picture_rgb(const PixelProbeResult &probe, cons
     const double bar_x = kMargin, bar_y = s.height - kBottomBand + 24.0, bar_w = 256.0, bar_h = 14.0;
     for (int x = 0; x < static_cast<int>(bar_w); ++x) {
         const glm::vec3 c = colormap_color((x + 0.5) / bar_w, Colormap::viridis);
-        canvas.fill({{bar_x + x, bar_y}, {bar_x + x + 1, bar_y}, {bar_x + x + 1, bar_y + bar_h}, {bar_x + x, bar_y + bar_h}}, c);
+        canvas.fill({{bar_x + x, bar_y},
+                     {bar_x + x + 1, bar_y},
+                     {bar_x + x + 1, bar_y + bar_h},
+                     {bar_x + x, bar_y + bar_h}},
+                    c);
     }
-    canvas.outline({{bar_x, bar_y}, {bar_x + bar_w, bar_y}, {bar_x + bar_w, bar_y + bar_h}, {bar_x, bar_y + bar_h}}, 1.0,
-                   glm::vec3(0.27f));
+    canvas.outline(
+        {{bar_x, bar_y}, {bar_x + bar_w, bar_y}, {bar_x + bar_w, bar_y + bar_h}, {bar_x, bar_y + bar_h}}, 1.0,
+        glm::vec3(0.27f));
     return canvas.rgb;
 }
 

@@ -4,22 +4,21 @@
 // as 8-bit RGB pixels for a PNG (the same drawing, without text).
 #pragma once
 
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
 #include "compare/contribution_metrics.h"
 #include "core/view.h"
 #include "core/volume.h"
-
-#include <glm/glm.hpp>
-
-#include <string>
-#include <vector>
 
 namespace dvr {
 
 // Where cells lie in the world: cell (i, j, k) is the box cell_lower + (i, j, k) * cell_size, size
 // cell_size (the cell model: cell_lower = origin; the voxel model: origin - spacing / 2).
 struct ProbeGeometry {
-    View view;     // finalized
-    Box box;       // the volume's box for the data model
+    View view;  // finalized
+    Box box;    // the volume's box for the data model
     glm::dvec3 cell_lower{0.0};
     glm::dvec3 cell_size{1.0};
 };

@@ -3,17 +3,16 @@
 // cells entered, the eye distance and the volume distance. Pixels that never reach it stay NaN.
 #pragma once
 
+#include <cmath>
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
+#include <vector>
+
 #include "core/condition.h"
 #include "core/image.h"
 #include "core/spec.h"
 #include "software/composite_event.h"
-
-#include <glm/glm.hpp>
-#include <nlohmann/json.hpp>
-
-#include <cmath>
-#include <cstdint>
-#include <vector>
 
 namespace dvr {
 

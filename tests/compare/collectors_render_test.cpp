@@ -1,14 +1,14 @@
 // The collectors on a real rendering: the slab (a constant volume viewed along an axis with
 // raycast), whose threshold metrics, pixel probe, cell probe and data probe are known by hand, and
 // the same results for one thread and two.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
 #include "compare/collectors.h"
 #include "core/generators.h"
 #include "software/render_software.h"
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include <cmath>
 
 namespace dvr {
 namespace {
@@ -21,7 +21,8 @@ RenderSpec slab_spec() {
     const nlohmann::json document = {
         {"volume", {{"generator", "constant"}, {"size", {9, 9, 9}}, {"value", 1.0}}},
         {"transfer_function",
-         {{"points", {{0.0, 1.0, 0.5, 0.25, 0.2}, {2.0, 1.0, 0.5, 0.25, 0.2}}}, {"opacity_unit_length", 1.0}}},
+         {{"points", {{0.0, 1.0, 0.5, 0.25, 0.2}, {2.0, 1.0, 0.5, 0.25, 0.2}}},
+          {"opacity_unit_length", 1.0}}},
         {"view",
          {{"projection", "orthographic"},
           {"eye", {4.0, 4.0, 20.0}},

@@ -3,11 +3,10 @@
 // every event's numbers independently of any renderer.
 #pragma once
 
-#include "software/composite_event.h"
-
 #include <glm/glm.hpp>
-
 #include <vector>
+
+#include "software/composite_event.h"
 
 namespace dvr::testing {
 
@@ -16,7 +15,8 @@ struct StepSpec {
     double t_front = 0.0;
     double t_back = 0.0;
     glm::vec4 sample{0.0f};  // (r, g, b, alpha), not premultiplied
-    int empty_cells_before = 0;  // cells entered, but holding no step, between the previous step's cell and this one
+    int empty_cells_before =
+        0;  // cells entered, but holding no step, between the previous step's cell and this one
 };
 
 struct PixelStream {

@@ -2,9 +2,7 @@
 // contribution = the cell's own composite, additive contributions summing to the pixel's colour; the
 // cell probe's statistics and spread against direct computation; the data probe's layers; the same
 // results whatever threads deliver the pixels.
-#include "compare/collectors.h"
 #include "compare/contribution_metrics.h"
-#include "composite_stream.h"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +10,9 @@
 #include <map>
 #include <random>
 #include <thread>
+
+#include "compare/collectors.h"
+#include "composite_stream.h"
 
 namespace dvr {
 namespace {
@@ -23,15 +24,18 @@ using testing::StepSpec;
 // A ray through `cells` cells along +x with `steps_per_cell[c]` regular samples of dt each; cells in
 // `transparent` have zero-alpha samples. Colours and alphas from a fixed seed.
 std::vector<StepSpec> regular_ray(const std::vector<int> &steps_per_cell, const std::vector<int> &transparent,
-                                  double t_entry, double dt, unsigned seed, glm::ivec3 first_cell = glm::ivec3(0, 1, 2)) {
+                                  double t_entry, double dt, unsigned seed,
+                                  glm::ivec3 first_cell = glm::ivec3(0, 1, 2)) {
     std::mt19937 random(seed);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
     std::vector<StepSpec> steps;
     double t = t_entry;
     for (std::size_t c = 0; c < steps_per_cell.size(); ++c) {
-        const bool clear = std::find(transparent.begin(), transparent.end(), static_cast<int>(c)) != transparent.end();
+        const bool clear =
+            std::find(transparent.begin(), transparent.end(), static_cast<int>(c)) != transparent.end();
         for (int k = 0; k < steps_per_cell[c]; ++k) {
-            const glm::vec4 sample(unit(random), unit(random), unit(random), clear ? 0.0f : 0.3f * unit(random));
+            const glm::vec4 sample(unit(random), unit(random), unit(random),
+                                   clear ? 0.0f : 0.3f * unit(random));
             steps.push_back({first_cell + glm::ivec3(static_cast<int>(c), 0, 0), t, t + dt, sample, 0});
             t += dt;
         }
@@ -64,7 +68,8 @@ std::vector<std::vector<CompositeEvent>> runs_by_cell(const std::vector<Composit
 TEST(PixelProbe, CellsFrontToBackWithOwnAndAdditiveContributions) {
     const std::vector<int> steps_per_cell = {3, 1, 4, 2, 2, 3, 1, 4};
     const std::vector<int> transparent = {2, 5};
-    const PixelStream stream = make_pixel_stream(3, 1, 0.75, regular_ray(steps_per_cell, transparent, 0.75, 0.3, 7));
+    const PixelStream stream =
+        make_pixel_stream(3, 1, 0.75, regular_ray(steps_per_cell, transparent, 0.75, 0.3, 7));
     // Another pixel's events must not enter the probe.
     const PixelStream other = make_pixel_stream(2, 1, 0.75, regular_ray({2, 2}, {}, 0.75, 0.3, 8));
 
@@ -87,7 +92,8 @@ TEST(PixelProbe, CellsFrontToBackWithOwnAndAdditiveContributions) {
     ASSERT_EQ(runs.size(), 8u);
     std::size_t listed = 0;
     for (std::size_t c = 0; c < runs.size(); ++c) {
-        if (std::find(transparent.begin(), transparent.end(), static_cast<int>(c)) != transparent.end()) continue;
+        if (std::find(transparent.begin(), transparent.end(), static_cast<int>(c)) != transparent.end())
+            continue;
         const CellContribution &got = r.contributions[listed++];
         const auto &run = runs[c];
         EXPECT_EQ(got.cell, run.front().cell);
@@ -101,7 +107,8 @@ TEST(PixelProbe, CellsFrontToBackWithOwnAndAdditiveContributions) {
         // the float32 accumulated alpha of each step. Equal to (1 - a_acc,old) C_cell in exact
         // arithmetic; the float32 accumulator rounds each of at most 4 steps by 2^-24 relative, so 1e-6.
         glm::dvec4 additive(0.0);
-        for (const CompositeEvent &e : run) additive += (1.0 - double(e.accumulated_before.w)) * glm::dvec4(e.absolute);
+        for (const CompositeEvent &e : run)
+            additive += (1.0 - double(e.accumulated_before.w)) * glm::dvec4(e.absolute);
         for (int ch = 0; ch < 4; ++ch) {
             EXPECT_NEAR(got.absolute[ch], absolute[ch], 1e-12) << "cell " << c << " channel " << ch;
             EXPECT_NEAR(got.additive()[ch], additive[ch], 1e-6) << "cell " << c << " channel " << ch;
@@ -158,7 +165,8 @@ std::vector<PixelStream> probe_streams() {
             const int front = (x + 2 * y) % 4;
             for (int c = 0; c < front; ++c, t += 0.5) {
                 steps.push_back({glm::ivec3(c, 3, 4) - glm::ivec3(4, 0, 0), t, t + 0.5,
-                                 glm::vec4(unit(random), unit(random), unit(random), 0.4f * unit(random)), 0});
+                                 glm::vec4(unit(random), unit(random), unit(random), 0.4f * unit(random)),
+                                 0});
             }
             const bool covers = (x + y) % 3 != 0;
             if (covers) {
@@ -166,12 +174,15 @@ std::vector<PixelStream> probe_streams() {
                 const bool clear = x == 4 && y == 3;
                 for (int k = 0; k < n; ++k, t += 0.25) {
                     steps.push_back({kProbed, t, t + 0.25,
-                                     glm::vec4(unit(random), unit(random), unit(random), clear ? 0.0f : 0.5f * unit(random)), 0});
+                                     glm::vec4(unit(random), unit(random), unit(random),
+                                               clear ? 0.0f : 0.5f * unit(random)),
+                                     0});
                 }
             }
             for (int c = 0; c < 2; ++c, t += 0.5) {
                 steps.push_back({glm::ivec3(3 + c, 3, 4), t, t + 0.5,
-                                 glm::vec4(unit(random), unit(random), unit(random), 0.4f * unit(random)), 0});
+                                 glm::vec4(unit(random), unit(random), unit(random), 0.4f * unit(random)),
+                                 0});
             }
             streams.push_back(make_pixel_stream(x, y, 1.0 + 0.1 * x, steps));
         }
@@ -180,7 +191,8 @@ std::vector<PixelStream> probe_streams() {
 }
 
 struct Expected {
-    std::map<std::pair<int, int>, std::pair<glm::dvec4, glm::dvec4>> per_pixel;  // (x, y) -> (absolute, additive)
+    std::map<std::pair<int, int>, std::pair<glm::dvec4, glm::dvec4>>
+        per_pixel;  // (x, y) -> (absolute, additive)
 };
 
 // The probed cell's contributions, straight from the events.
@@ -305,7 +317,8 @@ TEST(DataProbe, LayersHoldTheCellsContributionAndNaNElsewhere) {
         for (int x = 0; x < kWidth; ++x) {
             const auto it = expected.per_pixel.find({x, y});
             if (it == expected.per_pixel.end()) {
-                for (const Layer &layer : layers) EXPECT_TRUE(std::isnan(layer.at(x, y))) << layer.name << " " << x << "," << y;
+                for (const Layer &layer : layers)
+                    EXPECT_TRUE(std::isnan(layer.at(x, y))) << layer.name << " " << x << "," << y;
                 continue;
             }
             const auto &[absolute, additive] = it->second;
@@ -357,7 +370,8 @@ TEST(MetricCollection, ProbesFromTwoThreadsEqualSerial) {
     for (std::size_t l = 0; l < serial_frame.layers.size(); ++l) {
         const auto &a = serial_frame.layers[l].values, &b = threaded_frame.layers[l].values;
         for (std::size_t p = 0; p < a.size(); ++p) {
-            EXPECT_TRUE((std::isnan(a[p]) && std::isnan(b[p])) || a[p] == b[p]) << serial_frame.layers[l].name;
+            EXPECT_TRUE((std::isnan(a[p]) && std::isnan(b[p])) || a[p] == b[p])
+                << serial_frame.layers[l].name;
         }
     }
 
@@ -370,7 +384,8 @@ TEST(MetricCollection, ProbesFromTwoThreadsEqualSerial) {
     EXPECT_EQ(serial_frame.layers[10].name, "data_probe1_absolute");
     // The cell probe and data probe of the same cell agree (they share one map).
     EXPECT_EQ(probes["cell_probe"][0]["pixel_count"], probes["data_probe"][1]["pixel_count"]);
-    EXPECT_EQ(serial->cell_probe_results()[0].pixel_count, static_cast<std::int64_t>(expected_contributions(streams).per_pixel.size()));
+    EXPECT_EQ(serial->cell_probe_results()[0].pixel_count,
+              static_cast<std::int64_t>(expected_contributions(streams).per_pixel.size()));
     // The probes read back from their JSON, also through text (as from probes.json).
     for (const nlohmann::json &j : probes["pixel_probe"]) {
         EXPECT_EQ(PixelProbeResult::from_json(j).to_json(), j);

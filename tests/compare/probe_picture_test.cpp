@@ -1,11 +1,12 @@
 // The pixel probe picture on a hand-built probe of three cells along an axis-aligned ray: each cell
 // drawn in its colormap colour, in front-to-back order from left to right, the arrow and the titles.
-#include "compare/colormap.h"
 #include "compare/probe_picture.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "compare/colormap.h"
 
 namespace dvr {
 namespace {
@@ -57,7 +58,8 @@ Found find_colour(const std::vector<unsigned char> &rgb, int width, const glm::v
     auto byte = [](float v) { return static_cast<unsigned char>(std::lround(255.0 * v)); };
     Found f;
     for (std::size_t p = 0; p * 3 < rgb.size(); ++p) {
-        if (rgb[3 * p] == byte(colour.x) && rgb[3 * p + 1] == byte(colour.y) && rgb[3 * p + 2] == byte(colour.z)) {
+        if (rgb[3 * p] == byte(colour.x) && rgb[3 * p + 1] == byte(colour.y) &&
+            rgb[3 * p + 2] == byte(colour.z)) {
             ++f.count;
             f.x += static_cast<double>(p % width);
             f.y += static_cast<double>(p / width);
@@ -114,12 +116,14 @@ TEST(ProbePicture, AbsoluteScaleAndSvgContent) {
     const std::string svg = probe_picture_svg(probe, geometry, options);
     EXPECT_EQ(svg.rfind("<svg", 0), 0u);
     EXPECT_NE(svg.find("</svg>\n"), std::string::npos);
-    EXPECT_NE(svg.find("pixel (3, 3): absolute contribution, channel a; 3 contributing cells of 4"), std::string::npos);
+    EXPECT_NE(svg.find("pixel (3, 3): absolute contribution, channel a; 3 contributing cells of 4"),
+              std::string::npos);
     EXPECT_NE(svg.find("viewing direction"), std::string::npos);
     // Absolute alphas 0.2, 0.625, 0.3333: the middle cell is the largest and gets the top colour.
     EXPECT_NE(svg.find("cell (1, 1, 2): 0.625"), std::string::npos);
     std::size_t polygons = 0;
-    for (std::size_t at = svg.find("<polygon"); at != std::string::npos; at = svg.find("<polygon", at + 1)) ++polygons;
+    for (std::size_t at = svg.find("<polygon"); at != std::string::npos; at = svg.find("<polygon", at + 1))
+        ++polygons;
     EXPECT_EQ(polygons, 5u);  // the volume outline, three cells, the arrowhead
 }
 

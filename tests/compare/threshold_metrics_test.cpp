@@ -1,14 +1,15 @@
 // Threshold metrics (DESIGN 11) on hand-built event streams: the slab's closed form, "not reached",
 // `on: sample`, zero-alpha steps, and the same layers whatever threads deliver the pixels.
-#include "compare/collectors.h"
 #include "compare/threshold_metrics.h"
-#include "composite_stream.h"
-#include "core/error.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <thread>
+
+#include "compare/collectors.h"
+#include "composite_stream.h"
+#include "core/error.h"
 
 namespace dvr {
 namespace {
@@ -49,7 +50,8 @@ TEST(ThresholdMetric, SlabClosedForm) {
 
         ThresholdMetric metric(0, Condition::parse("a >= " + std::to_string(c.threshold), "test"),
                                ThresholdOn::accumulated, 3, 2);
-        const PixelStream stream = make_slab_stream(1, 1, n, t_entry, length, glm::vec4(1.0f, 0.5f, 0.25f, c.alpha));
+        const PixelStream stream =
+            make_slab_stream(1, 1, n, t_entry, length, glm::vec4(1.0f, 0.5f, 0.25f, c.alpha));
         for (const CompositeEvent &e : stream.events) metric.on_step(e);
 
         ASSERT_TRUE(metric.reached(1, 1));
@@ -86,7 +88,8 @@ TEST(ThresholdMetric, OnSampleTestsTheStepsOwnRgba) {
     // 2); the sample alpha first reaches 0.5 at step 4.
     std::vector<StepSpec> steps;
     const float alphas[] = {0.4f, 0.4f, 0.4f, 0.6f};
-    for (int k = 0; k < 4; ++k) steps.push_back({glm::ivec3(0, 0, k), 1.0 + k, 2.0 + k, glm::vec4(0.5f, 0.0f, 0.0f, alphas[k]), 0});
+    for (int k = 0; k < 4; ++k)
+        steps.push_back({glm::ivec3(0, 0, k), 1.0 + k, 2.0 + k, glm::vec4(0.5f, 0.0f, 0.0f, alphas[k]), 0});
     const PixelStream stream = make_pixel_stream(0, 0, 1.0, steps);
     ThresholdMetric accumulated(0, Condition::parse("a >= 0.5", "test"), ThresholdOn::accumulated, 1, 1);
     ThresholdMetric sample(1, Condition::parse("a >= 0.5", "test"), ThresholdOn::sample, 1, 1);
@@ -117,7 +120,8 @@ TEST(ThresholdMetric, CombinedConditionOnColourAndOpacity) {
     // Red slab of alpha 0.1: accumulated (r, a) = (1 - 0.9^k, 1 - 0.9^k) * (0.5, 1). "r >= 0.2 && a >=
     // 0.1": a >= 0.1 at k = 1 (0.1), r >= 0.2 needs 1 - 0.9^k >= 0.4, k = 5 (0.40951).
     const PixelStream stream = make_slab_stream(0, 0, 20, 0.0, 1.0, glm::vec4(0.5f, 0.0f, 0.0f, 0.1f));
-    ThresholdMetric metric(0, Condition::parse("r >= 0.2 && a >= 0.1", "test"), ThresholdOn::accumulated, 1, 1);
+    ThresholdMetric metric(0, Condition::parse("r >= 0.2 && a >= 0.1", "test"), ThresholdOn::accumulated, 1,
+                           1);
     for (const CompositeEvent &e : stream.events) metric.on_step(e);
     EXPECT_EQ(metric.cells().at(0, 0), 5.0f);
 }
@@ -148,7 +152,8 @@ std::vector<PixelStream> image_streams(int width, int height) {
     for (int y = 0; y < height; ++y) {
         for (int x = 0; x < width; ++x) {
             const float alpha = 0.02f + 0.01f * static_cast<float>((x * 7 + y * 3) % 11);
-            streams.push_back(make_slab_stream(x, y, 10 + x + y, 0.1 * y, 0.25 + 0.05 * x, glm::vec4(0.9f, 0.3f, 0.1f, alpha)));
+            streams.push_back(make_slab_stream(x, y, 10 + x + y, 0.1 * y, 0.25 + 0.05 * x,
+                                               glm::vec4(0.9f, 0.3f, 0.1f, alpha)));
         }
     }
     return streams;
@@ -157,7 +162,8 @@ std::vector<PixelStream> image_streams(int width, int height) {
 TEST(MetricCollection, SameLayersFromTwoThreads) {
     const int width = 6, height = 5;
     RenderSpec spec = spec_with(width, height);
-    spec.metrics.threshold = {{"a >= 0.2", ThresholdOn::accumulated}, {"r >= 0.3 || a >= 0.9", ThresholdOn::accumulated},
+    spec.metrics.threshold = {{"a >= 0.2", ThresholdOn::accumulated},
+                              {"r >= 0.3 || a >= 0.9", ThresholdOn::accumulated},
                               {"a >= 0.07", ThresholdOn::sample}};
     const std::vector<PixelStream> streams = image_streams(width, height);
 
@@ -238,7 +244,8 @@ TEST(MetricCollection, MalformedConditionNamesTheKey) {
         make_collectors(spec);
         FAIL() << "no error";
     } catch (const InputError &e) {
-        EXPECT_NE(std::string(e.what()).find("scene.json: metrics.threshold[1].condition"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("scene.json: metrics.threshold[1].condition"), std::string::npos)
+            << e.what();
     }
 }
 
