@@ -159,16 +159,21 @@ void write_cell_probe(const fs::path &dir, const RenderResult &result, const Cel
     }
 }
 
-// Writes into a temporary sibling of `dir`, then renames it into place, so DIR is complete or absent.
 // An existing DIR is replaced only when it is empty or a probe directory (holds probe.json).
-template <typename Write>
-void write_directory(const std::string &dir, Write write) {
+void check_output_directory(const std::string &dir) {
     const fs::path target = fs::absolute(dir);
     if (fs::exists(target) && !fs::is_directory(target))
         throw_input_error(dir, "exists and is not a directory");
     if (fs::is_directory(target) && !fs::is_empty(target) && !fs::exists(target / "probe.json")) {
         throw_input_error(dir, "exists and is not a probe directory (no probe.json); not replacing it");
     }
+}
+
+// Writes into a temporary sibling of `dir`, then renames it into place, so DIR is complete or absent.
+template <typename Write>
+void write_directory(const std::string &dir, Write write) {
+    check_output_directory(dir);
+    const fs::path target = fs::absolute(dir);
     std::error_code ec;
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw_input_error(target.parent_path().string(), "cannot create directory: {}", ec.message());
@@ -192,6 +197,7 @@ int probe(const ProbeOptions &options) {
     const bool by_pixel = options.pixel.size() == 2, by_cell = options.cell.size() == 3;
     if (by_pixel == by_cell)
         throw_input_error("dvrcompare probe", "give exactly one of --pixel X,Y and --cell I,J,K");
+    check_output_directory(options.output_dir);  // before the rendering, not after
     RenderSpec spec = parse_spec_file(options.spec);
     // The probe is added to whatever the spec already asks for; its results are the last entries.
     const int pixel_index = static_cast<int>(spec.metrics.pixel_probe.size());

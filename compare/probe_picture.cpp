@@ -41,6 +41,10 @@ const glm::vec3 kCellStroke(0.13f);
 const glm::vec3 kRayColour(0.2f);
 const glm::vec3 kArrowColour(0.902f, 0.333f, 0.051f);  // orange: the paper's arrows are yellow on black
 
+// Cells smaller than this on the canvas (a large volume seen whole) are drawn enlarged about their
+// centre to this size, so that every contributing cell stays visible.
+constexpr double kMinimumCellPixels = 4.0;
+
 // Andrew's monotone chain; counter-clockwise in a y-up frame, duplicates dropped.
 Polygon convex_hull(Polygon points) {
     std::sort(points.begin(), points.end(), [](const glm::dvec2 &a, const glm::dvec2 &b) {
@@ -71,6 +75,21 @@ std::array<glm::dvec3, 8> box_corners(const glm::dvec3 &lower, const glm::dvec3 
     return c;
 }
 
+// The polygon scaled about its vertex mean so that its smaller bounding-box side is at least `size`.
+Polygon at_least(Polygon poly, double size) {
+    if (poly.empty()) return poly;
+    glm::dvec2 lo(poly[0]), hi(poly[0]), centre(0.0);
+    for (const glm::dvec2 &p : poly) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+        centre += p / static_cast<double>(poly.size());
+    }
+    const double extent = std::min(hi.x - lo.x, hi.y - lo.y);
+    if (extent >= size || extent <= 0.0) return poly;
+    for (glm::dvec2 &p : poly) p = centre + (size / extent) * (p - centre);
+    return poly;
+}
+
 struct CellShape {
     glm::ivec3 cell{0};
     double value = 0.0;
@@ -90,8 +109,8 @@ struct Scene {
     glm::dvec2 arrow_from{0.0}, arrow_to{0.0};
     double value_max = 0.0;
     double scale = 1.0;  // canvas pixels per world unit
-    glm::dvec2 plot_lower{0.0},
-        plot_upper{0.0};  // the plot area: the volume, cells, ray and arrow are clipped to it
+    // The plot area: the volume, cells, ray and arrow are clipped to it.
+    glm::dvec2 plot_lower{0.0}, plot_upper{0.0};
 };
 
 Scene layout(const PixelProbeResult &probe, const ProbeGeometry &g, const ProbePictureOptions &options) {
@@ -192,7 +211,7 @@ Scene layout(const PixelProbeResult &probe, const ProbeGeometry &g, const ProbeP
 
     s.box = to_canvas(box_side);
     for (std::size_t n = 0; n < cells.size(); ++n) {
-        cells[n].hull = to_canvas(cells_side[n]);
+        cells[n].hull = at_least(to_canvas(cells_side[n]), kMinimumCellPixels);
         cells[n].colour =
             colormap_color(s.value_max > 0.0 ? cells[n].value / s.value_max : 0.0, Colormap::viridis);
     }
@@ -320,6 +339,12 @@ std::string probe_picture_svg(const PixelProbeResult &probe, const ProbeGeometry
     svg += fmt::format("<g clip-path=\"url(#{})\">\n", clip_id);
     svg += fmt::format("<polygon points=\"{}\" fill=\"{}\" stroke=\"{}\"/>\n", points_attribute(s.box),
                        hex(kBoxFill), hex(kBoxStroke));
+    if (s.has_ray) {
+        svg += fmt::format(
+            "<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\" stroke-width=\"1\" "
+            "stroke-dasharray=\"5 3\"/>\n",
+            s.ray_from.x, s.ray_from.y, s.ray_to.x, s.ray_to.y, hex(kRayColour));
+    }
     svg += fmt::format("<g stroke=\"{}\" stroke-width=\"0.5\">\n", hex(kCellStroke));
     for (const CellShape &c : s.cells) {
         svg += fmt::format(
@@ -327,12 +352,6 @@ std::string probe_picture_svg(const PixelProbeResult &probe, const ProbeGeometry
             points_attribute(c.hull), hex(c.colour), c.cell.x, c.cell.y, c.cell.z, c.value);
     }
     svg += "</g>\n";
-    if (s.has_ray) {
-        svg += fmt::format(
-            "<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\" stroke-width=\"1\" "
-            "stroke-dasharray=\"5 3\"/>\n",
-            s.ray_from.x, s.ray_from.y, s.ray_to.x, s.ray_to.y, hex(kRayColour));
-    }
     const Polygon head = arrowhead(s.arrow_from, s.arrow_to, 12.0);
     const glm::dvec2 shaft_end = 0.5 * (head[1] + head[2]);
     svg += fmt::format(
@@ -363,12 +382,12 @@ std::vector<unsigned char> probe_picture_rgb(const PixelProbeResult &probe, cons
     canvas.clip_upper = glm::ivec2(glm::ceil(s.plot_upper));
     canvas.fill(s.box, kBoxFill);
     canvas.outline(s.box, 1.0, kBoxStroke);
+    if (s.has_ray) canvas.line(s.ray_from, s.ray_to, 1.0, kRayColour);  // under the cells
     for (const CellShape &c : s.cells) {
         canvas.fill(c.hull, c.colour);
         if (polygon_extent(c.hull) > 6.0)
             canvas.outline(c.hull, 1.0, kCellStroke);  // edges only where cells are large
     }
-    if (s.has_ray) canvas.line(s.ray_from, s.ray_to, 1.0, kRayColour);
     const Polygon head = arrowhead(s.arrow_from, s.arrow_to, 12.0);
     canvas.line(s.arrow_from, 0.5 * (head[1] + head[2]), 3.0, kArrowColour);
     canvas.fill(head, kArrowColour);

@@ -38,7 +38,8 @@ struct ProbePictureOptions {
 
 // The side view looks along -r (the view's right vector), from the +r side: the viewing direction d
 // runs left to right and the view's up vector u points up; equal scales on both axes. Cells are drawn
-// far to near from that side viewer; the colour scale runs from 0 to the largest contribution of the
+// far to near from that side viewer, over the ray, and enlarged to 4 canvas pixels where they would
+// be smaller (a large volume seen whole); the colour scale runs from 0 to the largest contribution of the
 // channel over the probe's cells.
 std::string probe_picture_svg(const PixelProbeResult &probe, const ProbeGeometry &geometry,
                               const ProbePictureOptions &options);
