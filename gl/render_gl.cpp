@@ -8,23 +8,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <mutex>
 
 namespace dvr {
 
 namespace {
-
-const char *preset_name(Preset preset) {
-    switch (preset) {
-        case Preset::raycast: return "raycast";
-        case Preset::raycast_cellface: return "raycast_cellface";
-        case Preset::volume_texture: return "volume_texture";
-        case Preset::shear_warp: return "shear_warp";
-        case Preset::coherent_projection: return "coherent_projection";
-        case Preset::splatting: return "splatting";
-        case Preset::reference: return "reference";
-    }
-    return "?";
-}
 
 // The checks every gl renderer shares.
 void check_common(const RenderSpec &spec, const Volume &volume) {
@@ -45,15 +33,17 @@ void check_common(const RenderSpec &spec, const Volume &volume) {
     if (spec.algorithm.preset == Preset::raycast || spec.algorithm.preset == Preset::volume_texture) {
         if (spec.volume.data_model != DataModel::cell)
             throw_input_error("volume.data_model", "preset {} on backend gl uses the cell model (trilinear); not {}",
-                              preset_name(spec.algorithm.preset), to_string(spec.volume.data_model));
+                              to_string(spec.algorithm.preset), to_string(spec.volume.data_model));
         if (!(spec.algorithm.step > 0.0))
             throw_input_error("algorithm.step", "must be > 0, not {}", spec.algorithm.step);
     }
 }
 
-}  // namespace
+// glad's function pointers and the current-context bookkeeping are process-wide: one rendering
+// at a time, whichever thread asks.
+std::mutex g_gl_mutex;
 
-Frame render_gl(const RenderSpec &spec, const Volume &volume, gl::GlContext &context) {
+Frame render_in_context(const RenderSpec &spec, const Volume &volume, gl::GlContext &context) {
     check_common(spec, volume);
     context.make_current();
     auto start = std::chrono::steady_clock::now();
@@ -63,7 +53,7 @@ Frame render_gl(const RenderSpec &spec, const Volume &volume, gl::GlContext &con
         case Preset::volume_texture: gl::render_texture_slicing(spec, volume, frame); break;
         default:
             throw_input_error("algorithm.preset", "backend gl supports volume_texture and raycast, not {}",
-                              preset_name(spec.algorithm.preset));
+                              to_string(spec.algorithm.preset));
     }
     frame.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const gl::GlContextInfo &info = context.info();
@@ -79,12 +69,20 @@ Frame render_gl(const RenderSpec &spec, const Volume &volume, gl::GlContext &con
     return frame;
 }
 
+}  // namespace
+
+Frame render_gl(const RenderSpec &spec, const Volume &volume, gl::GlContext &context) {
+    std::lock_guard lock(g_gl_mutex);
+    return render_in_context(spec, volume, context);
+}
+
 Frame render_gl(const RenderSpec &spec, const Volume &volume) {
     check_common(spec, volume);
+    std::lock_guard lock(g_gl_mutex);
     // The default framebuffer is never drawn into (every renderer has its own framebuffer object).
     auto context = gl::GlContext::create(spec.backend.context, std::min(spec.view.width, 1024),
                                          std::min(spec.view.height, 1024), spec.backend.gallium_driver);
-    return render_gl(spec, volume, *context);
+    return render_in_context(spec, volume, *context);
 }
 
 }  // namespace dvr

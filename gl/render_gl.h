@@ -20,6 +20,8 @@ class GlContext;
 Frame render_gl(const RenderSpec &spec, const Volume &volume);
 
 // The same in an existing context (made current here), e.g. to render many frames in one.
+// GL renderings run one at a time in the process (glad's function pointers are process-wide);
+// both forms take a process-wide lock.
 Frame render_gl(const RenderSpec &spec, const Volume &volume, gl::GlContext &context);
 
 }  // namespace dvr

@@ -44,11 +44,11 @@ vec4 classify_sample(vec3 tc, float L) {
     vec3 rgb;
     float o;
     if (u_interpolation == 0) {
-        vec4 c = tf_evaluate(texture(u_volume, tc).r);
+        vec4 c = tf_evaluate(textureLod(u_volume, tc, 0.0).r);
         rgb = c.rgb;
         o = c.a;
     } else {
-        vec4 s = texture(u_volume, tc);
+        vec4 s = textureLod(u_volume, tc, 0.0);
         o = s.a;
         if (u_interpolation == 1)
             rgb = o > 0.0 ? s.rgb / o : vec3(0.0);

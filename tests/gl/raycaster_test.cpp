@@ -125,3 +125,32 @@ TEST(Raycaster, Rgba8FramebufferQuantizesTheResultOnly) {
 
 }  // namespace
 }  // namespace dvr::gl
+
+namespace dvr::gl {
+namespace {
+
+using namespace testing;
+
+TEST(Raycaster, SoftpipeMatchesCpuToo) {
+    DVR_REQUIRE_SOME_GL_CONTEXT();
+    // EGL reads GALLIUM_DRIVER at each initialisation of its (terminated) display, so softpipe
+    // can be had in this process; it is Mesa's reference rasterizer (core 3.3, which the shaders
+    // target). Both presets against the oracle, the same tolerance as llvmpipe.
+    Volume volume = small_volume();
+    for (Preset preset : {Preset::raycast, Preset::volume_texture}) {
+        RenderSpec spec = small_spec(preset, Projection::perspective, 16, 14);
+        spec.backend.gallium_driver = "softpipe";
+        Frame frame = render_gl(spec, volume);
+        EXPECT_EQ(frame.backend_info["renderer"], "softpipe");
+        for (int y = 0; y < spec.view.height; ++y)
+            for (int x = 0; x < spec.view.width; ++x) {
+                auto expected = preset == Preset::raycast ? oracle_raycast(spec, volume, x, y)
+                                                          : oracle_slicing(spec, volume, x, y);
+                EXPECT_LE(oracle_difference(frame.image.at(x, y), expected), kTolerance)
+                    << to_string(preset) << " pixel " << x << ", " << y;
+            }
+    }
+}
+
+}  // namespace
+}  // namespace dvr::gl

@@ -1,0 +1,80 @@
+// Speed of the GL hardware path (llvmpipe on offscreen Mesa) against the software base, on the CT
+// stent at 512 x 512 (../shared/specs/stent_bench.json). Run: build/bench/gl_bench
+// (LP_NUM_THREADS sets llvmpipe's threads; --benchmark_filter=Gl to pick). One context serves
+// every iteration; each iteration uploads the volume, draws and reads the image back.
+#include "core/volume_io.h"
+#include "gl/context.h"
+#include "gl/render_gl.h"
+#include "software/render_software.h"
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+
+namespace {
+
+using namespace dvr;
+
+RenderSpec stent_spec(Preset preset, BackendName backend) {
+    RenderSpec spec = parse_spec_file(std::string(DVR_SOURCE_DIR) + "/examples/specs/stent_bench.json");
+    spec.algorithm.preset = preset;
+    if (preset == Preset::volume_texture) {
+        spec.algorithm.interpolation = Interpolation::color;
+        spec.algorithm.sampling = Sampling::slices;
+        spec.algorithm.sampling_origin = SamplingOrigin::eye;
+    }
+    spec.backend.name = backend;
+    return spec;
+}
+
+const Volume &stent_volume(RenderSpec &spec) {
+    static const Volume volume = load_volume(spec.volume);
+    resolve_with_volume(spec, volume);
+    return volume;
+}
+
+void gl_benchmark(benchmark::State &state, Preset preset, GlContext kind) {
+    RenderSpec spec = stent_spec(preset, BackendName::gl);
+    const Volume &volume = stent_volume(spec);
+    std::unique_ptr<gl::GlContext> context;
+    try {
+        context = gl::GlContext::create(kind, 64, 64);
+    } catch (const std::exception &e) {
+        state.SkipWithError(e.what());
+        return;
+    }
+    std::int64_t fragments = 0;
+    for (auto _ : state) {
+        Frame frame = render_gl(spec, volume, *context);
+        fragments = frame.stats.fragments;
+        benchmark::DoNotOptimize(frame.image.pixels.data());
+    }
+    state.counters["fragments"] = double(fragments);
+    state.SetLabel(context->info().renderer);
+}
+
+void software_benchmark(benchmark::State &state, Preset preset) {
+    RenderSpec spec = stent_spec(preset, BackendName::software);
+    const Volume &volume = stent_volume(spec);
+    for (auto _ : state) {
+        Frame frame = render_software(spec, volume, nullptr, int(state.range(0)));
+        benchmark::DoNotOptimize(frame.image.pixels.data());
+    }
+}
+
+void GlRaycastEgl(benchmark::State &state) { gl_benchmark(state, Preset::raycast, GlContext::egl); }
+void GlRaycastOsmesa(benchmark::State &state) { gl_benchmark(state, Preset::raycast, GlContext::osmesa); }
+void GlVolumeTextureEgl(benchmark::State &state) { gl_benchmark(state, Preset::volume_texture, GlContext::egl); }
+void SoftwareRaycast(benchmark::State &state) { software_benchmark(state, Preset::raycast); }
+void SoftwareVolumeTexture(benchmark::State &state) { software_benchmark(state, Preset::volume_texture); }
+
+BENCHMARK(GlRaycastEgl)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(GlRaycastOsmesa)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(GlVolumeTextureEgl)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(SoftwareRaycast)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(SoftwareVolumeTexture)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
