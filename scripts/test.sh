@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs the whole test suite with ctest.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+bash scripts/build.sh
+export EGL_LOG_LEVEL=fatal
+ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
