@@ -5,4 +5,3 @@ add_library(dvr_core STATIC ${DVR_CORE_SOURCES})
 target_include_directories(dvr_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dvr_core PUBLIC glm::glm nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE OpenImageIO::OpenImageIO dvr::teem dvr::nifti ZLIB::ZLIB)
-target_compile_definitions(dvr_core PUBLIC GLM_FORCE_XYZW_ONLY)

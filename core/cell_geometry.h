@@ -45,8 +45,6 @@ struct CellProjection {
     const glm::dvec2 &vertex(int id) const { return id < kCellCorners ? corners[id] : crossings[id - kCellCorners]; }
 };
 
-// Front/back/edge-on classification of the faces of the cell [lower, lower + size] for a view.
-std::array<FaceClass, kCellFaces> classify_faces(const View &view, const CellBox &box);
 
 // Decomposes a cell given its corners' screen positions (computed by the caller, so that neighbours
 // share them bit for bit) and its face classes.
@@ -82,6 +80,9 @@ inline double face_t(const Ray &ray, int face, const CellBox &box) {
     return (box.planes[face] - ray.origin[a]) / ray.direction[a];
 }
 FrontBack front_back(const Ray &ray, int front_face, int back_face, const CellBox &box);
+
+// Front/back/edge-on classification of the faces of a cell for a view.
+std::array<FaceClass, kCellFaces> classify_faces(const View &view, const CellBox &box);
 // Cell-local coordinates of the ray point at t.
 glm::dvec3 local_point(const Ray &ray, double t, const CellBox &box);
 
