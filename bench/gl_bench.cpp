@@ -2,15 +2,15 @@
 // stent at 512 x 512 (../shared/specs/stent_bench.json). Run: build/bench/gl_bench
 // (LP_NUM_THREADS sets llvmpipe's threads; --benchmark_filter=Gl to pick). One context serves
 // every iteration; each iteration uploads the volume, draws and reads the image back.
-#include "core/volume_io.h"
-#include "gl/context.h"
-#include "gl/render_gl.h"
-#include "software/render_software.h"
-
 #include <benchmark/benchmark.h>
 
 #include <memory>
 #include <string>
+
+#include "core/volume_io.h"
+#include "gl/context.h"
+#include "gl/render_gl.h"
+#include "software/render_software.h"
 
 namespace {
 
@@ -65,7 +65,9 @@ void software_benchmark(benchmark::State &state, Preset preset) {
 
 void GlRaycastEgl(benchmark::State &state) { gl_benchmark(state, Preset::raycast, GlContext::egl); }
 void GlRaycastOsmesa(benchmark::State &state) { gl_benchmark(state, Preset::raycast, GlContext::osmesa); }
-void GlVolumeTextureEgl(benchmark::State &state) { gl_benchmark(state, Preset::volume_texture, GlContext::egl); }
+void GlVolumeTextureEgl(benchmark::State &state) {
+    gl_benchmark(state, Preset::volume_texture, GlContext::egl);
+}
 void SoftwareRaycast(benchmark::State &state) { software_benchmark(state, Preset::raycast); }
 void SoftwareVolumeTexture(benchmark::State &state) { software_benchmark(state, Preset::volume_texture); }
 

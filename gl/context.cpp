@@ -7,7 +7,6 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <GL/osmesa.h>
-
 #include <fmt/format.h>
 
 #include <atomic>
@@ -27,22 +26,38 @@ namespace {
 
 std::string egl_error_name(EGLint code) {
     switch (code) {
-        case EGL_SUCCESS: return "EGL_SUCCESS";
-        case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-        case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-        case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-        case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-        case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-        case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-        case EGL_BAD_CURRENT_SURFACE: return "EGL_BAD_CURRENT_SURFACE";
-        case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-        case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-        case EGL_BAD_NATIVE_PIXMAP: return "EGL_BAD_NATIVE_PIXMAP";
-        case EGL_BAD_NATIVE_WINDOW: return "EGL_BAD_NATIVE_WINDOW";
-        case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-        case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
-        case EGL_CONTEXT_LOST: return "EGL_CONTEXT_LOST";
-        default: return "unknown EGL error";
+        case EGL_SUCCESS:
+            return "EGL_SUCCESS";
+        case EGL_NOT_INITIALIZED:
+            return "EGL_NOT_INITIALIZED";
+        case EGL_BAD_ACCESS:
+            return "EGL_BAD_ACCESS";
+        case EGL_BAD_ALLOC:
+            return "EGL_BAD_ALLOC";
+        case EGL_BAD_ATTRIBUTE:
+            return "EGL_BAD_ATTRIBUTE";
+        case EGL_BAD_CONFIG:
+            return "EGL_BAD_CONFIG";
+        case EGL_BAD_CONTEXT:
+            return "EGL_BAD_CONTEXT";
+        case EGL_BAD_CURRENT_SURFACE:
+            return "EGL_BAD_CURRENT_SURFACE";
+        case EGL_BAD_DISPLAY:
+            return "EGL_BAD_DISPLAY";
+        case EGL_BAD_MATCH:
+            return "EGL_BAD_MATCH";
+        case EGL_BAD_NATIVE_PIXMAP:
+            return "EGL_BAD_NATIVE_PIXMAP";
+        case EGL_BAD_NATIVE_WINDOW:
+            return "EGL_BAD_NATIVE_WINDOW";
+        case EGL_BAD_PARAMETER:
+            return "EGL_BAD_PARAMETER";
+        case EGL_BAD_SURFACE:
+            return "EGL_BAD_SURFACE";
+        case EGL_CONTEXT_LOST:
+            return "EGL_CONTEXT_LOST";
+        default:
+            return "unknown EGL error";
     }
 }
 std::string egl_error() {
@@ -166,19 +181,23 @@ bool try_egl_display(EGLDisplay display, const std::string &name, GlContext::Imp
     }
     EGLConfig config = EGL_NO_CONFIG_KHR;
     if (!has_extension(extensions, "EGL_KHR_no_config_context")) {
-        const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                            EGL_NONE};
+        const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
+                                            EGL_OPENGL_BIT, EGL_NONE};
         EGLint count = 0;
         if (!eglChooseConfig(display, config_attributes, &config, 1, &count) || count < 1) {
-            failures.push_back(fmt::format("{}: eglChooseConfig found no OpenGL config: {}", name, egl_error()));
+            failures.push_back(
+                fmt::format("{}: eglChooseConfig found no OpenGL config: {}", name, egl_error()));
             release_display(display);
             return false;
         }
     }
     for (const Version &v : kVersions) {
-        const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION,        v.major,
-                                     EGL_CONTEXT_MINOR_VERSION,        v.minor,
-                                     EGL_CONTEXT_OPENGL_PROFILE_MASK,  EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+        const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                     v.major,
+                                     EGL_CONTEXT_MINOR_VERSION,
+                                     v.minor,
+                                     EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                     EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                      EGL_NONE};
         EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, attributes);
         if (context != EGL_NO_CONTEXT) {
@@ -216,25 +235,30 @@ std::unique_ptr<GlContext> GlContext::create(GlContextKind kind, int width, int 
             const char *client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
             bool done = false;
             if (has_extension(client, "EGL_MESA_platform_surfaceless")) {
-                EGLDisplay display = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+                EGLDisplay display =
+                    eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
                 done = try_egl_display(display, "egl surfaceless", impl, created, failures);
                 if (done) info.provider = "egl surfaceless";
             } else {
-                failures.push_back("egl surfaceless: client extension EGL_MESA_platform_surfaceless is missing");
+                failures.push_back(
+                    "egl surfaceless: client extension EGL_MESA_platform_surfaceless is missing");
             }
             if (!done) {
                 auto query_devices =
                     reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
                 if (!has_extension(client, "EGL_EXT_platform_device") || !query_devices) {
-                    failures.push_back("egl device: EGL_EXT_device_base / EGL_EXT_platform_device is missing");
+                    failures.push_back(
+                        "egl device: EGL_EXT_device_base / EGL_EXT_platform_device is missing");
                 } else {
                     EGLDeviceEXT devices[16];
                     EGLint count = 0;
                     if (!query_devices(16, devices, &count) || count == 0)
-                        failures.push_back(fmt::format("egl device: eglQueryDevicesEXT found no device: {}", egl_error()));
+                        failures.push_back(
+                            fmt::format("egl device: eglQueryDevicesEXT found no device: {}", egl_error()));
                     for (EGLint i = 0; i < count && !done; ++i) {
                         std::string name = fmt::format("egl device {}", i);
-                        EGLDisplay display = eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+                        EGLDisplay display =
+                            eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
                         done = try_egl_display(display, name, impl, created, failures);
                         if (done) info.provider = name;
                     }
@@ -242,10 +266,21 @@ std::unique_ptr<GlContext> GlContext::create(GlContextKind kind, int width, int 
             }
         } else {
             for (const Version &v : kVersions) {
-                const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-                                          OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                                          OSMESA_CONTEXT_MAJOR_VERSION, v.major, OSMESA_CONTEXT_MINOR_VERSION,
-                                          v.minor, 0};
+                const int attributes[] = {OSMESA_FORMAT,
+                                          OSMESA_RGBA,
+                                          OSMESA_DEPTH_BITS,
+                                          0,
+                                          OSMESA_STENCIL_BITS,
+                                          0,
+                                          OSMESA_ACCUM_BITS,
+                                          0,
+                                          OSMESA_PROFILE,
+                                          OSMESA_CORE_PROFILE,
+                                          OSMESA_CONTEXT_MAJOR_VERSION,
+                                          v.major,
+                                          OSMESA_CONTEXT_MINOR_VERSION,
+                                          v.minor,
+                                          0};
                 impl.osmesa = OSMesaCreateContextAttribs(attributes, nullptr);
                 if (impl.osmesa) {
                     created = v;
@@ -261,8 +296,8 @@ std::unique_ptr<GlContext> GlContext::create(GlContextKind kind, int width, int 
         for (const std::string &f : failures) attempts += (attempts.empty() ? "" : "; ") + f;
         info.attempts = attempts;
         if (info.provider.empty())
-            throw GlUnavailable(fmt::format("no {} OpenGL context could be created: {}", context_kind_name(kind),
-                                            attempts));
+            throw GlUnavailable(
+                fmt::format("no {} OpenGL context could be created: {}", context_kind_name(kind), attempts));
         info.major = created.major;
         info.minor = created.minor;
         result->make_current();  // inside the scope: OSMesa loads the driver at its first MakeCurrent
@@ -271,10 +306,11 @@ std::unique_ptr<GlContext> GlContext::create(GlContextKind kind, int width, int 
     info.version = gl_string(GL_VERSION);
     info.shading_language_version = gl_string(GL_SHADING_LANGUAGE_VERSION);
     if (!gallium_driver.empty() && info.renderer.rfind(gallium_driver, 0) != 0)
-        throw_input_error("backend.gallium_driver",
-                          "\"{}\" was requested but the {} context runs \"{}\" (Mesa loads the driver once per "
-                          "process for OSMesa and per display initialisation for EGL; render in a new process)",
-                          gallium_driver, info.provider, info.renderer);
+        throw_input_error(
+            "backend.gallium_driver",
+            "\"{}\" was requested but the {} context runs \"{}\" (Mesa loads the driver once per "
+            "process for OSMesa and per display initialisation for EGL; render in a new process)",
+            gallium_driver, info.provider, info.renderer);
     return result;
 }
 
@@ -290,12 +326,13 @@ void GlContext::make_current() {
         if (t_current) t_current->release();
         if (kind_ == GlContextKind::egl) {
             if (!eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->egl_context))
-                throw GlUnavailable(fmt::format("{}: eglMakeCurrent failed: {}", info_.provider, egl_error()));
+                throw GlUnavailable(
+                    fmt::format("{}: eglMakeCurrent failed: {}", info_.provider, egl_error()));
         } else {
             if (!OSMesaMakeCurrent(impl_->osmesa, impl_->buffer.data(), GL_UNSIGNED_BYTE, impl_->width,
                                    impl_->height))
-                throw GlUnavailable(fmt::format("osmesa: OSMesaMakeCurrent({} x {}) failed", impl_->width,
-                                                impl_->height));
+                throw GlUnavailable(
+                    fmt::format("osmesa: OSMesaMakeCurrent({} x {}) failed", impl_->width, impl_->height));
         }
         t_current = this;
     }
@@ -303,7 +340,8 @@ void GlContext::make_current() {
         int version = kind_ == GlContextKind::egl
                           ? gladLoadGL(reinterpret_cast<GLADloadfunc>(eglGetProcAddress))
                           : gladLoadGL(reinterpret_cast<GLADloadfunc>(OSMesaGetProcAddress));
-        if (version == 0) throw GlUnavailable(fmt::format("{}: glad could not load the GL functions", info_.provider));
+        if (version == 0)
+            throw GlUnavailable(fmt::format("{}: glad could not load the GL functions", info_.provider));
         g_loaded_for = impl_->id;
     }
 }

@@ -2,11 +2,11 @@
 // RAII, with the GL function pointers (glad) loaded for whichever context is current.
 #pragma once
 
-#include "core/spec.h"
-
 #include <memory>
 #include <stdexcept>
 #include <string>
+
+#include "core/spec.h"
 
 namespace dvr::gl {
 
@@ -26,9 +26,9 @@ struct GlContextInfo {
     std::string renderer;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
     std::string version;   // GL_VERSION, e.g. "4.5 (Core Profile) Mesa 22.3.6"
     std::string shading_language_version;
-    int major = 0, minor = 0;       // the core profile version that was created
-    std::string gallium_driver;     // requested driver ("" = Mesa's default)
-    std::string attempts;           // the attempts that failed before this one ("" if none)
+    int major = 0, minor = 0;    // the core profile version that was created
+    std::string gallium_driver;  // requested driver ("" = Mesa's default)
+    std::string attempts;        // the attempts that failed before this one ("" if none)
 };
 
 // One context. Not copyable or movable (the current-context bookkeeping holds its address).

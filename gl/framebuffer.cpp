@@ -50,17 +50,24 @@ std::vector<Tile> plan_tiles(int width, int height, const GlLimits &limits) {
     int tw = std::max(1, limits.max_tile_width()), th = std::max(1, limits.max_tile_height());
     std::vector<Tile> tiles;
     for (int y = 0; y < height; y += th)
-        for (int x = 0; x < width; x += tw) tiles.push_back(Tile{x, y, std::min(tw, width - x), std::min(th, height - y)});
+        for (int x = 0; x < width; x += tw)
+            tiles.push_back(Tile{x, y, std::min(tw, width - x), std::min(th, height - y)});
     return tiles;
 }
 
-const char *framebuffer_name(Framebuffer format) { return format == Framebuffer::rgba32f ? "rgba32f" : "rgba8"; }
+const char *framebuffer_name(Framebuffer format) {
+    return format == Framebuffer::rgba32f ? "rgba32f" : "rgba8";
+}
 
 GlFramebuffer::GlFramebuffer(int width, int height, Framebuffer format)
-    : width_(width), height_(height), format_(format), color_(make_texture()), framebuffer_(make_framebuffer()) {
+    : width_(width),
+      height_(height),
+      format_(format),
+      color_(make_texture()),
+      framebuffer_(make_framebuffer()) {
     glBindTexture(GL_TEXTURE_2D, color_.get());
-    glTexImage2D(GL_TEXTURE_2D, 0, format == Framebuffer::rgba32f ? GL_RGBA32F : GL_RGBA8, width, height, 0, GL_RGBA,
-                 GL_FLOAT, nullptr);
+    glTexImage2D(GL_TEXTURE_2D, 0, format == Framebuffer::rgba32f ? GL_RGBA32F : GL_RGBA8, width, height, 0,
+                 GL_RGBA, GL_FLOAT, nullptr);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     check_gl(fmt::format("a {} x {} {} colour attachment", width, height, framebuffer_name(format)));
@@ -68,8 +75,8 @@ GlFramebuffer::GlFramebuffer(int width, int height, Framebuffer format)
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_.get(), 0);
     GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE)
-        throw std::runtime_error(fmt::format("GL: the {} x {} {} framebuffer is incomplete (status 0x{:04X})", width,
-                                             height, framebuffer_name(format), status));
+        throw std::runtime_error(fmt::format("GL: the {} x {} {} framebuffer is incomplete (status 0x{:04X})",
+                                             width, height, framebuffer_name(format), status));
 }
 
 void GlFramebuffer::bind(const Tile &tile) const {
@@ -91,7 +98,8 @@ void GlFramebuffer::read(const Tile &tile, Image &image) const {
     check_gl("reading back the framebuffer");
     for (int j = 0; j < tile.height; ++j) {
         int y = tile.y0 + tile.height - 1 - j;  // GL row j counts from the bottom
-        std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>(j) * tile.width, tile.width, &image.at(tile.x0, y));
+        std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>(j) * tile.width, tile.width,
+                    &image.at(tile.x0, y));
     }
 }
 

@@ -3,14 +3,13 @@
 // than the implementation's limits are rendered in tiles (plan_tiles); a test hook lowers the limits.
 #pragma once
 
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
+#include <vector>
+
 #include "core/image.h"
 #include "core/spec.h"
 #include "gl/objects.h"
-
-#include <glm/glm.hpp>
-#include <nlohmann/json.hpp>
-
-#include <vector>
 
 namespace dvr::gl {
 
@@ -19,7 +18,7 @@ struct GlLimits {
     int max_renderbuffer_size = 0;  // GL_MAX_RENDERBUFFER_SIZE
     int max_viewport_width = 0;     // GL_MAX_VIEWPORT_DIMS
     int max_viewport_height = 0;
-    int max_3d_texture_size = 0;    // GL_MAX_3D_TEXTURE_SIZE: bricks of the volume
+    int max_3d_texture_size = 0;  // GL_MAX_3D_TEXTURE_SIZE: bricks of the volume
     // The largest framebuffer tile: the smallest of the 2D limits.
     int max_tile_width() const;
     int max_tile_height() const;

@@ -86,8 +86,7 @@ void check_gl(const std::string &what) {
     if (error == GL_NO_ERROR) return;
     while (glGetError() != GL_NO_ERROR) {
     }
-    if (error == GL_OUT_OF_MEMORY)
-        throw std::runtime_error(fmt::format("GL: out of memory for {}", what));
+    if (error == GL_OUT_OF_MEMORY) throw std::runtime_error(fmt::format("GL: out of memory for {}", what));
     throw std::runtime_error(fmt::format("GL error 0x{:04X} in {}", error, what));
 }
 

@@ -2,11 +2,11 @@
 // deletes its name when it goes; the context that made it must be current then.
 #pragma once
 
-#include "gl/gl_api.h"
-
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "gl/gl_api.h"
 
 namespace dvr::gl {
 

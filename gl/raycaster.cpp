@@ -1,15 +1,15 @@
 #include "gl/raycaster.h"
 
+#include <shaders/shader_sources.h>
+
+#include <optional>
+#include <utility>
+
 #include "core/error.h"
 #include "gl/framebuffer.h"
 #include "gl/objects.h"
 #include "gl/screen_mapping.h"
 #include "gl/volume_textures.h"
-
-#include <shaders/shader_sources.h>
-
-#include <optional>
-#include <utility>
 
 namespace dvr::gl {
 
@@ -17,15 +17,18 @@ namespace {
 constexpr int kVolumeUnit = 0, kScalarUnit = 1, kValueUnit = 2, kPreviousUnit = 3;
 
 void set_box(GLuint program, const char *lower, const char *upper, const Box &box) {
-    glUniform3f(glGetUniformLocation(program, lower), float(box.lower.x), float(box.lower.y), float(box.lower.z));
-    glUniform3f(glGetUniformLocation(program, upper), float(box.upper.x), float(box.upper.y), float(box.upper.z));
+    glUniform3f(glGetUniformLocation(program, lower), float(box.lower.x), float(box.lower.y),
+                float(box.lower.z));
+    glUniform3f(glGetUniformLocation(program, upper), float(box.upper.x), float(box.upper.y),
+                float(box.upper.z));
 }
 }  // namespace
 
 void render_raycast(const RenderSpec &spec, const Volume &volume, Frame &frame) {
     const AlgorithmSpec &algorithm = spec.algorithm;
     if (algorithm.sampling != Sampling::regular)
-        throw_input_error("algorithm.sampling", "the gl ray caster samples regularly; use sampling \"regular\"");
+        throw_input_error("algorithm.sampling",
+                          "the gl ray caster samples regularly; use sampling \"regular\"");
     const View &view = spec.view;
     GlLimits limits = query_limits();
     std::vector<Tile> tiles = plan_tiles(view.width, view.height, limits);
@@ -36,7 +39,8 @@ void render_raycast(const RenderSpec &spec, const Volume &volume, Frame &frame) 
                                     {shaders::transfer_function, shaders::raycast_fragment});
     GLuint p = program.get();
     glUseProgram(p);
-    TransferFunctionTextures tf = upload_transfer_function(spec.transfer_function, limits, kScalarUnit, kValueUnit);
+    TransferFunctionTextures tf =
+        upload_transfer_function(spec.transfer_function, limits, kScalarUnit, kValueUnit);
     VertexArray vertex_array = make_vertex_array();
     glBindVertexArray(vertex_array.get());
     glDisable(GL_BLEND);
@@ -44,7 +48,8 @@ void render_raycast(const RenderSpec &spec, const Volume &volume, Frame &frame) 
 
     set_box(p, "u_box_lower", "u_box_upper", volume.box(DataModel::cell));
     glUniform1f(glGetUniformLocation(p, "u_step"), float(algorithm.step));
-    glUniform1i(glGetUniformLocation(p, "u_sampling_from_entry"), algorithm.sampling_origin == SamplingOrigin::entry);
+    glUniform1i(glGetUniformLocation(p, "u_sampling_from_entry"),
+                algorithm.sampling_origin == SamplingOrigin::entry);
     glUniform1f(glGetUniformLocation(p, "u_early_termination"),
                 algorithm.early_termination ? float(*algorithm.early_termination) : 2.0f);
     glUniform1i(glGetUniformLocation(p, "u_previous"), kPreviousUnit);
@@ -56,7 +61,8 @@ void render_raycast(const RenderSpec &spec, const Volume &volume, Frame &frame) 
 
     // One brick stays uploaded; several are uploaded in turn for each tile (memory for one at a time).
     Texture resident;
-    if (bricks.size() == 1) resident = upload_brick(volume, bricks[0], content, spec.transfer_function, kVolumeUnit);
+    if (bricks.size() == 1)
+        resident = upload_brick(volume, bricks[0], content, spec.transfer_function, kVolumeUnit);
 
     frame.image = Image(view.width, view.height);
     for (const Tile &tile : tiles) {
@@ -64,9 +70,10 @@ void render_raycast(const RenderSpec &spec, const Volume &volume, Frame &frame) 
         GlFramebuffer *target = &first, *previous = nullptr;
         for (const Brick &brick : bricks) {
             Texture streamed;
-            if (bricks.size() > 1) streamed = upload_brick(volume, brick, content, spec.transfer_function, kVolumeUnit);
-            set_classification_uniforms(p, content, texel_mapping(volume, brick), spec.transfer_function, kVolumeUnit,
-                                        tf, kScalarUnit, kValueUnit);
+            if (bricks.size() > 1)
+                streamed = upload_brick(volume, brick, content, spec.transfer_function, kVolumeUnit);
+            set_classification_uniforms(p, content, texel_mapping(volume, brick), spec.transfer_function,
+                                        kVolumeUnit, tf, kScalarUnit, kValueUnit);
             set_box(p, "u_brick_lower", "u_brick_upper", brick.box);
             glUniform1i(glGetUniformLocation(p, "u_has_previous"), previous != nullptr);
             glActiveTexture(GL_TEXTURE0 + kPreviousUnit);

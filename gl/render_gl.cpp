@@ -1,14 +1,14 @@
 #include "gl/render_gl.h"
 
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+
 #include "core/error.h"
 #include "gl/context.h"
 #include "gl/framebuffer.h"
 #include "gl/raycaster.h"
 #include "gl/texture_slicing.h"
-
-#include <algorithm>
-#include <chrono>
-#include <mutex>
 
 namespace dvr {
 
@@ -28,11 +28,12 @@ void check_common(const RenderSpec &spec, const Volume &volume) {
                           "backend gl accumulates in its float32 framebuffer; float64 is not available");
     if (volume.point_count() == 0 || volume.values.size() != volume.point_count())
         throw_input_error(volume.source.empty() ? std::string("volume") : volume.source,
-                          "the volume holds {} values for a {} x {} x {} grid", volume.values.size(), volume.dims.x,
-                          volume.dims.y, volume.dims.z);
+                          "the volume holds {} values for a {} x {} x {} grid", volume.values.size(),
+                          volume.dims.x, volume.dims.y, volume.dims.z);
     if (spec.algorithm.preset == Preset::raycast || spec.algorithm.preset == Preset::volume_texture) {
         if (spec.volume.data_model != DataModel::cell)
-            throw_input_error("volume.data_model", "preset {} on backend gl uses the cell model (trilinear); not {}",
+            throw_input_error("volume.data_model",
+                              "preset {} on backend gl uses the cell model (trilinear); not {}",
                               to_string(spec.algorithm.preset), to_string(spec.volume.data_model));
         if (!(spec.algorithm.step > 0.0))
             throw_input_error("algorithm.step", "must be > 0, not {}", spec.algorithm.step);
@@ -49,8 +50,12 @@ Frame render_in_context(const RenderSpec &spec, const Volume &volume, gl::GlCont
     auto start = std::chrono::steady_clock::now();
     Frame frame;
     switch (spec.algorithm.preset) {
-        case Preset::raycast: gl::render_raycast(spec, volume, frame); break;
-        case Preset::volume_texture: gl::render_texture_slicing(spec, volume, frame); break;
+        case Preset::raycast:
+            gl::render_raycast(spec, volume, frame);
+            break;
+        case Preset::volume_texture:
+            gl::render_texture_slicing(spec, volume, frame);
+            break;
         default:
             throw_input_error("algorithm.preset", "backend gl supports volume_texture and raycast, not {}",
                               to_string(spec.algorithm.preset));

@@ -3,11 +3,11 @@
 // uniforms every shader shares. GL samples pixel centres at +0.5 with row 0 at the bottom.
 #pragma once
 
+#include <glm/glm.hpp>
+
 #include "core/view.h"
 #include "gl/framebuffer.h"
 #include "gl/gl_api.h"
-
-#include <glm/glm.hpp>
 
 namespace dvr::gl {
 

@@ -1,15 +1,15 @@
 #include "gl/texture_slicing.h"
 
+#include <shaders/shader_sources.h>
+
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.h"
 #include "gl/framebuffer.h"
 #include "gl/objects.h"
 #include "gl/screen_mapping.h"
 #include "gl/volume_textures.h"
-
-#include <shaders/shader_sources.h>
-
-#include <algorithm>
-#include <cmath>
 
 namespace dvr::gl {
 
@@ -17,7 +17,8 @@ namespace {
 constexpr int kVolumeUnit = 0, kScalarUnit = 1, kValueUnit = 2;
 
 glm::dvec3 corner(const Box &box, int c) {
-    return {c & 1 ? box.upper.x : box.lower.x, c & 2 ? box.upper.y : box.lower.y, c & 4 ? box.upper.z : box.lower.z};
+    return {c & 1 ? box.upper.x : box.lower.x, c & 2 ? box.upper.y : box.lower.y,
+            c & 4 ? box.upper.z : box.lower.z};
 }
 }  // namespace
 
@@ -71,25 +72,29 @@ std::vector<SlicePolygon> slice_polygons(const View &view, const Box &box, doubl
 void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame &frame) {
     const AlgorithmSpec &algorithm = spec.algorithm;
     if (algorithm.sampling != Sampling::slices)
-        throw_input_error("algorithm.sampling", "gl texture slicing samples on slices; use sampling \"slices\"");
+        throw_input_error("algorithm.sampling",
+                          "gl texture slicing samples on slices; use sampling \"slices\"");
     if (algorithm.sampling_origin != SamplingOrigin::eye)
         throw_input_error("algorithm.sampling_origin",
                           "gl texture slicing places its planes at k*step from the eye; use \"eye\"");
     if (algorithm.early_termination)
-        throw_input_error("algorithm.early_termination",
-                          "gl texture slicing cannot stop a pixel early (blending has no per-pixel exit); remove it");
+        throw_input_error(
+            "algorithm.early_termination",
+            "gl texture slicing cannot stop a pixel early (blending has no per-pixel exit); remove it");
     const View &view = spec.view;
     GlLimits limits = query_limits();
     std::vector<Tile> tiles = plan_tiles(view.width, view.height, limits);
     std::vector<Brick> bricks = plan_bricks(volume, view, limits.max_3d_texture_size);
     TextureContent content = texture_content(algorithm);
 
-    Program program =
-        build_program("texture_slicing", {shaders::slice_vertex}, {shaders::transfer_function, shaders::slice_fragment});
+    Program program = build_program("texture_slicing", {shaders::slice_vertex},
+                                    {shaders::transfer_function, shaders::slice_fragment});
     GLuint p = program.get();
     glUseProgram(p);
-    TransferFunctionTextures tf = upload_transfer_function(spec.transfer_function, limits, kScalarUnit, kValueUnit);
-    glUniform1i(glGetUniformLocation(p, "u_per_ray"), algorithm.opacity_correction == OpacityCorrection::per_ray);
+    TransferFunctionTextures tf =
+        upload_transfer_function(spec.transfer_function, limits, kScalarUnit, kValueUnit);
+    glUniform1i(glGetUniformLocation(p, "u_per_ray"),
+                algorithm.opacity_correction == OpacityCorrection::per_ray);
     glUniform1f(glGetUniformLocation(p, "u_step"), float(algorithm.step));
 
     // The slice polygons of each brick, fanned into triangles; world positions and their
@@ -103,7 +108,8 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
     for (std::size_t b = 0; b < bricks.size(); ++b) {
         for (const SlicePolygon &polygon : slice_polygons(view, bricks[b].box, algorithm.step))
             for (std::size_t i = 1; i + 1 < polygon.vertices.size(); ++i)
-                for (std::size_t v : {std::size_t(0), i, i + 1}) geometry[b].world.push_back(polygon.vertices[v]);
+                for (std::size_t v : {std::size_t(0), i, i + 1})
+                    geometry[b].world.push_back(polygon.vertices[v]);
         for (const glm::dvec3 &w : geometry[b].world) geometry[b].screen.push_back(view.project(w));
         largest = std::max(largest, geometry[b].world.size());
     }
@@ -116,12 +122,15 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
     Buffer buffer = make_buffer();
     glBindVertexArray(vertex_array.get());
     glBindBuffer(GL_ARRAY_BUFFER, buffer.get());
-    glBufferData(GL_ARRAY_BUFFER, std::max<std::size_t>(largest, 1) * sizeof(Vertex), nullptr, GL_STREAM_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, std::max<std::size_t>(largest, 1) * sizeof(Vertex), nullptr,
+                 GL_STREAM_DRAW);
     check_gl("the slice polygon buffer");
     glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void *>(offsetof(Vertex, clip)));
+    glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                          reinterpret_cast<void *>(offsetof(Vertex, clip)));
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void *>(offsetof(Vertex, world)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                          reinterpret_cast<void *>(offsetof(Vertex, world)));
 
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
@@ -133,7 +142,8 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
 
     GlFramebuffer target(tiles.front().width, tiles.front().height, spec.backend.framebuffer);
     Texture resident;
-    if (bricks.size() == 1) resident = upload_brick(volume, bricks[0], content, spec.transfer_function, kVolumeUnit);
+    if (bricks.size() == 1)
+        resident = upload_brick(volume, bricks[0], content, spec.transfer_function, kVolumeUnit);
     GLuint query = 0;
     glGenQueries(1, &query);
     std::int64_t fragments = 0;
@@ -153,7 +163,8 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
                                         kVolumeUnit, tf, kScalarUnit, kValueUnit);
             vertices.resize(geometry[b].world.size());
             for (std::size_t v = 0; v < vertices.size(); ++v)
-                vertices[v] = Vertex{clip_of_screen(view, tile, geometry[b].screen[v]), glm::vec3(geometry[b].world[v])};
+                vertices[v] = Vertex{clip_of_screen(view, tile, geometry[b].screen[v]),
+                                     glm::vec3(geometry[b].world[v])};
             glBufferSubData(GL_ARRAY_BUFFER, 0, vertices.size() * sizeof(Vertex), vertices.data());
             glBeginQuery(GL_SAMPLES_PASSED, query);
             glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));

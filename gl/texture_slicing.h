@@ -4,20 +4,19 @@
 // the framebuffer with "under" blending, one textured sample per fragment.
 #pragma once
 
+#include <glm/glm.hpp>
+#include <vector>
+
 #include "core/frame.h"
 #include "core/spec.h"
 #include "core/view.h"
 #include "core/volume.h"
 
-#include <glm/glm.hpp>
-
-#include <vector>
-
 namespace dvr::gl {
 
 struct SlicePolygon {
-    long long k = 0;       // the plane's index: view depth k * step
-    double depth = 0.0;    // dot(p - eye, d) for every vertex
+    long long k = 0;                   // the plane's index: view depth k * step
+    double depth = 0.0;                // dot(p - eye, d) for every vertex
     std::vector<glm::dvec3> vertices;  // convex, in cyclic order (world units)
 };
 

@@ -1,13 +1,13 @@
 #include "gl/volume_textures.h"
 
-#include "core/error.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <tuple>
+
+#include "core/error.h"
 
 namespace dvr::gl {
 
@@ -17,10 +17,11 @@ std::vector<Brick> plan_bricks(const Volume &volume, const View &view, int max_p
         int n = volume.dims[a];
         if (n > max_points) {
             if (max_points < 2)
-                throw_input_error(volume.source.empty() ? std::string("volume") : volume.source,
-                                  "{} grid points along axis {} exceed GL_MAX_3D_TEXTURE_SIZE = {}, too small to "
-                                  "split into bricks",
-                                  n, a, max_points);
+                throw_input_error(
+                    volume.source.empty() ? std::string("volume") : volume.source,
+                    "{} grid points along axis {} exceed GL_MAX_3D_TEXTURE_SIZE = {}, too small to "
+                    "split into bricks",
+                    n, a, max_points);
             count[a] = (n - 1 + max_points - 2) / (max_points - 1);  // ceil((n - 1) / (max - 1))
         }
     }
@@ -60,7 +61,8 @@ std::vector<Brick> plan_bricks(const Volume &volume, const View &view, int max_p
         brick.index = glm::ivec3(i, j, k);
         for (int a = 0; a < 3; ++a) {
             brick.first[a] = brick_first(a, brick.index[a]);
-            int last = brick.index[a] + 1 == count[a] ? volume.dims[a] - 1 : brick_first(a, brick.index[a] + 1);
+            int last =
+                brick.index[a] + 1 == count[a] ? volume.dims[a] - 1 : brick_first(a, brick.index[a] + 1);
             brick.dims[a] = last - brick.first[a] + 1;
             brick.box.lower[a] = volume.origin[a] + double(brick.first[a]) * volume.spacing[a];
             brick.box.upper[a] = volume.origin[a] + double(last) * volume.spacing[a];
@@ -78,9 +80,12 @@ TextureContent texture_content(const AlgorithmSpec &algorithm) {
 
 int interpolation_mode(TextureContent content) {
     switch (content) {
-        case TextureContent::scalar: return 0;
-        case TextureContent::associated: return 1;
-        case TextureContent::separate: return 2;
+        case TextureContent::scalar:
+            return 0;
+        case TextureContent::associated:
+            return 1;
+        case TextureContent::separate:
+            return 2;
     }
     return 0;
 }
@@ -112,12 +117,13 @@ Texture upload_brick(const Volume &volume, const Brick &brick, TextureContent co
         for (int k = 0; k < brick.dims.z; ++k)
             for (int j = 0; j < brick.dims.y; ++j)
                 for (int i = 0; i < brick.dims.x; ++i) {
-                    glm::vec4 c = transfer_function.evaluate(volume.at(brick.first.x + i, brick.first.y + j,
-                                                                        brick.first.z + k));
-                    rgba[n++] = content == TextureContent::associated ? glm::vec4(glm::vec3(c) * c.a, c.a) : c;
+                    glm::vec4 c = transfer_function.evaluate(
+                        volume.at(brick.first.x + i, brick.first.y + j, brick.first.z + k));
+                    rgba[n++] =
+                        content == TextureContent::associated ? glm::vec4(glm::vec3(c) * c.a, c.a) : c;
                 }
-        glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA32F, brick.dims.x, brick.dims.y, brick.dims.z, 0, GL_RGBA, GL_FLOAT,
-                     rgba.data());
+        glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA32F, brick.dims.x, brick.dims.y, brick.dims.z, 0, GL_RGBA,
+                     GL_FLOAT, rgba.data());
     }
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -135,8 +141,8 @@ TexelMapping texel_mapping(const Volume &volume, const Brick &brick) {
     return TexelMapping{glm::vec3(scale), glm::vec3(offset)};
 }
 
-TransferFunctionTextures upload_transfer_function(const TransferFunction &transfer_function, const GlLimits &limits,
-                                                  int scalar_unit, int value_unit) {
+TransferFunctionTextures upload_transfer_function(const TransferFunction &transfer_function,
+                                                  const GlLimits &limits, int scalar_unit, int value_unit) {
     const auto &points = transfer_function.points();
     int n = static_cast<int>(points.size());
     if (n > limits.max_texture_size)
@@ -149,7 +155,8 @@ TransferFunctionTextures upload_transfer_function(const TransferFunction &transf
         values[i] = glm::vec4(glm::vec3(points[i].rgb), float(points[i].opacity));
     }
     TransferFunctionTextures tf{make_texture(), make_texture(), n};
-    auto upload = [](const Texture &texture, int unit, GLenum internal, GLenum format, int count, const void *data) {
+    auto upload = [](const Texture &texture, int unit, GLenum internal, GLenum format, int count,
+                     const void *data) {
         glActiveTexture(GL_TEXTURE0 + unit);
         glBindTexture(GL_TEXTURE_1D, texture.get());
         glTexImage1D(GL_TEXTURE_1D, 0, internal, count, 0, format, GL_FLOAT, data);

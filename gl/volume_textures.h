@@ -5,16 +5,15 @@
 // evaluation in the shader (shaders/transfer_function.glsl).
 #pragma once
 
+#include <glm/glm.hpp>
+#include <vector>
+
 #include "core/spec.h"
 #include "core/transfer_function.h"
 #include "core/view.h"
 #include "core/volume.h"
 #include "gl/framebuffer.h"
 #include "gl/objects.h"
-
-#include <glm/glm.hpp>
-
-#include <vector>
 
 namespace dvr::gl {
 
@@ -62,8 +61,8 @@ struct TransferFunctionTextures {
     Texture values;
     int count = 0;
 };
-TransferFunctionTextures upload_transfer_function(const TransferFunction &transfer_function, const GlLimits &limits,
-                                                  int scalar_unit, int value_unit);
+TransferFunctionTextures upload_transfer_function(const TransferFunction &transfer_function,
+                                                  const GlLimits &limits, int scalar_unit, int value_unit);
 
 // Sets u_volume, u_interpolation, u_texture_scale, u_texture_offset, u_unit, u_tf_* for the
 // shaders/transfer_function.glsl functions.

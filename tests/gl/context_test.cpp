@@ -1,16 +1,16 @@
 // GL contexts: EGL surfaceless and OSMesa each create, clear and read back; both can live in one
 // process and be switched; both render the same scene to the same bits (same Mesa driver).
 #include "gl/context.h"
-#include "gl/framebuffer.h"
-#include "gl/gl_api.h"
-#include "gl/render_gl.h"
-#include "gl_test_support.h"
-
-#include "core/error.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "core/error.h"
+#include "gl/framebuffer.h"
+#include "gl/gl_api.h"
+#include "gl/render_gl.h"
+#include "gl_test_support.h"
 
 namespace dvr::gl {
 namespace {

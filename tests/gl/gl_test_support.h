@@ -3,19 +3,18 @@
 // slicing (double precision; its own trilinear, transfer function and ray set-up) to test against.
 #pragma once
 
-#include "core/spec.h"
-#include "core/volume.h"
-#include "gl/context.h"
-
 #include <gtest/gtest.h>
-
-#include <glm/glm.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <glm/glm.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "core/spec.h"
+#include "core/volume.h"
+#include "gl/context.h"
 
 namespace dvr::gl::testing {
 
@@ -36,10 +35,10 @@ inline const std::string &no_context_reason() {
     return reason;
 }
 
-#define DVR_REQUIRE_SOME_GL_CONTEXT()                                                              \
-    do {                                                                                           \
-        if (!::dvr::gl::testing::no_context_reason().empty())                                      \
-            GTEST_SKIP() << "no OpenGL context: " << ::dvr::gl::testing::no_context_reason();       \
+#define DVR_REQUIRE_SOME_GL_CONTEXT()                                                         \
+    do {                                                                                      \
+        if (!::dvr::gl::testing::no_context_reason().empty())                                 \
+            GTEST_SKIP() << "no OpenGL context: " << ::dvr::gl::testing::no_context_reason(); \
     } while (0)
 
 // A 6 x 5 x 7 grid with unequal spacing and an off-centre origin; smooth values in about [0, 1]
@@ -130,7 +129,8 @@ Value oracle_trilinear(const Volume &v, const glm::dvec3 &p, PointValue point_va
     for (int c = 0; c < 8; ++c) {
         int i = std::min(i0[0] + (c & 1), v.dims.x - 1), j = std::min(i0[1] + ((c >> 1) & 1), v.dims.y - 1),
             k = std::min(i0[2] + ((c >> 2) & 1), v.dims.z - 1);
-        double weight = ((c & 1) ? w[0] : 1 - w[0]) * ((c & 2) ? w[1] : 1 - w[1]) * ((c & 4) ? w[2] : 1 - w[2]);
+        double weight =
+            ((c & 1) ? w[0] : 1 - w[0]) * ((c & 2) ? w[1] : 1 - w[1]) * ((c & 4) ? w[2] : 1 - w[2]);
         sum += point_value(i, j, k) * weight;
     }
     return sum;
@@ -155,7 +155,9 @@ inline glm::dvec4 oracle_sample(const RenderSpec &spec, const Volume &v, const g
         o = s.a;
         rgb = associated ? (o > 0 ? glm::dvec3(s) / o : glm::dvec3(0.0)) : glm::dvec3(s);
     }
-    double alpha = (L <= 0 || o <= 0) ? 0.0 : o >= 1 ? 1.0 : 1.0 - std::pow(1.0 - o, L / tf.opacity_unit_length());
+    double alpha = (L <= 0 || o <= 0) ? 0.0
+                   : o >= 1           ? 1.0
+                                      : 1.0 - std::pow(1.0 - o, L / tf.opacity_unit_length());
     return glm::dvec4(rgb * alpha, alpha);
 }
 
@@ -168,8 +170,9 @@ inline OracleRay oracle_ray(const View &view, int x, int y) {
     glm::dvec3 r = glm::normalize(glm::cross(d, view.up));
     glm::dvec3 u = glm::cross(r, d);
     double D = glm::length(view.target - view.eye);
-    double h = view.projection == Projection::perspective ? 2 * D * std::tan(glm::radians(view.fov_y_degrees) / 2)
-                                                          : view.extent;
+    double h = view.projection == Projection::perspective
+                   ? 2 * D * std::tan(glm::radians(view.fov_y_degrees) / 2)
+                   : view.extent;
     double s = h / view.height;
     glm::dvec3 q = view.target + ((x + view.pixel_center) - view.width / 2.0) * s * r +
                    (view.height / 2.0 - (y + view.pixel_center)) * s * u;
@@ -204,7 +207,7 @@ struct OracleSample {
 // Every result the pixel may have: compositing front to back, with and without each optional
 // sample (at most 2^4 combinations; more optional samples than that fail the test).
 inline std::vector<glm::dvec4> oracle_composite(const std::vector<OracleSample> &samples,
-                                               std::optional<double> early_termination) {
+                                                std::optional<double> early_termination) {
     std::vector<int> optional;
     for (int i = 0; i < int(samples.size()); ++i)
         if (samples[i].optional) optional.push_back(i);
@@ -231,7 +234,8 @@ inline std::vector<glm::dvec4> oracle_raycast(const RenderSpec &spec, const Volu
     std::vector<OracleSample> samples;
     if (auto hit = oracle_box(ray, v.box(DataModel::cell))) {
         auto [t_entry, t_exit] = *hit;
-        double t0 = spec.algorithm.sampling_origin == SamplingOrigin::entry ? t_entry : 0.0, step = spec.algorithm.step;
+        double t0 = spec.algorithm.sampling_origin == SamplingOrigin::entry ? t_entry : 0.0,
+               step = spec.algorithm.step;
         for (long k = std::max(0L, long(std::ceil((t_entry - t0) / step)) - 1);; ++k) {
             double t = t0 + k * step;
             if (t < t_entry - 1e-4) continue;
@@ -251,7 +255,8 @@ inline double distance_to_box_surface(const glm::dvec3 &p, const Box &box) {
     glm::dvec3 outside(0.0);
     for (int a = 0; a < 3; ++a) {
         if (p[a] < box.lower[a] || p[a] > box.upper[a]) inside = false;
-        inside_distance = std::min({inside_distance, std::abs(p[a] - box.lower[a]), std::abs(p[a] - box.upper[a])});
+        inside_distance =
+            std::min({inside_distance, std::abs(p[a] - box.lower[a]), std::abs(p[a] - box.upper[a])});
         outside[a] = std::max({box.lower[a] - p[a], 0.0, p[a] - box.upper[a]});
     }
     return inside ? inside_distance : glm::length(outside);
@@ -279,8 +284,9 @@ inline std::vector<glm::dvec4> oracle_slicing(const RenderSpec &spec, const Volu
     auto hit = oracle_box(ray, box);
     if (auto search = oracle_box(ray, grown)) {
         double t_scale = perspective ? 1.0 / cos_theta : 1.0;
-        double L = perspective && spec.algorithm.opacity_correction == OpacityCorrection::per_ray ? step / cos_theta
-                                                                                                   : step;
+        double L = perspective && spec.algorithm.opacity_correction == OpacityCorrection::per_ray
+                       ? step / cos_theta
+                       : step;
         long k_min = perspective ? 1 : 0;
         for (long k = std::max(k_min, long(std::floor(search->first / t_scale / step)) - 1);; ++k) {
             double z = k * step, t = z * t_scale;

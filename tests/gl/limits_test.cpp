@@ -1,17 +1,16 @@
 // GL limits: an image beyond GL_MAX_VIEWPORT_DIMS / GL_MAX_TEXTURE_SIZE is rendered in tiles, a
 // volume beyond GL_MAX_3D_TEXTURE_SIZE in bricks (lowered through the ScopedGlLimits test hook);
 // the results equal the unrestricted rendering. What cannot be split is a clear InputError.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "core/error.h"
 #include "gl/context.h"
 #include "gl/framebuffer.h"
 #include "gl/render_gl.h"
 #include "gl/volume_textures.h"
 #include "gl_test_support.h"
-
-#include "core/error.h"
-
-#include <gtest/gtest.h>
-
-#include <set>
 
 namespace dvr::gl {
 namespace {
@@ -58,7 +57,8 @@ TEST(Bricks, ShareBoundaryPointsAndComeInVisibilityOrder) {
     for (std::size_t a = 0; a < bricks.size(); ++a)
         for (std::size_t b = a + 1; b < bricks.size(); ++b) {
             glm::ivec3 ia = bricks[a].index, ib = bricks[b].index;
-            EXPECT_FALSE(ib.x >= ia.x && ib.y >= ia.y && ib.z >= ia.z) << "brick " << b << " is in front of " << a;
+            EXPECT_FALSE(ib.x >= ia.x && ib.y >= ia.y && ib.z >= ia.z)
+                << "brick " << b << " is in front of " << a;
         }
 }
 
@@ -100,7 +100,8 @@ TEST(Limits, RaycastImageWiderThanTheViewportIsTiled) {
     DVR_REQUIRE_SOME_GL_CONTEXT();
     // Tiles of 16 x 10 (the viewport's limits): 3 x 3 tiles. Each pixel's ray is computed
     // from its screen position alone, so tiling changes no bit.
-    expect_split_rendering_matches(Preset::raycast, Projection::perspective, GlLimits{0, 0, 16, 10, 0}, 9, 1, 0.0);
+    expect_split_rendering_matches(Preset::raycast, Projection::perspective, GlLimits{0, 0, 16, 10, 0}, 9, 1,
+                                   0.0);
 }
 
 TEST(Limits, RaycastVolumeBeyondThe3dLimitIsBricked) {
@@ -108,7 +109,8 @@ TEST(Limits, RaycastVolumeBeyondThe3dLimitIsBricked) {
     // Bricks of 3 points: 3 x 2 x 3 passes, each continuing the previous one's accumulation with
     // its own samples; the sample positions are the same, the texture coordinates are rounded
     // differently (another brick origin): 1e-5.
-    expect_split_rendering_matches(Preset::raycast, Projection::orthographic, GlLimits{0, 0, 0, 0, 3}, 1, 18, 1e-5);
+    expect_split_rendering_matches(Preset::raycast, Projection::orthographic, GlLimits{0, 0, 0, 0, 3}, 1, 18,
+                                   1e-5);
 }
 
 TEST(Limits, SlicingTiledAndBricked) {
@@ -116,8 +118,8 @@ TEST(Limits, SlicingTiledAndBricked) {
     // Tiles 16 x 16 (3 x 2) and bricks of 4 points (2 x 2 x 2). Each slice polygon splits at brick
     // faces into polygons that share the split edges' vertices exactly, so every pixel is covered
     // once; GL interpolates the world position over other triangles: 1e-5.
-    expect_split_rendering_matches(Preset::volume_texture, Projection::perspective, GlLimits{16, 0, 0, 0, 4}, 6, 8,
-                                   1e-5);
+    expect_split_rendering_matches(Preset::volume_texture, Projection::perspective, GlLimits{16, 0, 0, 0, 4},
+                                   6, 8, 1e-5);
 }
 
 TEST(Limits, MoreTransferFunctionPointsThanATextureHoldsIsAnInputError) {

@@ -1,14 +1,14 @@
 // The GLSL ray caster against the independent CPU evaluation of gl_test_support.h (the same
 // sample positions, trilinear, the exact transfer function, in double).
-#include "gl/context.h"
-#include "gl/render_gl.h"
-#include "gl_test_support.h"
-
 #include <gtest/gtest.h>
 
 #include <iomanip>
 #include <sstream>
 #include <tuple>
+
+#include "gl/context.h"
+#include "gl/render_gl.h"
+#include "gl_test_support.h"
 
 namespace dvr::gl {
 namespace {
@@ -66,25 +66,24 @@ TEST_P(RaycasterMatchesCpu, PerPixel) {
 
 INSTANTIATE_TEST_SUITE_P(
     Gl, RaycasterMatchesCpu,
-    ::testing::Values(
-        Case{GlContextKind::egl, Projection::orthographic, Interpolation::data, ColorInterpolation::associated,
-             SamplingOrigin::entry},
-        Case{GlContextKind::osmesa, Projection::orthographic, Interpolation::data, ColorInterpolation::associated,
-             SamplingOrigin::entry},
-        Case{GlContextKind::egl, Projection::perspective, Interpolation::data, ColorInterpolation::associated,
-             SamplingOrigin::entry},
-        Case{GlContextKind::egl, Projection::perspective, Interpolation::color, ColorInterpolation::associated,
-             SamplingOrigin::entry},
-        Case{GlContextKind::egl, Projection::orthographic, Interpolation::color, ColorInterpolation::separate,
-             SamplingOrigin::entry},
-        Case{GlContextKind::egl, Projection::perspective, Interpolation::data, ColorInterpolation::associated,
-             SamplingOrigin::eye}),
+    ::testing::Values(Case{GlContextKind::egl, Projection::orthographic, Interpolation::data,
+                           ColorInterpolation::associated, SamplingOrigin::entry},
+                      Case{GlContextKind::osmesa, Projection::orthographic, Interpolation::data,
+                           ColorInterpolation::associated, SamplingOrigin::entry},
+                      Case{GlContextKind::egl, Projection::perspective, Interpolation::data,
+                           ColorInterpolation::associated, SamplingOrigin::entry},
+                      Case{GlContextKind::egl, Projection::perspective, Interpolation::color,
+                           ColorInterpolation::associated, SamplingOrigin::entry},
+                      Case{GlContextKind::egl, Projection::orthographic, Interpolation::color,
+                           ColorInterpolation::separate, SamplingOrigin::entry},
+                      Case{GlContextKind::egl, Projection::perspective, Interpolation::data,
+                           ColorInterpolation::associated, SamplingOrigin::eye}),
     [](const auto &info) {
         const Case &c = info.param;
         return std::string(context_kind_name(c.kind)) + "_" + to_string(c.projection) + "_" +
-               (c.interpolation == Interpolation::data ? "data"
+               (c.interpolation == Interpolation::data                    ? "data"
                 : c.color_interpolation == ColorInterpolation::associated ? "associated"
-                                                                           : "separate") +
+                                                                          : "separate") +
                "_from_" + (c.origin == SamplingOrigin::entry ? "entry" : "eye");
     });
 

@@ -1,14 +1,15 @@
 // Texture slicing: the slice polygons' geometry, and the rendered image against the independent
 // CPU evaluation of gl_test_support.h (one sample per plane crossing, "under" blending).
-#include "gl/context.h"
-#include "gl/render_gl.h"
 #include "gl/texture_slicing.h"
-#include "gl_test_support.h"
 
 #include <gtest/gtest.h>
 
 #include <iomanip>
 #include <sstream>
+
+#include "gl/context.h"
+#include "gl/render_gl.h"
+#include "gl_test_support.h"
 
 namespace dvr::gl {
 namespace {
@@ -46,7 +47,8 @@ TEST(SlicePolygons, LieOnTheirPlanesInsideTheBoxInOrder) {
             // whose normal r x u is -d.
             std::size_t n = polygon.vertices.size();
             for (std::size_t i = 0; i < n; ++i) {
-                glm::dvec3 a = polygon.vertices[i], b = polygon.vertices[(i + 1) % n], c = polygon.vertices[(i + 2) % n];
+                glm::dvec3 a = polygon.vertices[i], b = polygon.vertices[(i + 1) % n],
+                           c = polygon.vertices[(i + 2) % n];
                 EXPECT_LT(glm::dot(glm::cross(b - a, c - b), view.direction()), 0.0);
             }
         }
@@ -119,18 +121,21 @@ TEST_P(SlicingMatchesCpu, PerPixel) {
     EXPECT_GT(frame.stats.fragments, covered);  // several slices per covered pixel
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Gl, SlicingMatchesCpu,
-    ::testing::Values(Case{GlContextKind::egl, Projection::orthographic, Interpolation::color, OpacityCorrection::per_ray},
-                      Case{GlContextKind::osmesa, Projection::orthographic, Interpolation::data, OpacityCorrection::per_ray},
-                      Case{GlContextKind::egl, Projection::perspective, Interpolation::color, OpacityCorrection::per_ray},
-                      Case{GlContextKind::egl, Projection::perspective, Interpolation::data, OpacityCorrection::none}),
-    [](const auto &info) {
-        const Case &c = info.param;
-        return std::string(context_kind_name(c.kind)) + "_" + to_string(c.projection) + "_" +
-               (c.interpolation == Interpolation::data ? "data" : "color") + "_" +
-               (c.correction == OpacityCorrection::per_ray ? "per_ray" : "none");
-    });
+INSTANTIATE_TEST_SUITE_P(Gl, SlicingMatchesCpu,
+                         ::testing::Values(Case{GlContextKind::egl, Projection::orthographic,
+                                                Interpolation::color, OpacityCorrection::per_ray},
+                                           Case{GlContextKind::osmesa, Projection::orthographic,
+                                                Interpolation::data, OpacityCorrection::per_ray},
+                                           Case{GlContextKind::egl, Projection::perspective,
+                                                Interpolation::color, OpacityCorrection::per_ray},
+                                           Case{GlContextKind::egl, Projection::perspective,
+                                                Interpolation::data, OpacityCorrection::none}),
+                         [](const auto &info) {
+                             const Case &c = info.param;
+                             return std::string(context_kind_name(c.kind)) + "_" + to_string(c.projection) +
+                                    "_" + (c.interpolation == Interpolation::data ? "data" : "color") + "_" +
+                                    (c.correction == OpacityCorrection::per_ray ? "per_ray" : "none");
+                         });
 
 TEST(TextureSlicing, PerRayCorrectionMattersUnderPerspective) {
     DVR_REQUIRE_SOME_GL_CONTEXT();
