@@ -128,8 +128,10 @@ class VolumeScanConversion {
             end = view_.height;
             return;
         }
-        begin = int(std::max(0.0, std::floor(ymin - 1.0)));
-        end = int(std::min(double(view_.height), std::ceil(ymax + 1.0)));
+        // Rows whose centres may lie inside, with a margin for the snapping of the top-left rule.
+        const double pc = view_.pixel_center, margin = 1.0 / 128.0;
+        begin = int(std::clamp(std::ceil(ymin - pc - margin), 0.0, double(view_.height)));
+        end = int(std::clamp(std::ceil(ymax - pc + margin), 0.0, double(view_.height)));
     }
 
     // Procedure project, step 1: the cells in visibility order, binned per band. The outer axis is
@@ -211,6 +213,16 @@ class VolumeScanConversion {
                     render_near_cell(c, box, corners, clip, pixels, stats);
                 continue;
             }
+            // No pixel centre inside the corners' bounding box: nothing to scan convert.
+            {
+                double xmin = cs[0].x, xmax = cs[0].x;
+                for (const glm::dvec2 &p : cs) {
+                    xmin = std::min(xmin, p.x);
+                    xmax = std::max(xmax, p.x);
+                }
+                const double pc = view_.pixel_center, margin = 1.0 / 128.0;
+                if (std::ceil(xmin - pc - margin) >= std::ceil(xmax - pc + margin)) continue;
+            }
             if (grid_.orthographic()) {
                 projection.corners = cs;
                 if (projection.polygons.empty()) projection.polygons = template_.polygons;  // same ids, same faces
@@ -240,8 +252,8 @@ class VolumeScanConversion {
                                 const CellProjection &projection, const PixelRect &clip,
                                 std::vector<PixelState<Acc>> &pixels, BandStats &stats) const {
         const int W = view_.width;
-        std::vector<Span> spans;
-        std::vector<glm::dvec2> polygon;
+        thread_local std::vector<Span> spans;
+        thread_local std::vector<glm::dvec2> polygon;
         {
             for (const ProjectedPolygon &poly : projection.polygons) {
                 polygon.clear();
@@ -269,8 +281,6 @@ class VolumeScanConversion {
         const PolygonShading &shading = integrator_;
         std::vector<ShadedPolygon> shaded =
             shade_cell(projection, view_, box, corners, classifier_, shading.rule);
-        std::vector<Span> spans;
-        std::vector<glm::dvec2> pts;
         for (const ShadedPolygon &sp : shaded) {
             auto shade_pixel = [&](int x, int y, const GouraudValue &g) {
                 PixelState<Acc> &px = pixels[size_t(y - clip.y0) * view_.width + x];
@@ -315,8 +325,13 @@ class VolumeScanConversion {
         glm::dvec2 p0 = scan_.snap(a.screen), p1 = scan_.snap(b.screen), p2 = scan_.snap(c.screen);
         double area = (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
         if (area == 0.0) return;
-        std::vector<Span> spans;
-        scan_.spans({p0, p1, p2}, clip, spans);
+        thread_local std::vector<Span> spans;
+        thread_local std::vector<glm::dvec2> triangle(3);
+        triangle[0] = p0;
+        triangle[1] = p1;
+        triangle[2] = p2;
+        spans.clear();
+        scan_.spans(triangle, clip, spans);
         const double pc = view_.pixel_center;
         for (const Span &s : spans)
             for (int x = s.x_begin; x < s.x_end; ++x) {
@@ -338,9 +353,11 @@ class VolumeScanConversion {
     template <typename Shade>
     void gouraud_polygon(const ShadedPolygon &sp, const PixelRect &clip, Shade &&shade) const {
         const size_t n = sp.vertices.size();
-        std::vector<glm::dvec2> p(n);
+        thread_local std::vector<glm::dvec2> p;
+        thread_local std::vector<Span> spans;
+        p.resize(n);
         for (size_t k = 0; k < n; ++k) p[k] = scan_.snap(sp.vertices[k].screen);
-        std::vector<Span> spans;
+        spans.clear();
         scan_.spans(p, clip, spans);
         const double pc = view_.pixel_center;
         for (const Span &s : spans) {
@@ -483,54 +500,6 @@ Frame project_polygon_scan_conversion(const RenderSpec &spec, const Volume &volu
         return arena.execute(body);
     }
     return body();
-}
-
-std::vector<VertexRecord> coherent_projection_vertex_records(const RenderSpec &spec, const Volume &volume) {
-    const AlgorithmSpec &alg = spec.algorithm;
-    Classifier classifier(spec.transfer_function, alg.interpolation, alg.color_interpolation);
-    std::vector<VertexRecord> records;
-    for_each_projected_cell(spec, volume, [&](const glm::ivec3 &c, const CellBox &box, const CellCorners &corners,
-                                              const CellProjection &projection) {
-        append_vertex_records(c, shade_cell(projection, spec.view, box, corners, classifier, alg.cell_face_rule),
-                              records);
-    });
-    return records;
-}
-
-void for_each_projected_cell(const RenderSpec &spec, const Volume &volume, const ProjectedCellVisitor &visit) {
-    const AlgorithmSpec &alg = spec.algorithm;
-    Classifier classifier(spec.transfer_function, alg.interpolation, alg.color_interpolation);
-    const TransferFunction &tf = spec.transfer_function;
-    GridProjection grid(spec.view, volume);
-    VisibilityOrder order = cell_visibility_order(spec.view, volume);
-    CellCorners corners;
-    for (int k : order.axis[2])
-        for (int j : order.axis[1])
-            for (int i : order.axis[0]) {
-                glm::ivec3 c(i, j, k);
-                for (int n = 0; n < 8; ++n)
-                    corners.values[n] = volume.at(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
-                bool transparent = true;
-                if (alg.interpolation == Interpolation::data) {
-                    float lo = *std::min_element(corners.values, corners.values + 8);
-                    float hi = *std::max_element(corners.values, corners.values + 8);
-                    transparent = tf.transparent_over(lo, hi);
-                } else {
-                    for (int n = 0; n < 8; ++n) transparent = transparent && tf.evaluate(corners.values[n]).a <= 0.0f;
-                }
-                if (transparent) continue;
-                std::array<glm::dvec2, kCellCorners> cs;
-                bool near = false;
-                for (int n = 0; n < kCellCorners; ++n) {
-                    glm::dvec3 s = grid(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
-                    if (!(s.z > 0.0)) near = true;
-                    cs[n] = {s.x, s.y};
-                }
-                if (near) continue;
-                if (alg.interpolation == Interpolation::color) classifier.classify_corners(corners);
-                CellBox box = cell_box(volume, c);
-                visit(c, box, corners, decompose_cell(cs, classify_faces(spec.view, box)));
-            }
 }
 
 Frame project_volume_scan_conversion(const RenderSpec &spec, const Volume &volume, const ProjectOptions &options) {

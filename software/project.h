@@ -14,6 +14,7 @@
 #include "core/volume.h"
 #include "core/cell_geometry.h"
 #include "core/classification.h"
+#include "core/cell_walk.h"
 #include "software/composite_event.h"
 
 #include <functional>
@@ -36,15 +37,5 @@ Frame project_volume_scan_conversion(const RenderSpec &spec, const Volume &volum
 // triangles of spec.algorithm.polygonalization. With metrics.vertex_records, the frame keeps the
 // per-vertex records.
 Frame project_polygon_scan_conversion(const RenderSpec &spec, const Volume &volume, const ProjectOptions &options);
-
-// Every cell that is not fully transparent and lies in front of the eye plane, in visibility
-// order, with its corners (classified for colour interpolation) and projection: the walk that the
-// GL coherent projection draws and the vertex records come from.
-using ProjectedCellVisitor = std::function<void(const glm::ivec3 &cell, const CellBox &box,
-                                                const CellCorners &corners, const CellProjection &projection)>;
-void for_each_projected_cell(const RenderSpec &spec, const Volume &volume, const ProjectedCellVisitor &visit);
-
-// The per-vertex records of coherent projection for a whole rendering (one pass, in visibility order).
-std::vector<VertexRecord> coherent_projection_vertex_records(const RenderSpec &spec, const Volume &volume);
 
 }  // namespace dvr

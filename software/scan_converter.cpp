@@ -52,8 +52,9 @@ void ScanConverter::spans(const std::vector<glm::dvec2> &polygon, const PixelRec
 
     if (snapped) {
         const std::int64_t c = std::llround(center_ * kSubpixelScale);
-        std::vector<FixedEdge> table;
-        table.reserve(n);
+        // Reused buffers: the scan converter runs once per polygon, millions of times a frame.
+        thread_local std::vector<FixedEdge> table;
+        table.clear();
         for (size_t v = 0; v < n; ++v) {
             const glm::dvec2 &a = polygon[v], &b = polygon[(v + 1) % n];
             FixedEdge e{std::llround(a.x * kSubpixelScale), std::llround(a.y * kSubpixelScale),
@@ -69,8 +70,9 @@ void ScanConverter::spans(const std::vector<glm::dvec2> &polygon, const PixelRec
         }
         std::sort(table.begin(), table.end(),
                   [](const FixedEdge &l, const FixedEdge &r) { return l.row_begin < r.row_begin; });
-        std::vector<const FixedEdge *> active;
-        std::vector<std::int64_t> xs;
+        thread_local std::vector<const FixedEdge *> active;
+        thread_local std::vector<std::int64_t> xs;
+        active.clear();
         size_t next = 0;
         int row = table.empty() ? clip.y1 : table.front().row_begin;
         for (; row < clip.y1 && (next < table.size() || !active.empty()); ++row) {
@@ -100,8 +102,8 @@ void ScanConverter::spans(const std::vector<glm::dvec2> &polygon, const PixelRec
     }
 
     const double c = center_;
-    std::vector<FloatEdge> table;
-    table.reserve(n);
+    thread_local std::vector<FloatEdge> table;
+    table.clear();
     for (size_t v = 0; v < n; ++v) {
         const glm::dvec2 &a = polygon[v], &b = polygon[(v + 1) % n];
         FloatEdge e{a.x, a.y, b.x, b.y, 0, 0};
@@ -116,8 +118,9 @@ void ScanConverter::spans(const std::vector<glm::dvec2> &polygon, const PixelRec
     }
     std::sort(table.begin(), table.end(),
               [](const FloatEdge &l, const FloatEdge &r) { return l.row_begin < r.row_begin; });
-    std::vector<const FloatEdge *> active;
-    std::vector<double> xs;
+    thread_local std::vector<const FloatEdge *> active;
+    thread_local std::vector<double> xs;
+    active.clear();
     size_t next = 0;
     int row = table.empty() ? clip.y1 : table.front().row_begin;
     for (; row < clip.y1 && (next < table.size() || !active.empty()); ++row) {
