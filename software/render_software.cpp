@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "software/project.h"
+#include "software/splatting.h"
 
 namespace dvr {
 
@@ -19,7 +20,7 @@ Frame render_software(const RenderSpec &spec, const Volume &volume, CompositeObs
         case Preset::coherent_projection:
             return project_polygon_scan_conversion(spec, volume, options);
         case Preset::splatting:
-            break;
+            return render_splatting(spec, volume, options);
     }
     throw_input_error(spec.source_file + ": algorithm.preset", "\"{}\" is not available in the software backend",
                       to_string(spec.algorithm.preset));
