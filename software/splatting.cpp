@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -73,6 +74,7 @@ class SplatGeometry {
         : view_(view),
           spacing_(volume.spacing),
           inv_spacing_(1.0 / volume.spacing),
+          radius_(radius),
           radius2_(radius * radius) {
         orthographic_ = view.projection == Projection::orthographic;
         const glm::dvec3 sd = spacing_ * view.direction(), sr = spacing_ * view.right(),
@@ -85,6 +87,10 @@ class SplatGeometry {
             half_y_ = radius * glm::length(su) * scale;
         } else {
             focal_ = view.target_distance() * scale;
+            // Screen x = W/2 + focal dot(v, r) / dot(v, d): x >= -1 is (r + (W/2 + 1) / focal d) . v >= 0.
+            const double ax = (0.5 * view.width + 1.0) / focal_, ay = (0.5 * view.height + 1.0) / focal_;
+            const glm::dvec3 d = view.direction(), r = view.right(), u = view.upward();
+            frustum_ = {r + ax * d, ax * d - r, u + ay * d, ay * d - u};
             sd2_ = glm::dot(sd, sd);
             sr2_ = glm::dot(sr, sr);
             su2_ = glm::dot(su, su);
@@ -110,6 +116,12 @@ class SplatGeometry {
             return true;
         }
         if (!(b - extent_d_ > 0.0)) {
+            // Its projection is unbounded; it covers the whole image unless it lies outside the
+            // view's frustum (one pixel wider on every side), the convex cone of inward planes
+            // n . v >= 0 through the eye: outside one when n . v_c + R |S n| < 0.
+            const glm::dvec3 v = c - view_.eye;
+            for (const glm::dvec3 &n : frustum_)
+                if (glm::dot(n, v) + radius_ * glm::length(spacing_ * n) < 0.0) return false;
             box.whole = true;
             return true;
         }
@@ -195,7 +207,8 @@ class SplatGeometry {
   private:
     const View &view_;
     glm::dvec3 spacing_, inv_spacing_;
-    double radius2_;
+    double radius_, radius2_;
+    std::array<glm::dvec3, 4> frustum_{};  // perspective: inward normals of the frustum's sides
     bool orthographic_ = true;
     double extent_d_ = 0.0;
     double half_x_ = 0.0, half_y_ = 0.0;  // orthographic

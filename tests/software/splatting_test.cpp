@@ -15,6 +15,7 @@
 #include <optional>
 #include <tuple>
 
+#include "software/render_software.h"
 #include "software/splat_kernel.h"
 #include "test_scenes.h"
 
@@ -284,6 +285,13 @@ TEST(Splatting, MatchesTheDirectSplatSum) {
         s.view.fov_y_degrees = 90.0;
         s.view.finalize();
         expect_matches_direct(s, v, false, "eye inside");
+        // A narrow view from inside: most kernels cut by the eye plane lie outside the frustum
+        // and are culled; those inside it cover the whole image.
+        Volume big = sparse_random_volume({12, 12, 12}, {1.0, 0.9, 1.1}, 13);
+        RenderSpec n = exact_spec(big, {0.31, 0.27, 0.9}, Projection::perspective);
+        n.view.fov_y_degrees = 30.0;
+        n.view.finalize();
+        expect_matches_direct(n, big, false, "eye inside, narrow");
         expect_matches_direct(exact_spec(v, {0.31, 0.27, 0.9}, Projection::orthographic), v, false,
                               "eye plane cuts");
     }
@@ -515,6 +523,12 @@ TEST(Splatting, SameBitsForAnyThreadCountAndBandHeight) {
                     ASSERT_EQ(a.image.pixels[n][ch], c.image.pixels[n][ch]) << "3 rows";
             EXPECT_EQ(a.stats.steps, c.stats.steps);
         }
+}
+
+TEST(Splatting, SoftwareBackendDispatchesThePreset) {
+    Volume v = sparse_random_volume({6, 5, 4}, {1.0, 1.0, 1.0}, 41);
+    RenderSpec s = splat_spec(v, {7.0, 3.0, 20.0}, Projection::orthographic, 16);
+    expect_same_bits(render_software(s, v, nullptr, 1), render_splatting(s, v, {}), "render_software");
 }
 
 }  // namespace
