@@ -3,9 +3,15 @@
 #pragma once
 
 #include "core/spec.h"
+#include "core/view.h"
 #include "core/volume.h"
+#include "software/composite_event.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 namespace dvr::test {
 
@@ -72,5 +78,74 @@ inline glm::dvec3 random_direction(std::mt19937 &rng) {
     glm::dvec3 d(n(rng), n(rng), n(rng));
     return glm::normalize(d);
 }
+
+// ---- oracles shared by the closed-form, Table 1 and convergence tests ----------------------------
+
+// A transfer function with the same colour and opacity at every scalar.
+inline TransferFunction constant_tf(glm::dvec3 rgb, double opacity, double unit = 1.0) {
+    return TransferFunction({{0.0, rgb, opacity}, {1.0, rgb, opacity}}, unit);
+}
+
+// A ray's segment inside a closed box, by a slab test written here (not dvr::intersect_box):
+// t_entry = max(0, entry), as DESIGN 2 cuts a box at the eye plane. hit is false when the segment
+// is empty.
+struct RaySegment {
+    double t_entry = 0.0, t_exit = 0.0;
+    bool hit = false;
+    double length() const { return hit ? t_exit - t_entry : 0.0; }
+};
+inline RaySegment ray_box(const Ray &ray, const glm::dvec3 &lower, const glm::dvec3 &upper) {
+    double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+        if (ray.direction[a] == 0.0) {
+            if (ray.origin[a] < lower[a] || ray.origin[a] > upper[a]) return {};
+            continue;
+        }
+        double ta = (lower[a] - ray.origin[a]) / ray.direction[a];
+        double tb = (upper[a] - ray.origin[a]) / ray.direction[a];
+        t0 = std::max(t0, std::min(ta, tb));
+        t1 = std::min(t1, std::max(ta, tb));
+    }
+    RaySegment s;
+    s.t_entry = t0;
+    s.t_exit = t1;
+    s.hit = t1 > t0;
+    return s;
+}
+inline RaySegment ray_box(const Ray &ray, const Box &box) { return ray_box(ray, box.lower, box.upper); }
+
+// The regular samples t_k = t0 + k dt (k any integer) with t_entry <= t_k < t_exit (DESIGN 6).
+// ambiguous: a sample lies within `eps` of either end (other than exactly at t_entry, as the first
+// sample is when t0 = t_entry), where the renderer's rounding of t_entry, t_exit or t_k may put it
+// on the other side.
+struct SampleCount {
+    int n = 0;
+    bool ambiguous = false;
+};
+inline SampleCount count_regular_samples(double t0, double dt, double t_entry, double t_exit, double eps) {
+    SampleCount c;
+    if (!(t_exit > t_entry)) return c;
+    double k = std::floor((t_entry - t0) / dt) - 1.0;
+    for (;; k += 1.0) {
+        double t = t0 + k * dt;
+        if ((t != t_entry && std::abs(t - t_entry) <= eps) || std::abs(t - t_exit) <= eps) c.ambiguous = true;
+        if (t >= t_exit + eps) break;
+        if (t >= t_entry && t < t_exit) ++c.n;
+    }
+    return c;
+}
+
+// Records every composite event per pixel. Events of one pixel arrive on one thread, different
+// pixels may arrive concurrently: each pixel has its own list.
+class EventRecorder : public CompositeObserver {
+  public:
+    EventRecorder(int width, int height) : width_(width), events_(std::size_t(width) * height) {}
+    void on_step(const CompositeEvent &e) override { events_[std::size_t(e.y) * width_ + e.x].push_back(e); }
+    const std::vector<CompositeEvent> &at(int x, int y) const { return events_[std::size_t(y) * width_ + x]; }
+
+  private:
+    int width_;
+    std::vector<std::vector<CompositeEvent>> events_;
+};
 
 }  // namespace dvr::test
