@@ -18,6 +18,12 @@ void TransferFunction::prepare() {
         scalars_f_.push_back(float(p.scalar));
         values_f_.push_back(glm::vec4(glm::vec3(p.rgb), float(p.opacity)));
     }
+    slopes_f_.assign(points_.size(), glm::vec4(0.0f));
+    for (size_t n = 0; n + 1 < points_.size(); ++n)
+        if (points_[n + 1].scalar > points_[n].scalar)
+            slopes_f_[n] = glm::vec4((glm::dvec4(points_[n + 1].rgb, points_[n + 1].opacity) -
+                                      glm::dvec4(points_[n].rgb, points_[n].opacity)) /
+                                     (points_[n + 1].scalar - points_[n].scalar));
     // Opacity is piecewise linear, so it is 0 on a maximal run of consecutive zero-opacity points
     // [s_a, s_b] and nowhere else (isolated scalars aside). At the run's upper end, a step to a
     // non-zero point at the same scalar makes that scalar non-zero (the later point holds): the
@@ -78,8 +84,7 @@ glm::vec4 TransferFunction::evaluate(float f) const {
     while (i + 1 < n && scalars_f_[i + 1] <= f) ++i;
     if (i < 0) return values_f_.front();
     if (i + 1 >= n) return values_f_.back();
-    float w = (f - scalars_f_[i]) / (scalars_f_[i + 1] - scalars_f_[i]);
-    return values_f_[i] + (values_f_[i + 1] - values_f_[i]) * w;
+    return values_f_[i] + slopes_f_[i] * (f - scalars_f_[i]);
 }
 
 double TransferFunction::extinction_of_opacity(double o) const {

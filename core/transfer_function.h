@@ -51,6 +51,7 @@ class TransferFunction {
     // float copies for the renderers' inner loops
     std::vector<float> scalars_f_;
     std::vector<glm::vec4> values_f_;
+    std::vector<glm::vec4> slopes_f_;  // (value[n+1] - value[n]) / (scalar[n+1] - scalar[n]), in double then rounded
     // maximal closed scalar intervals with opacity 0 (infinite ends beyond the end points)
     struct ZeroInterval {
         double lo, hi;
