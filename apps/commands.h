@@ -43,4 +43,13 @@ struct VerifyOptions {
 };
 int verify(const VerifyOptions &options);
 
+struct StudyOptions {
+    std::string spec;
+    std::string output_dir;
+    std::vector<double> steps;
+    double tolerance = 1e-4;  // the reference's error bound per channel
+    int threads = 0;
+};
+int study(const StudyOptions &options);
+
 }  // namespace dvr::cli

@@ -46,6 +46,14 @@ int main(int argc, char **argv) {
     verify_cmd->add_option("spec", verify.spec, "Spec file (JSON)")->required();
     verify_cmd->add_option("-o,--output", verify.output_dir, "Output directory")->required();
 
+    dvr::cli::StudyOptions study;
+    auto *study_cmd = app.add_subcommand("study", "Speed against accuracy: the spec at several steps against the reference");
+    study_cmd->add_option("spec", study.spec, "Spec file (JSON)")->required();
+    study_cmd->add_option("-o,--output", study.output_dir, "Output directory")->required();
+    study_cmd->add_option("--steps", study.steps, "Steps (world units), e.g. 1,0.5,0.25")->delimiter(',')->required();
+    study_cmd->add_option("--tolerance", study.tolerance, "Error bound of the reference per channel");
+    study_cmd->add_option("-j,--threads", study.threads, "Threads (0: all cores)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError &e) {
@@ -57,6 +65,7 @@ int main(int argc, char **argv) {
         if (*compare_cmd) return dvr::cli::compare(compare);
         if (*probe_cmd) return dvr::cli::probe(probe);
         if (*verify_cmd) return dvr::cli::verify(verify);
+        if (*study_cmd) return dvr::cli::study(study);
     } catch (const dvr::InputError &e) {
         std::fprintf(stderr, "dvrcompare: %s\n", e.what());
         return 2;
