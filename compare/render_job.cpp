@@ -1,6 +1,7 @@
 #include "compare/render_job.h"
 
 #include "compare/collectors.h"
+#include "compare/colormap.h"
 #include "compare/report.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -125,10 +126,17 @@ void write_render_directory(const std::string &dir, const RenderResult &result) 
         render["width"] = f.image.width;
         render["height"] = f.image.height;
         nlohmann::json layer_names = nlohmann::json::array();
+        nlohmann::json layer_ranges = nlohmann::json::object();
         for (const Layer &layer : f.layers) {
             write_layer_exr((temp / "layers" / (layer.name + ".exr")).string(), layer);
+            // A picture of the layer: viridis over its range, NaN ("not reached") black.
+            ValueRange range = display_range(layer, Colormap::viridis);
+            write_rgb8_png((temp / "layers" / (layer.name + ".png")).string(), layer.width, layer.height,
+                           colormap_rgb(layer, range.lo, range.hi, Colormap::viridis));
             layer_names.push_back(layer.name);
+            layer_ranges[layer.name] = {range.lo, range.hi};
         }
+        render["layer_png_ranges"] = layer_ranges;
         render["layers"] = layer_names;
         if (!f.probes.empty()) {
             write_text(temp / "probes.json", f.probes.dump(2) + "\n");
