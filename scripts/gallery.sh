@@ -51,7 +51,7 @@ declare -A volume_about=(
 
 # One value of a JSON file that dvrcompare wrote: KEY is a dotted path (tools/json_flat.awk).
 json_get() {
-  awk -f tools/json_flat.awk "$1" | awk -v k="$2" 'index($0, k "=") == 1 { print substr($0, length(k) + 2); exit }'
+  awk -f tools/json_flat.awk "$1" | awk -v k="$2" '!found && index($0, k "=") == 1 { print substr($0, length(k) + 2); found = 1 }'
 }
 # Markdown table cells must not hold a bare |.
 md_escape() { sed 's/|/\\|/g' <<<"$1"; }
@@ -82,7 +82,7 @@ for volume in "${volumes[@]}"; do
   done
 done
 
-cpu="$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -n 1)"
+cpu="$(sed -n 's/^model name[[:space:]]*: //p;T;q' /proc/cpuinfo 2>/dev/null || true)"
 cores="$(nproc 2>/dev/null || echo '?')"
 thread_text="all $cores cores"
 [ "$threads" = 0 ] || thread_text="$threads threads"
