@@ -13,3 +13,16 @@ add_library(dvr_gl STATIC ${DVR_GL_SOURCES})
 # glad is public: gl/objects.h (and tests that issue GL calls) include <glad/gl.h>.
 target_link_libraries(dvr_gl PUBLIC dvr_core dvr_glad PRIVATE dvr_shaders PkgConfig::OSMESA PkgConfig::EGL)
 target_compile_definitions(dvr_gl PRIVATE EGL_NO_X11)
+
+# gl/expected_differences.txt, compiled in (dvrcompare verify checks its measurements against it):
+# <gl/expected_differences_text.h> holds dvr::gl::embedded::expected_differences.
+set(DVR_EXPECTED_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/gl/expected_differences_text.h)
+add_custom_command(OUTPUT ${DVR_EXPECTED_HEADER}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${DVR_EXPECTED_HEADER}
+          -DINPUTS=${CMAKE_CURRENT_SOURCE_DIR}/expected_differences.txt -DNAMESPACE=dvr::gl::embedded
+          -P ${PROJECT_SOURCE_DIR}/shaders/embed_shaders.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/expected_differences.txt ${PROJECT_SOURCE_DIR}/shaders/embed_shaders.cmake
+  COMMENT "Embedding gl/expected_differences.txt" VERBATIM)
+add_custom_target(dvr_gl_expected_differences DEPENDS ${DVR_EXPECTED_HEADER})
+add_dependencies(dvr_gl dvr_gl_expected_differences)
+target_include_directories(dvr_gl PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

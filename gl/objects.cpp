@@ -56,7 +56,8 @@ GLuint compile(const std::string &name, GLenum stage, const std::vector<const ch
 }  // namespace
 
 Program build_program(const std::string &name, const std::vector<const char *> &vertex_sources,
-                      const std::vector<const char *> &fragment_sources) {
+                      const std::vector<const char *> &fragment_sources,
+                      const std::vector<const char *> &feedback_varyings) {
     GLuint vertex = compile(name, GL_VERTEX_SHADER, vertex_sources);
     GLuint fragment = 0;
     try {
@@ -68,6 +69,9 @@ Program build_program(const std::string &name, const std::vector<const char *> &
     Program program(glCreateProgram());
     glAttachShader(program.get(), vertex);
     glAttachShader(program.get(), fragment);
+    if (!feedback_varyings.empty())
+        glTransformFeedbackVaryings(program.get(), static_cast<GLsizei>(feedback_varyings.size()),
+                                    feedback_varyings.data(), GL_INTERLEAVED_ATTRIBS);
     glLinkProgram(program.get());
     glDeleteShader(vertex);
     glDeleteShader(fragment);

@@ -52,9 +52,11 @@ Buffer make_buffer();
 VertexArray make_vertex_array();
 
 // Compiles and links a program from "#version 330 core" followed by the concatenated sources of
-// each stage. Throws std::runtime_error with the info log and `name` on failure.
+// each stage. `feedback_varyings` (vertex shader outputs) are captured interleaved by transform
+// feedback when it is active. Throws std::runtime_error with the info log and `name` on failure.
 Program build_program(const std::string &name, const std::vector<const char *> &vertex_sources,
-                      const std::vector<const char *> &fragment_sources);
+                      const std::vector<const char *> &fragment_sources,
+                      const std::vector<const char *> &feedback_varyings = {});
 
 // Throws std::runtime_error naming `what` if glGetError reports an error (GL_OUT_OF_MEMORY is
 // reported as an allocation failure of `what`).

@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "core/error.h"
+#include "gl/coherent_projection.h"
 #include "gl/context.h"
 #include "gl/framebuffer.h"
 #include "gl/raycaster.h"
@@ -56,8 +57,12 @@ Frame render_in_context(const RenderSpec &spec, const Volume &volume, gl::GlCont
         case Preset::volume_texture:
             gl::render_texture_slicing(spec, volume, frame);
             break;
+        case Preset::coherent_projection:
+            gl::render_coherent_projection(spec, volume, frame);
+            break;
         default:
-            throw_input_error("algorithm.preset", "backend gl supports volume_texture and raycast, not {}",
+            throw_input_error("algorithm.preset",
+                              "backend gl supports volume_texture, raycast and coherent_projection, not {}",
                               to_string(spec.algorithm.preset));
     }
     frame.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,5 +1,6 @@
 // render_gl: one rendering on the OpenGL hardware path (offscreen Mesa), dispatched by preset:
-// volume_texture (texture slicing) and raycast (GLSL ray caster); other presets are InputErrors.
+// volume_texture (texture slicing), raycast (GLSL ray caster) and coherent_projection (cell
+// polygons drawn with Gouraud shading); other presets are InputErrors.
 #pragma once
 
 #include "core/frame.h"

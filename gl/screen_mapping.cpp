@@ -7,6 +7,11 @@ glm::dvec2 window_of_screen(const View &view, const Tile &tile, double sx, doubl
     return {sx - tile.x0 + shift, (tile.y0 + tile.height) - sy - shift};
 }
 
+glm::vec2 ndc_of_screen(const View &view, const Tile &tile, double sx, double sy) {
+    glm::dvec2 w = window_of_screen(view, tile, sx, sy);
+    return glm::vec2(glm::dvec2(2.0 * w.x / tile.width - 1.0, 2.0 * w.y / tile.height - 1.0));
+}
+
 glm::vec4 clip_of_screen(const View &view, const Tile &tile, const ScreenPoint &point) {
     glm::dvec2 w = window_of_screen(view, tile, point.x, point.y);
     glm::dvec2 ndc(2.0 * w.x / tile.width - 1.0, 2.0 * w.y / tile.height - 1.0);

@@ -15,6 +15,11 @@ namespace dvr::gl {
 // lands on GL's (x + 0.5, y + 0.5) (a shift by 0.5 - c), rows counted from the tile's bottom.
 glm::dvec2 window_of_screen(const View &view, const Tile &tile, double sx, double sy);
 
+// Normalized device coordinates of the screen point (sx, sy) in the tile, computed in double and
+// rounded to float once: polygon scan conversion draws with w = 1, so GL interpolates its vertex
+// colours linearly in screen space (Gouraud, DESIGN 9).
+glm::vec2 ndc_of_screen(const View &view, const Tile &tile, double sx, double sy);
+
 // Clip coordinates of a projected point: orthographic (ndc, 0, 1); perspective (ndc * z, 0, z)
 // with z the view depth (> 0), so that GL interpolates varyings perspective-correctly.
 glm::vec4 clip_of_screen(const View &view, const Tile &tile, const ScreenPoint &point);
