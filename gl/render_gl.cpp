@@ -9,6 +9,7 @@
 #include "gl/context.h"
 #include "gl/framebuffer.h"
 #include "gl/raycaster.h"
+#include "gl/splatting.h"
 #include "gl/texture_slicing.h"
 
 namespace dvr {
@@ -60,10 +61,14 @@ Frame render_in_context(const RenderSpec &spec, const Volume &volume, gl::GlCont
         case Preset::coherent_projection:
             gl::render_coherent_projection(spec, volume, frame);
             break;
+        case Preset::splatting:
+            gl::render_splatting(spec, volume, frame);
+            break;
         default:
-            throw_input_error("algorithm.preset",
-                              "backend gl supports volume_texture, raycast and coherent_projection, not {}",
-                              to_string(spec.algorithm.preset));
+            throw_input_error(
+                "algorithm.preset",
+                "backend gl supports volume_texture, raycast, coherent_projection and splatting, not {}",
+                to_string(spec.algorithm.preset));
     }
     frame.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const gl::GlContextInfo &info = context.info();

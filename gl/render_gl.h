@@ -1,6 +1,6 @@
 // render_gl: one rendering on the OpenGL hardware path (offscreen Mesa), dispatched by preset:
-// volume_texture (texture slicing), raycast (GLSL ray caster) and coherent_projection (cell
-// polygons drawn with Gouraud shading); other presets are InputErrors.
+// volume_texture (texture slicing), raycast (GLSL ray caster), coherent_projection (cell polygons
+// drawn with Gouraud shading) and splatting (footprint quads); other presets are InputErrors.
 #pragma once
 
 #include "core/frame.h"
