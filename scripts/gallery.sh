@@ -7,7 +7,7 @@
 #
 # BUILD_DIR (default: build) holds apps/dvrcompare. The scenes are examples/paper/gallery_<volume>.json;
 # each picture is that spec with algorithm.preset replaced (the specs are written to out/gallery/specs).
-# A preset that fails to render (splatting, until it is available in the software backend) is listed
+# A preset that fails to render (a backend without it, for example) is listed
 # in the table with its error message and the script goes on; --strict makes any failure exit 1.
 # Environment: GALLERY_OUT (default out/gallery) for the render directories, DVR_THREADS (default 0:
 # all cores).
@@ -21,7 +21,7 @@ strict=0
 for arg in "$@"; do
   case "$arg" in
     --strict) strict=1 ;;
-    -h | --help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     *) build_dir="$arg" ;;
   esac
 done
@@ -96,7 +96,8 @@ trap 'rm -f "$tmp"' EXIT
   echo "volume, transfer function and view are those of \`examples/paper/gallery_<volume>.json\`, and each"
   echo "preset fills its own data model, interpolation, scan conversion and sampling pattern. 256 x 256"
   echo "pixels, premultiplied RGBA over black. Written by \`scripts/gallery.sh\`; the times are"
-  echo "\`render.json\`'s \`seconds\` (the rendering alone, no loading or writing) on ${cpu:-this machine}, $thread_text."
+  echo "\`render.json\`'s \`seconds\` (the rendering alone, no loading or writing) on ${cpu:-this machine}, $thread_text;"
+  echo "one run each, so on a busy machine they vary by tens of percent (\`bench/\` has the careful timings)."
   echo
   for volume in "${volumes[@]}"; do
     echo "- **${volume_title[$volume]}**: ${volume_about[$volume]}"

@@ -19,7 +19,7 @@ cd "$root"
 build_dir="build"
 for arg in "$@"; do
   case "$arg" in
-    -h | --help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     *) build_dir="$arg" ;;
   esac
 done
