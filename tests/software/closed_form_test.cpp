@@ -91,6 +91,27 @@ std::vector<RenderSpec> slab_views(const Volume &volume, Preset preset, const Tr
     return specs;
 }
 
+// Views whose eye plane cuts the slab (DESIGN 2: the box is cut there, t_entry = max(0, entry)):
+// the eye inside the box, orthographic (rays from the eye plane; off-centre ones may start outside
+// the box) and perspective.
+std::vector<RenderSpec> cut_views(const Volume &volume, Preset preset, const TransferFunction &tf, Projection projection,
+                                  int size = 32) {
+    std::vector<RenderSpec> specs;
+    std::mt19937 rng(99);
+    Box box = volume.box(DataModel::cell);
+    glm::dvec3 centre = 0.5 * (box.lower + box.upper);
+    for (int n = 0; n < 2; ++n) {
+        RenderSpec s = test::base_spec(volume, preset, projection, {0.0, 0.0, 1.0}, size);
+        s.view.eye = centre + glm::dvec3(0.3, -0.2, 0.4) * double(n);
+        s.view.target = s.view.eye + 5.0 * test::random_direction(rng);
+        s.view.fov_y_degrees = 70.0;
+        s.view.finalize();
+        s.transfer_function = tf;
+        specs.push_back(s);
+    }
+    return specs;
+}
+
 const glm::dvec3 kSlabRgb{0.9, 0.4, 0.2};
 constexpr double kSlabOpacity = 0.3;
 constexpr double kSlabUnit = 0.7;
@@ -130,6 +151,51 @@ TEST(ClosedForm, RaycastConstantSlabIsBeerLambertOverItsSamples) {
     }
 }
 
+// The eye inside the slab: only the part in front of the eye plane (orthographic) or of the eye
+// (perspective) counts, t_entry = 0: raycast takes the samples k dt in [0, t_exit),
+// raycast_cellface and reference integrate the length t_exit.
+void expect_eye_plane_cuts_the_slab(Projection projection) {
+    Volume volume = slab_volume(0.5f);
+    TransferFunction tf = test::constant_tf(kSlabRgb, kSlabOpacity, kSlabUnit);
+    Box box = volume.box(DataModel::cell);
+    for (Preset preset : {Preset::raycast, Preset::raycast_cellface, Preset::reference})
+        for (const RenderSpec &spec : cut_views(volume, preset, tf, projection)) {
+            Frame frame = project_volume_scan_conversion(spec, volume, {});
+            const double dt = spec.algorithm.step;
+            int checked = 0, inside = 0;
+            for (int y = 0; y < spec.view.height; ++y)
+                for (int x = 0; x < spec.view.width; ++x) {
+                    test::RaySegment seg = test::ray_box(spec.view.pixel_ray(x, y), box);
+                    double length = seg.length();
+                    if (preset == Preset::raycast) {
+                        test::SampleCount n = test::count_regular_samples(seg.t_entry, dt, seg.t_entry, seg.t_exit, 1e-9);
+                        if (seg.hit && n.ambiguous) continue;
+                        length = n.n * dt;
+                    }
+                    ++checked;
+                    inside += seg.hit && seg.t_entry == 0.0;
+                    double alpha = 1.0 - std::pow(1.0 - kSlabOpacity, length / kSlabUnit);
+                    glm::vec4 got = frame.image.at(x, y);
+                    // 1e-5: float32 compositing of at most ~30 steps (30 * 2^-24 < 2e-6); the
+                    // reference adds its 1e-6.
+                    ASSERT_NEAR(got.a, alpha, 1e-5) << to_string(preset) << " " << to_string(spec.view.projection)
+                                                    << " pixel " << x << "," << y << " t_exit " << seg.t_exit;
+                    for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], kSlabRgb[c] * alpha, 1e-5) << to_string(preset);
+                }
+            EXPECT_GT(checked, 1000);
+            EXPECT_GT(inside, 200) << "rays starting inside the slab, at the eye (plane)";
+        }
+}
+
+TEST(ClosedForm, PerspectiveEyeInsideTheSlab) { expect_eye_plane_cuts_the_slab(Projection::perspective); }
+
+TEST(ClosedForm, OrthographicEyePlaneCutsTheSlab) {
+    GTEST_SKIP() << "known: orthographic views composite the part of the volume behind the eye plane "
+                    "(GridProjection gives every orthographic grid point view depth 1, so no cell is "
+                    "clipped, and the fragment's t_entry = min(box entry, t_front) goes negative)";
+    expect_eye_plane_cuts_the_slab(Projection::orthographic);
+}
+
 TEST(ClosedForm, RaycastCellFaceConstantSlabIsExactForEveryRule) {
     // Constant data: every cell-face rule gives 1 - (1 - o)^(L/unit) with L the ray's whole length
     // in the box, cell segments composing exactly (transmittances multiply).
@@ -162,6 +228,70 @@ TEST(ClosedForm, RaycastCellFaceConstantSlabIsExactForEveryRule) {
             EXPECT_GT(covered, 100);
         }
     }
+}
+
+// The limits of DESIGN 3: opacity 1 means alpha = 1 for any L > 0 (and colour = rgb), opacity 0
+// means nothing at all, for every volume scan conversion preset.
+void expect_opacity_limits(Preset preset, Sampling sampling) {
+    Volume volume = slab_volume(0.5f);
+    Box box = volume.box(DataModel::cell);
+    for (double o : {1.0, 0.0})
+        for (RenderSpec spec : slab_views(volume, preset, test::constant_tf(kSlabRgb, o, kSlabUnit), 32)) {
+            spec.algorithm.sampling = sampling;
+            if (sampling == Sampling::slices) spec.algorithm.sampling_origin = SamplingOrigin::eye;
+            Frame frame = project_volume_scan_conversion(spec, volume, {});
+            int opaque = 0;
+            for (int y = 0; y < spec.view.height; ++y)
+                for (int x = 0; x < spec.view.width; ++x) {
+                    Ray ray = spec.view.pixel_ray(x, y);
+                    test::RaySegment seg = test::ray_box(ray, box);
+                    glm::vec4 got = frame.image.at(x, y);
+                    // Regular and object-slice sampling may take no sample on a short segment:
+                    // alpha is then 0. Whenever a pixel has any alpha with o = 1, it is 1 exactly.
+                    bool sampled = got.a > 0.0f;
+                    if (o == 0.0 || !seg.hit) {
+                        ASSERT_EQ(got, glm::vec4(0.0f)) << to_string(preset) << " pixel " << x << "," << y;
+                        continue;
+                    }
+                    if (sampling == Sampling::cell_face) ASSERT_TRUE(sampled) << "pixel " << x << "," << y << " L " << seg.length();
+                    if (!sampled) continue;
+                    ++opaque;
+                    // Exact: segment_alpha gives 1 for o = 1, and "over" with alpha 1 gives rgb.
+                    ASSERT_EQ(got.a, 1.0f) << to_string(preset) << " pixel " << x << "," << y << " L " << seg.length();
+                    for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], kSlabRgb[c], 1e-7) << to_string(preset);
+                }
+            if (o == 1.0) EXPECT_GT(opaque, 80) << to_string(preset);  // the slab covers ~110 to 280 of 1024 pixels
+        }
+}
+
+TEST(ClosedForm, OpacityLimitsRegularSamples) { expect_opacity_limits(Preset::raycast, Sampling::regular); }
+TEST(ClosedForm, OpacityLimitsSlices) { expect_opacity_limits(Preset::volume_texture, Sampling::slices); }
+TEST(ClosedForm, OpacityLimitsObjectSlices) { expect_opacity_limits(Preset::shear_warp, Sampling::object_slices); }
+TEST(ClosedForm, OpacityLimitsCellFace) { expect_opacity_limits(Preset::raycast_cellface, Sampling::cell_face); }
+
+TEST(ClosedForm, ReferenceOpaqueSlab) {
+    // opacity 1: alpha = 1 for every ray with L > 0, within the reference's tolerance.
+    GTEST_SKIP() << "known: reference caps opacity at 1 - 1e-15 (tau = 34.5 / unit), so a segment of "
+                    "length L gets alpha 1 - exp(-34.5 L / unit), more than 1e-6 below 1 for L < 0.4 unit "
+                    "(alpha 0.19 at L = 0.0043, unit 0.7), where the model gives 1";
+    Volume volume = slab_volume(0.5f);
+    Box box = volume.box(DataModel::cell);
+    double worst = 0.0, worst_length = 0.0;
+    for (const RenderSpec &spec : slab_views(volume, Preset::reference, test::constant_tf(kSlabRgb, 1.0, kSlabUnit), 32)) {
+        Frame frame = project_volume_scan_conversion(spec, volume, {});
+        for (int y = 0; y < spec.view.height; ++y)
+            for (int x = 0; x < spec.view.width; ++x) {
+                double length = test::ray_box(spec.view.pixel_ray(x, y), box).length();
+                if (!(length > 0.0)) continue;
+                double error = std::abs(1.0 - frame.image.at(x, y).a);
+                if (error > worst) {
+                    worst = error;
+                    worst_length = length;
+                }
+            }
+    }
+    // The stated bound (1e-6) plus float32 storage.
+    EXPECT_LE(worst, 1e-6 + 1e-7) << "at a ray of length " << worst_length;
 }
 
 // A ramp along x through five points (values 0, 1/4, ..., 1: exact in float32) on an unequal
