@@ -242,7 +242,8 @@ Algorithms Using a Projection-Based Data Level Approach") reproduced with \`dvrc
 volumes in \`data/\`. The molecule \`data/imide_potential.nrrd\` stands in for the paper's 64^3 Hipip,
 and the Colin27 T1 MRI \`data/mri_head_ch2.nii.gz\` for its CT head, so the pictures and numbers are
 not the paper's; what each figure shows is. Every picture is one that \`dvrcompare\` writes (the
-colormapped metric layers are the PNGs embedded in the comparison report); the specs are in
+colormapped metric layers are the PNGs embedded in the comparison report; only the 2 x 2
+thumbnails \`images/paper/fig*_thumb.png\` are put together with \`oiiotool\`); the specs are in
 \`examples/paper/\`, the full render, comparison and probe directories (with \`report.html\`) in
 \`$out/\`. Regenerate everything with:
 
