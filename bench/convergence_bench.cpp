@@ -8,10 +8,6 @@
 // oblique orthographic view, a 24 x 24 image. Every algorithm uses data interpolation, so its
 // error against the reference on the same grid is the error of its integration alone. The
 // reference runs at tolerance 1e-8 with a float64 accumulator.
-#include "core/generators.h"
-#include "core/spec.h"
-#include "software/render_software.h"
-
 #include <fmt/format.h>
 
 #include <cmath>
@@ -19,6 +15,10 @@
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include "core/generators.h"
+#include "core/spec.h"
+#include "software/render_software.h"
 
 namespace {
 
@@ -36,7 +36,9 @@ Volume smooth_field(int n) {
     return generate_volume(vs);
 }
 
-TransferFunction smooth_tf() { return TransferFunction({{0.0, {0.2, 0.4, 0.9}, 0.02}, {1.0, {1.0, 0.7, 0.2}, 0.5}}, 1.0); }
+TransferFunction smooth_tf() {
+    return TransferFunction({{0.0, {0.2, 0.4, 0.9}, 0.02}, {1.0, {1.0, 0.7, 0.2}, 0.5}}, 1.0);
+}
 
 RenderSpec scene(Preset preset, int size) {
     RenderSpec s;
@@ -96,18 +98,23 @@ double fitted_order(const std::vector<Row> &rows, bool use_max) {
 }
 
 void print_series(const std::string &title, const std::string &parameter, const std::vector<Row> &rows) {
-    fmt::print("\n### {}\n\n| {} | RMS error | order | max error | order |\n|---|---|---|---|---|\n", title, parameter);
+    fmt::print("\n### {}\n\n| {} | RMS error | order | max error | order |\n|---|---|---|---|---|\n", title,
+               parameter);
     for (size_t n = 0; n < rows.size(); ++n) {
         std::string o_rms = "", o_max = "";
         if (n > 0) {
             double ratio = rows[n - 1].parameter / rows[n].parameter;
-            o_rms = fmt::format("{:.2f}", std::log(rows[n - 1].error.rms / rows[n].error.rms) / std::log(ratio));
-            o_max = fmt::format("{:.2f}", std::log(rows[n - 1].error.max / rows[n].error.max) / std::log(ratio));
+            o_rms =
+                fmt::format("{:.2f}", std::log(rows[n - 1].error.rms / rows[n].error.rms) / std::log(ratio));
+            o_max =
+                fmt::format("{:.2f}", std::log(rows[n - 1].error.max / rows[n].error.max) / std::log(ratio));
         }
-        fmt::print("| {:g} | {:.3e} | {} | {:.3e} | {} |\n", rows[n].parameter, rows[n].error.rms, o_rms, rows[n].error.max, o_max);
+        fmt::print("| {:g} | {:.3e} | {} | {:.3e} | {} |\n", rows[n].parameter, rows[n].error.rms, o_rms,
+                   rows[n].error.max, o_max);
     }
-    fmt::print("\nFitted order (least squares of log error on log parameter, all levels): RMS {:.2f}, max {:.2f}\n",
-               fitted_order(rows, false), fitted_order(rows, true));
+    fmt::print(
+        "\nFitted order (least squares of log error on log parameter, all levels): RMS {:.2f}, max {:.2f}\n",
+        fitted_order(rows, false), fitted_order(rows, true));
 }
 
 Image render(const RenderSpec &spec, const Volume &volume, int threads) {
@@ -119,17 +126,20 @@ Image render(const RenderSpec &spec, const Volume &volume, int threads) {
 int main(int argc, char **argv) {
     int size = 24, threads = 0;
     for (int a = 1; a + 1 < argc; a += 2) {
-        if (!std::strcmp(argv[a], "--size")) size = std::atoi(argv[a + 1]);
-        else if (!std::strcmp(argv[a], "--threads")) threads = std::atoi(argv[a + 1]);
+        if (!std::strcmp(argv[a], "--size"))
+            size = std::atoi(argv[a + 1]);
+        else if (!std::strcmp(argv[a], "--threads"))
+            threads = std::atoi(argv[a + 1]);
         else {
             fmt::print(stderr, "usage: convergence_bench [--size N] [--threads N]\n");
             return 2;
         }
     }
-    fmt::print("Convergence against reference (tolerance 1e-8, float64): Marschner-Lobb f_M = 2 on [0, {}]^3, "
-               "linear transfer function, orthographic, {}x{} pixels, data interpolation, RMS and max over "
-               "every pixel and channel.\n",
-               kBoxSize, size, size);
+    fmt::print(
+        "Convergence against reference (tolerance 1e-8, float64): Marschner-Lobb f_M = 2 on [0, {}]^3, "
+        "linear transfer function, orthographic, {}x{} pixels, data interpolation, RMS and max over "
+        "every pixel and channel.\n",
+        kBoxSize, size, size);
 
     const std::vector<double> steps = {0.4, 0.2, 0.1, 0.05, 0.025};
     const std::vector<int> grids = {11, 21, 41, 81};
@@ -145,8 +155,9 @@ int main(int argc, char **argv) {
                 s.algorithm.step = dt;
                 rows.push_back({dt, error_between(render(s, volume, threads), ref)});
             }
-            print_series(fmt::format("{} (left Riemann sum), {}^3 grid, step halved", to_string(preset), fixed_grid), "step",
-                         rows);
+            print_series(
+                fmt::format("{} (left Riemann sum), {}^3 grid, step halved", to_string(preset), fixed_grid),
+                "step", rows);
         }
         std::vector<Row> rows;
         for (double dt : steps) {
@@ -155,9 +166,11 @@ int main(int argc, char **argv) {
             s.algorithm.interpolation = Interpolation::color;
             rows.push_back({dt, error_between(render(s, volume, threads), ref)});
         }
-        print_series(fmt::format("raycast with color interpolation against the data-interpolation reference, {}^3 grid",
-                                 fixed_grid),
-                     "step", rows);
+        print_series(
+            fmt::format(
+                "raycast with color interpolation against the data-interpolation reference, {}^3 grid",
+                fixed_grid),
+            "step", rows);
     }
 
     struct GridSeries {
@@ -170,7 +183,8 @@ int main(int argc, char **argv) {
         {"raycast_cellface average_color", Preset::raycast_cellface, CellFaceRule::average_color},
         {"raycast_cellface preintegrated", Preset::raycast_cellface, CellFaceRule::preintegrated},
         {"shear_warp", Preset::shear_warp, CellFaceRule::average_data},
-        {"coherent_projection average_data (top_left, coherent)", Preset::coherent_projection, CellFaceRule::average_data},
+        {"coherent_projection average_data (top_left, coherent)", Preset::coherent_projection,
+         CellFaceRule::average_data},
     };
     std::vector<std::vector<Row>> grid_rows(grid_series.size());
     for (int n : grids) {
@@ -180,13 +194,14 @@ int main(int argc, char **argv) {
         for (size_t g = 0; g < grid_series.size(); ++g) {
             RenderSpec s = scene(grid_series[g].preset, size);
             s.algorithm.cell_face_rule = grid_series[g].rule;
-            if (grid_series[g].preset == Preset::coherent_projection) s.algorithm.fill_rule = FillRule::top_left;
+            if (grid_series[g].preset == Preset::coherent_projection)
+                s.algorithm.fill_rule = FillRule::top_left;
             grid_rows[g].push_back({h, error_between(render(s, volume, threads), ref)});
         }
     }
     for (size_t g = 0; g < grid_series.size(); ++g)
-        print_series(fmt::format("{}, grid refined ({} to {} points per axis, same field)", grid_series[g].title, grids.front(),
-                                 grids.back()),
+        print_series(fmt::format("{}, grid refined ({} to {} points per axis, same field)",
+                                 grid_series[g].title, grids.front(), grids.back()),
                      "cell size", grid_rows[g]);
 
     {
@@ -196,11 +211,14 @@ int main(int argc, char **argv) {
             RenderSpec cp = scene(Preset::coherent_projection, px);
             cp.algorithm.fill_rule = FillRule::top_left;
             RenderSpec cf = scene(Preset::raycast_cellface, px);
-            rows.push_back({double(size) / px, error_between(render(cp, volume, threads), render(cf, volume, threads))});
+            rows.push_back(
+                {double(size) / px, error_between(render(cp, volume, threads), render(cf, volume, threads))});
         }
-        print_series("coherent_projection against raycast_cellface (both average_data), 11^3 grid, image refined", "pixel size (1 = "
-                                                                                                                       "base image)",
-                     rows);
+        print_series(
+            "coherent_projection against raycast_cellface (both average_data), 11^3 grid, image refined",
+            "pixel size (1 = "
+            "base image)",
+            rows);
     }
     return 0;
 }

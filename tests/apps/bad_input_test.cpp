@@ -78,8 +78,9 @@ class BadInput : public ::testing::Test {
     Outcome render(const fs::path &spec) {
         const fs::path out = dir_ / "out", so = dir_ / ".." / (std::string(dir_.filename()) + ".stdout"),
                        se = dir_ / ".." / (std::string(dir_.filename()) + ".stderr");
-        const std::string command = std::string("'") + DVRCOMPARE_EXE + "' render '" + spec.string() + "' -o '" +
-                                    out.string() + "' -j 1 >'" + so.string() + "' 2>'" + se.string() + "'";
+        const std::string command = std::string("'") + DVRCOMPARE_EXE + "' render '" + spec.string() +
+                                    "' -o '" + out.string() + "' -j 1 >'" + so.string() + "' 2>'" +
+                                    se.string() + "'";
         Outcome o;
         int status = std::system(command.c_str());
         o.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -102,7 +103,8 @@ class BadInput : public ::testing::Test {
         EXPECT_EQ(o.err.back(), '\n') << o.err;
         EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << "stderr:\n" << o.err;
         for (const std::string &part : parts)
-            EXPECT_NE(o.err.find(part), std::string::npos) << "stderr does not name \"" << part << "\":\n" << o.err;
+            EXPECT_NE(o.err.find(part), std::string::npos) << "stderr does not name \"" << part << "\":\n"
+                                                           << o.err;
         for (const auto &e : fs::directory_iterator(dir_)) {
             const std::string name = e.path().filename().string();
             EXPECT_TRUE(inputs.count(name)) << "left behind: " << e.path();
@@ -152,7 +154,8 @@ TEST_F(BadInput, TruncatedNrrd) {
     std::string bytes = read_text(fs::path(DVR_TEST_DATA_DIR) / "ct_stent.nrrd");
     ASSERT_GT(bytes.size(), 1000u);
     write_bytes(dir_ / "truncated.nrrd", bytes.substr(0, bytes.size() / 2));
-    expect_rejected(write_spec(spec_text("{\"path\": \"truncated.nrrd\"}")), {"truncated.nrrd", "8388608"});  // the size the header describes
+    expect_rejected(write_spec(spec_text("{\"path\": \"truncated.nrrd\"}")),
+                    {"truncated.nrrd", "8388608"});  // the size the header describes
 }
 
 TEST_F(BadInput, TruncatedNiftiGz) {
@@ -166,32 +169,38 @@ TEST_F(BadInput, TruncatedNiftiGz) {
 TEST_F(BadInput, RawSizeDisagreesWithDims) {
     // 4 x 4 x 4 float32 needs 256 bytes; the file holds 200.
     write_bytes(dir_ / "short.raw", std::string(200, '\0'));
-    expect_rejected(write_spec(spec_text("{\"path\": \"short.raw\", \"dims\": [4, 4, 4], \"type\": \"float32\"}")),
-                    {"short.raw", "256", "200"});
+    expect_rejected(
+        write_spec(spec_text("{\"path\": \"short.raw\", \"dims\": [4, 4, 4], \"type\": \"float32\"}")),
+        {"short.raw", "256", "200"});
 }
 
 TEST_F(BadInput, RawSizeLargerThanDims) {
     write_bytes(dir_ / "long.raw", std::string(300, '\0'));
-    expect_rejected(write_spec(spec_text("{\"path\": \"long.raw\", \"dims\": [4, 4, 4], \"type\": \"float32\"}")),
-                    {"long.raw", "256", "300"});
+    expect_rejected(
+        write_spec(spec_text("{\"path\": \"long.raw\", \"dims\": [4, 4, 4], \"type\": \"float32\"}")),
+        {"long.raw", "256", "300"});
 }
 
 TEST_F(BadInput, UnsupportedRawType) {
     write_bytes(dir_ / "half.raw", std::string(128, '\0'));
-    expect_rejected(write_spec(spec_text("{\"path\": \"half.raw\", \"dims\": [4, 4, 4], \"type\": \"float16\"}")),
-                    {"volume.type", "float16"});
+    expect_rejected(
+        write_spec(spec_text("{\"path\": \"half.raw\", \"dims\": [4, 4, 4], \"type\": \"float16\"}")),
+        {"volume.type", "float16"});
 }
 
 TEST_F(BadInput, UnsupportedNrrdType) {
     // A well-formed NRRD of a type a scalar volume cannot hold (teem's "block").
-    write_bytes(dir_ / "block.nrrd", "NRRD0004\ntype: block\nblock size: 2\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: raw\n\n" +
-                                         std::string(16, '\0'));
+    write_bytes(dir_ / "block.nrrd",
+                "NRRD0004\ntype: block\nblock size: 2\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: "
+                "raw\n\n" +
+                    std::string(16, '\0'));
     expect_rejected(write_spec(spec_text("{\"path\": \"block.nrrd\"}")), {"block.nrrd", "\"block\""});
 }
 
 TEST_F(BadInput, FourDimensionalNrrd) {
-    write_bytes(dir_ / "four.nrrd", "NRRD0004\ntype: float\ndimension: 4\nsizes: 2 2 2 2\nendian: little\nencoding: raw\n\n" +
-                                        std::string(64, '\0'));
+    write_bytes(dir_ / "four.nrrd",
+                "NRRD0004\ntype: float\ndimension: 4\nsizes: 2 2 2 2\nendian: little\nencoding: raw\n\n" +
+                    std::string(64, '\0'));
     expect_rejected(write_spec(spec_text("{\"path\": \"four.nrrd\"}")), {"four.nrrd", "4-dimensional"});
 }
 
@@ -199,16 +208,18 @@ TEST_F(BadInput, OverflowingRawDims) {
     // 2e9^3 points overflow any 64-bit size; the spec names the key before anything is read.
     write_bytes(dir_ / "huge.raw", std::string(64, '\0'));
     expect_rejected(
-        write_spec(spec_text("{\"path\": \"huge.raw\", \"dims\": [2000000000, 2000000000, 2000000000], \"type\": \"uint8\"}")),
+        write_spec(spec_text(
+            "{\"path\": \"huge.raw\", \"dims\": [2000000000, 2000000000, 2000000000], \"type\": \"uint8\"}")),
         {"spec.json", "volume.dims", "2000000000"});
 }
 
 TEST_F(BadInput, OverflowingNrrdSizes) {
     // The same dimensions in a file's own header: the loader must refuse them before allocating
     // (2e9^3 bytes wrap a 64-bit size).
-    write_bytes(dir_ / "huge.nrrd",
-                "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2000000000 2000000000 2000000000\nencoding: raw\n\n" +
-                    std::string(64, '\0'));
+    write_bytes(
+        dir_ / "huge.nrrd",
+        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2000000000 2000000000 2000000000\nencoding: raw\n\n" +
+            std::string(64, '\0'));
     expect_rejected(write_spec(spec_text("{\"path\": \"huge.nrrd\"}")), {"huge.nrrd"});
 }
 
@@ -221,15 +232,18 @@ std::vector<float> ramp_with_nan() {
 
 TEST_F(BadInput, NanInFloatData) {
     write_bytes(dir_ / "nan.raw", float_bytes(ramp_with_nan()));
-    expect_rejected(write_spec(spec_text("{\"path\": \"nan.raw\", \"dims\": [4, 4, 4], \"type\": \"float32\"}")),
-                    {"nan.raw", "NaN", "(1, 1, 1)", "non_finite"});
+    expect_rejected(
+        write_spec(spec_text("{\"path\": \"nan.raw\", \"dims\": [4, 4, 4], \"type\": \"float32\"}")),
+        {"nan.raw", "NaN", "(1, 1, 1)", "non_finite"});
 }
 
 // A single-file NIfTI-1 (.nii) of float32 values, written field by field (348-byte header, the
 // 4-byte extension flag, data at offset 352).
 std::string nifti_float32(int nx, int ny, int nz, const std::vector<float> &values) {
     std::string h(352, '\0');
-    auto put = [&](std::size_t offset, const auto &value) { std::memcpy(h.data() + offset, &value, sizeof value); };
+    auto put = [&](std::size_t offset, const auto &value) {
+        std::memcpy(h.data() + offset, &value, sizeof value);
+    };
     put(0, std::int32_t(348));
     const std::int16_t dim[8] = {3, std::int16_t(nx), std::int16_t(ny), std::int16_t(nz), 1, 1, 1, 1};
     std::memcpy(h.data() + 40, dim, sizeof dim);
@@ -277,14 +291,15 @@ TEST_F(BadInput, ExistingDirectoryThatIsNotARenderIsLeftAlone) {
 
 TEST_F(BadInput, NanReplacedByZeroRenders) {
     write_bytes(dir_ / "nan.raw", float_bytes(ramp_with_nan()));
-    fs::path spec =
-        write_spec(spec_text("{\"path\": \"nan.raw\", \"dims\": [4, 4, 4], \"type\": \"float32\", \"non_finite\": \"zero\"}"));
+    fs::path spec = write_spec(spec_text(
+        "{\"path\": \"nan.raw\", \"dims\": [4, 4, 4], \"type\": \"float32\", \"non_finite\": \"zero\"}"));
     Outcome o = render(spec);
     ASSERT_EQ(o.status, 0) << o.err;
     EXPECT_TRUE(o.err.empty()) << o.err;
     EXPECT_TRUE(fs::exists(dir_ / "out" / "image.exr"));
     EXPECT_TRUE(fs::exists(dir_ / "out" / "spec.resolved.json"));
-    EXPECT_NE(read_text(dir_ / "out" / "spec.resolved.json").find("\"non_finite\": \"zero\""), std::string::npos);
+    EXPECT_NE(read_text(dir_ / "out" / "spec.resolved.json").find("\"non_finite\": \"zero\""),
+              std::string::npos);
 }
 
 }  // namespace

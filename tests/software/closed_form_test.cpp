@@ -2,14 +2,14 @@
 // raycast_cellface (every cell-face rule) and reference, and a linear ramp seen through a linear
 // transfer function for the preintegrated rule and reference, against the emission-absorption
 // integral derived here (optical depth in closed form, emission by long-double quadrature).
-#include "software/project.h"
-#include "test_scenes.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 #include <vector>
+
+#include "software/project.h"
+#include "test_scenes.h"
 
 namespace dvr {
 namespace {
@@ -24,7 +24,8 @@ glm::dvec4 tf_at(const TransferFunction &tf, double f) {
     for (size_t n = 0; n + 1 < p.size(); ++n)
         if (f < p[n + 1].scalar) {
             double w = (f - p[n].scalar) / (p[n + 1].scalar - p[n].scalar);
-            return glm::mix(glm::dvec4(p[n].rgb, p[n].opacity), glm::dvec4(p[n + 1].rgb, p[n + 1].opacity), w);
+            return glm::mix(glm::dvec4(p[n].rgb, p[n].opacity), glm::dvec4(p[n + 1].rgb, p[n + 1].opacity),
+                            w);
         }
     return {p.back().rgb, p.back().opacity};
 }
@@ -61,7 +62,8 @@ glm::dvec4 analytic_linear_segment(const TransferFunction &tf, double f0, double
         const Real h = span / panels;
         for (int m = 0; m <= panels; ++m) {
             const Real s = m * h, weight = (m == 0 || m == panels) ? 1 : (m % 2 ? 4 : 2);
-            const Real tau = -std::log1p(-opacity(s)) / unit, w = weight * h / 3 * tau * T * std::exp(-depth(s));
+            const Real tau = -std::log1p(-opacity(s)) / unit,
+                       w = weight * h / 3 * tau * T * std::exp(-depth(s));
             for (int c = 0; c < 3; ++c) C[c] += w * (a[c] + (Real(b[c]) - a[c]) * (s / span));
         }
         T *= std::exp(-depth(span));
@@ -78,15 +80,18 @@ Volume slab_volume(float value) {
 }
 
 // Views: along an axis, oblique orthographic, oblique perspective.
-std::vector<RenderSpec> slab_views(const Volume &volume, Preset preset, const TransferFunction &tf, int size = 40) {
+std::vector<RenderSpec> slab_views(const Volume &volume, Preset preset, const TransferFunction &tf,
+                                   int size = 40) {
     std::vector<RenderSpec> specs;
     std::mt19937 rng(2024);
     specs.push_back(test::base_spec(volume, preset, Projection::orthographic, {0.0, 0.0, -20.0}, size));
     specs.push_back(test::base_spec(volume, preset, Projection::orthographic, {20.0, 0.0, 0.0}, size));
     for (int n = 0; n < 2; ++n)
-        specs.push_back(test::base_spec(volume, preset, Projection::orthographic, 20.0 * test::random_direction(rng), size));
+        specs.push_back(test::base_spec(volume, preset, Projection::orthographic,
+                                        20.0 * test::random_direction(rng), size));
     for (int n = 0; n < 2; ++n)
-        specs.push_back(test::base_spec(volume, preset, Projection::perspective, 16.0 * test::random_direction(rng), size));
+        specs.push_back(test::base_spec(volume, preset, Projection::perspective,
+                                        16.0 * test::random_direction(rng), size));
     for (RenderSpec &s : specs) s.transfer_function = tf;
     return specs;
 }
@@ -94,8 +99,8 @@ std::vector<RenderSpec> slab_views(const Volume &volume, Preset preset, const Tr
 // Views whose eye plane cuts the slab (DESIGN 2: the box is cut there, t_entry = max(0, entry)):
 // the eye inside the box, orthographic (rays from the eye plane; off-centre ones may start outside
 // the box) and perspective.
-std::vector<RenderSpec> cut_views(const Volume &volume, Preset preset, const TransferFunction &tf, Projection projection,
-                                  int size = 32) {
+std::vector<RenderSpec> cut_views(const Volume &volume, Preset preset, const TransferFunction &tf,
+                                  Projection projection, int size = 32) {
     std::vector<RenderSpec> specs;
     std::mt19937 rng(99);
     Box box = volume.box(DataModel::cell);
@@ -132,7 +137,8 @@ TEST(ClosedForm, RaycastConstantSlabIsBeerLambertOverItsSamples) {
                     Ray ray = spec.view.pixel_ray(x, y);
                     test::RaySegment seg = test::ray_box(ray, box);
                     // 1e-9: far above the rounding of t (1e-15 relative) and far below dt.
-                    test::SampleCount n = test::count_regular_samples(seg.t_entry, dt, seg.t_entry, seg.t_exit, 1e-9);
+                    test::SampleCount n =
+                        test::count_regular_samples(seg.t_entry, dt, seg.t_entry, seg.t_exit, 1e-9);
                     if (seg.hit && n.ambiguous) {
                         ++ambiguous;
                         continue;
@@ -142,8 +148,10 @@ TEST(ClosedForm, RaycastConstantSlabIsBeerLambertOverItsSamples) {
                     glm::vec4 got = frame.image.at(x, y);
                     // 1e-5: float32 compositing of at most ~90 samples, each "over" rounding
                     // about 6e-8 (n * 2^-24 < 6e-6).
-                    ASSERT_NEAR(got.a, alpha, 1e-5) << "pixel " << x << "," << y << " n " << n.n << " dt " << dt;
-                    for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], kSlabRgb[c] * alpha, 1e-5) << "pixel " << x << "," << y;
+                    ASSERT_NEAR(got.a, alpha, 1e-5)
+                        << "pixel " << x << "," << y << " n " << n.n << " dt " << dt;
+                    for (int c = 0; c < 3; ++c)
+                        ASSERT_NEAR(got[c], kSlabRgb[c] * alpha, 1e-5) << "pixel " << x << "," << y;
                 }
             EXPECT_GT(covered, 100);   // the slab covers a good part of the 40x40 image
             EXPECT_LT(ambiguous, 10);  // a sample within 1e-9 of an end is rare
@@ -168,7 +176,8 @@ void expect_eye_plane_cuts_the_slab(Projection projection) {
                     test::RaySegment seg = test::ray_box(spec.view.pixel_ray(x, y), box);
                     double length = seg.length();
                     if (preset == Preset::raycast) {
-                        test::SampleCount n = test::count_regular_samples(seg.t_entry, dt, seg.t_entry, seg.t_exit, 1e-9);
+                        test::SampleCount n =
+                            test::count_regular_samples(seg.t_entry, dt, seg.t_entry, seg.t_exit, 1e-9);
                         if (seg.hit && n.ambiguous) continue;
                         length = n.n * dt;
                     }
@@ -178,9 +187,11 @@ void expect_eye_plane_cuts_the_slab(Projection projection) {
                     glm::vec4 got = frame.image.at(x, y);
                     // 1e-5: float32 compositing of at most ~30 steps (30 * 2^-24 < 2e-6); the
                     // reference adds its 1e-6.
-                    ASSERT_NEAR(got.a, alpha, 1e-5) << to_string(preset) << " " << to_string(spec.view.projection)
-                                                    << " pixel " << x << "," << y << " t_exit " << seg.t_exit;
-                    for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], kSlabRgb[c] * alpha, 1e-5) << to_string(preset);
+                    ASSERT_NEAR(got.a, alpha, 1e-5)
+                        << to_string(preset) << " " << to_string(spec.view.projection) << " pixel " << x
+                        << "," << y << " t_exit " << seg.t_exit;
+                    for (int c = 0; c < 3; ++c)
+                        ASSERT_NEAR(got[c], kSlabRgb[c] * alpha, 1e-5) << to_string(preset);
                 }
             EXPECT_GT(checked, 1000);
             EXPECT_GT(inside, 200) << "rays starting inside the slab, at the eye (plane)";
@@ -205,8 +216,10 @@ TEST(ClosedForm, RaycastCellFaceConstantSlabIsExactForEveryRule) {
         Interpolation interpolation;
         CellFaceRule rule;
     };
-    for (Case c : {Case{Interpolation::data, CellFaceRule::average_data}, Case{Interpolation::data, CellFaceRule::average_color},
-                   Case{Interpolation::data, CellFaceRule::preintegrated}, Case{Interpolation::color, CellFaceRule::average_color},
+    for (Case c : {Case{Interpolation::data, CellFaceRule::average_data},
+                   Case{Interpolation::data, CellFaceRule::average_color},
+                   Case{Interpolation::data, CellFaceRule::preintegrated},
+                   Case{Interpolation::color, CellFaceRule::average_color},
                    Case{Interpolation::color, CellFaceRule::preintegrated}}) {
         for (RenderSpec spec : slab_views(volume, Preset::raycast_cellface, tf)) {
             spec.algorithm.interpolation = c.interpolation;
@@ -223,7 +236,8 @@ TEST(ClosedForm, RaycastCellFaceConstantSlabIsExactForEveryRule) {
                     // 2e-6: float32 compositing of at most ~15 cell segments (15 * 2^-24 ~ 1e-6),
                     // each segment exact in double.
                     ASSERT_NEAR(got.a, alpha, 2e-6) << to_string(c.rule) << " pixel " << x << "," << y;
-                    for (int k = 0; k < 3; ++k) ASSERT_NEAR(got[k], kSlabRgb[k] * alpha, 2e-6) << to_string(c.rule);
+                    for (int k = 0; k < 3; ++k)
+                        ASSERT_NEAR(got[k], kSlabRgb[k] * alpha, 2e-6) << to_string(c.rule);
                 }
             EXPECT_GT(covered, 100);
         }
@@ -253,21 +267,28 @@ void expect_opacity_limits(Preset preset, Sampling sampling) {
                         ASSERT_EQ(got, glm::vec4(0.0f)) << to_string(preset) << " pixel " << x << "," << y;
                         continue;
                     }
-                    if (sampling == Sampling::cell_face) ASSERT_TRUE(sampled) << "pixel " << x << "," << y << " L " << seg.length();
+                    if (sampling == Sampling::cell_face)
+                        ASSERT_TRUE(sampled) << "pixel " << x << "," << y << " L " << seg.length();
                     if (!sampled) continue;
                     ++opaque;
                     // Exact: segment_alpha gives 1 for o = 1, and "over" with alpha 1 gives rgb.
-                    ASSERT_EQ(got.a, 1.0f) << to_string(preset) << " pixel " << x << "," << y << " L " << seg.length();
+                    ASSERT_EQ(got.a, 1.0f)
+                        << to_string(preset) << " pixel " << x << "," << y << " L " << seg.length();
                     for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], kSlabRgb[c], 1e-7) << to_string(preset);
                 }
-            if (o == 1.0) EXPECT_GT(opaque, 80) << to_string(preset);  // the slab covers ~110 to 280 of 1024 pixels
+            if (o == 1.0)
+                EXPECT_GT(opaque, 80) << to_string(preset);  // the slab covers ~110 to 280 of 1024 pixels
         }
 }
 
 TEST(ClosedForm, OpacityLimitsRegularSamples) { expect_opacity_limits(Preset::raycast, Sampling::regular); }
 TEST(ClosedForm, OpacityLimitsSlices) { expect_opacity_limits(Preset::volume_texture, Sampling::slices); }
-TEST(ClosedForm, OpacityLimitsObjectSlices) { expect_opacity_limits(Preset::shear_warp, Sampling::object_slices); }
-TEST(ClosedForm, OpacityLimitsCellFace) { expect_opacity_limits(Preset::raycast_cellface, Sampling::cell_face); }
+TEST(ClosedForm, OpacityLimitsObjectSlices) {
+    expect_opacity_limits(Preset::shear_warp, Sampling::object_slices);
+}
+TEST(ClosedForm, OpacityLimitsCellFace) {
+    expect_opacity_limits(Preset::raycast_cellface, Sampling::cell_face);
+}
 
 TEST(ClosedForm, ReferenceOpaqueSlab) {
     // opacity 1: alpha = 1 for every ray with L > 0, within the reference's tolerance.
@@ -277,7 +298,8 @@ TEST(ClosedForm, ReferenceOpaqueSlab) {
     Volume volume = slab_volume(0.5f);
     Box box = volume.box(DataModel::cell);
     double worst = 0.0, worst_length = 0.0;
-    for (const RenderSpec &spec : slab_views(volume, Preset::reference, test::constant_tf(kSlabRgb, 1.0, kSlabUnit), 32)) {
+    for (const RenderSpec &spec :
+         slab_views(volume, Preset::reference, test::constant_tf(kSlabRgb, 1.0, kSlabUnit), 32)) {
         Frame frame = project_volume_scan_conversion(spec, volume, {});
         for (int y = 0; y < spec.view.height; ++y)
             for (int x = 0; x < spec.view.width; ++x) {
@@ -309,14 +331,18 @@ Volume ramp_volume() {
 double ramp_value(const Volume &v, const glm::dvec3 &p) { return (p.x - v.origin.x) / (4.0 * v.spacing.x); }
 
 // Linear in every channel over the ramp's range [0, 1].
-TransferFunction linear_tf() { return TransferFunction({{0.0, {0.1, 0.3, 0.9}, 0.05}, {1.0, {1.0, 0.6, 0.2}, 0.6}}, 0.8); }
+TransferFunction linear_tf() {
+    return TransferFunction({{0.0, {0.1, 0.3, 0.9}, 0.05}, {1.0, {1.0, 0.6, 0.2}, 0.6}}, 0.8);
+}
 // Piecewise linear with a kink inside the range (split into two linear pieces by both sides).
 TransferFunction kinked_tf() {
-    return TransferFunction({{0.0, {0.1, 0.3, 0.9}, 0.02}, {0.4, {0.9, 0.2, 0.4}, 0.5}, {1.0, {1.0, 0.9, 0.2}, 0.15}}, 0.8);
+    return TransferFunction(
+        {{0.0, {0.1, 0.3, 0.9}, 0.02}, {0.4, {0.9, 0.2, 0.4}, 0.5}, {1.0, {1.0, 0.9, 0.2}, 0.15}}, 0.8);
 }
 
 // Every pixel of the frame against the analytic integral over the ray's whole segment in the box.
-double worst_against_analytic_ramp(const RenderSpec &spec, const Volume &volume, const Frame &frame, int *covered) {
+double worst_against_analytic_ramp(const RenderSpec &spec, const Volume &volume, const Frame &frame,
+                                   int *covered) {
     Box box = volume.box(DataModel::cell);
     double worst = 0.0;
     *covered = 0;
@@ -343,7 +369,7 @@ TEST(ClosedForm, OracleReducesToBeerLambertForConstantData) {
     glm::dvec4 c = analytic_linear_segment(tf, 0.25, 0.25, 2.5);
     glm::dvec4 p = tf_at(tf, 0.25);
     double alpha = 1.0 - std::pow(1.0 - p.a, 2.5 / 0.8);
-    EXPECT_NEAR(c.a, alpha, 1e-14);  // both closed forms in double
+    EXPECT_NEAR(c.a, alpha, 1e-14);                                      // both closed forms in double
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(c[k], p[k] * alpha, 1e-12);  // Simpson on exp: ~1e-15
 }
 
@@ -361,7 +387,8 @@ TEST(ClosedForm, PreintegratedIsExactOnALinearRamp) {
             // 1e-6: the preintegrated rule is exact for f linear along a segment (16-point
             // Gauss-Legendre of a smooth transmittance, ~1e-12), cells compose in float64, and the
             // image stores float32 (6e-8).
-            EXPECT_LE(worst, 1e-6) << "eye " << spec.view.eye.x << "," << spec.view.eye.y << "," << spec.view.eye.z;
+            EXPECT_LE(worst, 1e-6) << "eye " << spec.view.eye.x << "," << spec.view.eye.y << ","
+                                   << spec.view.eye.z;
         }
 }
 
@@ -392,7 +419,8 @@ TEST(ClosedForm, ReferenceMeetsItsToleranceOnASlab) {
                     double alpha = 1.0 - std::pow(1.0 - kSlabOpacity, length / kSlabUnit);
                     glm::vec4 got = frame.image.at(x, y);
                     worst = std::max(worst, std::abs(got.a - alpha));
-                    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(got[c] - kSlabRgb[c] * alpha));
+                    for (int c = 0; c < 3; ++c)
+                        worst = std::max(worst, std::abs(got[c] - kSlabRgb[c] * alpha));
                 }
             // The reference's stated bound per channel, plus float32 storage of the image (6e-8).
             EXPECT_LE(worst, tolerance + 1e-7) << "tolerance " << tolerance;
@@ -410,8 +438,8 @@ TEST(ClosedForm, ReferenceMeetsItsToleranceOnARamp) {
                 double worst = worst_against_analytic_ramp(spec, volume, frame, &covered);
                 EXPECT_GT(covered, 50);
                 // The stated bound plus float32 storage of the image (6e-8).
-                EXPECT_LE(worst, tolerance + 1e-7) << "tolerance " << tolerance << " eye " << spec.view.eye.x << ","
-                                                   << spec.view.eye.y << "," << spec.view.eye.z;
+                EXPECT_LE(worst, tolerance + 1e-7) << "tolerance " << tolerance << " eye " << spec.view.eye.x
+                                                   << "," << spec.view.eye.y << "," << spec.view.eye.z;
             }
 }
 

@@ -6,13 +6,13 @@
 // Scene: Marschner-Lobb (f_M = 2, alpha = 0.25) on [0, 4]^3, a transfer function linear in every
 // channel, an oblique orthographic view, 24 x 24 pixels; the reference at tolerance 1e-8 with a
 // float64 accumulator, far below every error measured here (the smallest is ~3e-5).
-#include "core/generators.h"
-#include "software/render_software.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
+
+#include "core/generators.h"
+#include "software/render_software.h"
 
 namespace dvr {
 namespace {
@@ -83,7 +83,9 @@ double order_between(const Level &coarse, const Level &fine) {
     return std::log(coarse.error / fine.error) / std::log(coarse.h / fine.h);
 }
 
-Image render(const RenderSpec &spec, const Volume &volume) { return render_software(spec, volume, nullptr, 2).image; }
+Image render(const RenderSpec &spec, const Volume &volume) {
+    return render_software(spec, volume, nullptr, 2).image;
+}
 
 TEST(Convergence, ReferenceIsFarBelowTheErrorsMeasured) {
     // The oracle: at tolerance 1e-6 and 1e-8 the reference agrees within the looser bound.
@@ -106,7 +108,8 @@ std::vector<Level> step_series(Preset preset) {
 }
 
 void expect_decreasing(const std::vector<Level> &levels) {
-    for (size_t n = 1; n < levels.size(); ++n) EXPECT_LT(levels[n].error, levels[n - 1].error) << "level " << n;
+    for (size_t n = 1; n < levels.size(); ++n)
+        EXPECT_LT(levels[n].error, levels[n - 1].error) << "level " << n;
 }
 
 TEST(Convergence, RaycastIsFirstOrderInTheStep) {
@@ -138,7 +141,8 @@ std::vector<Level> grid_series(Preset preset, CellFaceRule rule, FillRule fill =
         RenderSpec s = scene(preset);
         s.algorithm.cell_face_rule = rule;
         s.algorithm.fill_rule = fill;
-        levels.push_back({kBoxSize / (n - 1), rms_error(render(s, volume), render(scene(Preset::reference), volume))});
+        levels.push_back(
+            {kBoxSize / (n - 1), rms_error(render(s, volume), render(scene(Preset::reference), volume))});
     }
     return levels;
 }
@@ -150,7 +154,8 @@ TEST(Convergence, CellFaceRulesAreSecondOrderInTheCellSize) {
     // O(h^2) over a length h), so over the O(1/h) cells of a ray O(h^2). Measured: 1.53, 1.74, 1.94
     // between successive levels; the coarse levels are not yet asymptotic, so the band is for the
     // two finest levels, [1.7, 2.3], and the fit over all levels must exceed 1.5.
-    for (CellFaceRule rule : {CellFaceRule::average_data, CellFaceRule::average_color, CellFaceRule::preintegrated}) {
+    for (CellFaceRule rule :
+         {CellFaceRule::average_data, CellFaceRule::average_color, CellFaceRule::preintegrated}) {
         std::vector<Level> levels = grid_series(Preset::raycast_cellface, rule);
         expect_decreasing(levels);
         double last = order_between(levels[2], levels[3]);
@@ -177,7 +182,8 @@ TEST(Convergence, CoherentProjectionIsFirstOrderInTheCellSize) {
     // per cell (the curvature of the exponential over a thickness range O(h)), so O(h) over the O(1/h)
     // cells of a ray; the bilinear face data adds only O(h^2). Measured 1.03 with the hardware's
     // fill rule (top_left) and the coherent polygonalization.
-    std::vector<Level> levels = grid_series(Preset::coherent_projection, CellFaceRule::average_data, FillRule::top_left);
+    std::vector<Level> levels =
+        grid_series(Preset::coherent_projection, CellFaceRule::average_data, FillRule::top_left);
     expect_decreasing(levels);
     double order = fitted_order(levels);
     EXPECT_GE(order, 0.8);
@@ -194,7 +200,8 @@ TEST(Convergence, CoherentProjectionDoesNotConvergeWithImageResolution) {
     for (int px : {24, 48, 96, 192}) {
         RenderSpec cp = scene(Preset::coherent_projection, px);
         cp.algorithm.fill_rule = FillRule::top_left;
-        levels.push_back({24.0 / px, rms_error(render(cp, volume), render(scene(Preset::raycast_cellface, px), volume))});
+        levels.push_back(
+            {24.0 / px, rms_error(render(cp, volume), render(scene(Preset::raycast_cellface, px), volume))});
         EXPECT_GT(levels.back().error, 1e-3) << px << " pixels";
     }
     EXPECT_LT(std::abs(fitted_order(levels)), 0.3);

@@ -3,14 +3,14 @@
 // shear-warp samples lie on the grid planes of the principal axis, which follows d in voxel units;
 // perspective slicing takes samples dt / cos(theta) apart along a ray, and its opacity correction
 // (per_ray or none) is exactly the closed form of a constant slab either way.
-#include "software/integrators.h"
-#include "software/project.h"
-#include "test_scenes.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+
+#include "software/integrators.h"
+#include "software/project.h"
+#include "test_scenes.h"
 
 namespace dvr {
 namespace {
@@ -34,7 +34,8 @@ RenderSpec with_preset(RenderSpec spec, Preset preset) {
 double max_difference(const Image &a, const Image &b) {
     double worst = 0.0;
     for (size_t n = 0; n < a.pixels.size(); ++n)
-        for (int c = 0; c < 4; ++c) worst = std::max(worst, double(std::abs(a.pixels[n][c] - b.pixels[n][c])));
+        for (int c = 0; c < 4; ++c)
+            worst = std::max(worst, double(std::abs(a.pixels[n][c] - b.pixels[n][c])));
     return worst;
 }
 
@@ -42,7 +43,8 @@ TEST(Table1, OrthographicVolumeTextureIsRaycastSampledFromTheEye) {
     std::mt19937 rng(11);
     Volume volume = test::random_volume({7, 6, 8}, {1.0, 0.8, 1.1}, {-1.0, 0.0, 2.0}, 23);
     for (int n = 0; n < 4; ++n) {
-        RenderSpec base = test::base_spec(volume, Preset::raycast, Projection::orthographic, 20.0 * test::random_direction(rng), 32);
+        RenderSpec base = test::base_spec(volume, Preset::raycast, Projection::orthographic,
+                                          20.0 * test::random_direction(rng), 32);
         base.algorithm.step = 0.23;
         for (Interpolation interpolation : {Interpolation::data, Interpolation::color}) {
             base.algorithm.interpolation = interpolation;
@@ -53,7 +55,8 @@ TEST(Table1, OrthographicVolumeTextureIsRaycastSampledFromTheEye) {
             Frame b = project_volume_scan_conversion(ray, volume, {});
             // Float precision: both take the samples t = k dt (k integer) in [t_entry, t_exit) and
             // composite in float32; 1e-6 allows a different rounding of a sample's interpolation.
-            EXPECT_LE(max_difference(a.image, b.image), 1e-6) << "view " << n << " " << to_string(interpolation);
+            EXPECT_LE(max_difference(a.image, b.image), 1e-6)
+                << "view " << n << " " << to_string(interpolation);
             EXPECT_EQ(a.stats.steps, b.stats.steps);
             // Not vacuous: sampling from the volume entry instead takes other samples.
             ray.algorithm.sampling_origin = SamplingOrigin::entry;
@@ -68,7 +71,8 @@ TEST(Table1, PerspectiveVolumeTextureSlicesArePlanesNotShells) {
     // samples on spheres around it instead, so the two differ (except along the centre line).
     std::mt19937 rng(12);
     Volume volume = test::random_volume({7, 6, 8}, {1.0, 0.8, 1.1}, {-1.0, 0.0, 2.0}, 29);
-    RenderSpec base = test::base_spec(volume, Preset::raycast, Projection::perspective, 14.0 * test::random_direction(rng), 32);
+    RenderSpec base = test::base_spec(volume, Preset::raycast, Projection::perspective,
+                                      14.0 * test::random_direction(rng), 32);
     base.algorithm.step = 0.23;
     RenderSpec ray = with_preset(base, Preset::raycast);
     ray.algorithm.sampling_origin = SamplingOrigin::eye;
@@ -106,7 +110,8 @@ void check_object_slices(const RenderSpec &spec, const Volume &volume, int axis,
             int expected = 0;
             if (seg.hit && ray.direction[axis] != 0.0)
                 for (int m = 0; m < volume.dims[axis]; ++m) {
-                    double t = (volume.origin[axis] + m * volume.spacing[axis] - ray.origin[axis]) / ray.direction[axis];
+                    double t = (volume.origin[axis] + m * volume.spacing[axis] - ray.origin[axis]) /
+                               ray.direction[axis];
                     expected += t >= seg.t_entry && t < seg.t_exit;
                 }
             ASSERT_EQ(int(events.at(x, y).size()), expected) << "pixel " << x << "," << y;
@@ -118,8 +123,9 @@ TEST(Table1, ShearWarpSamplesLieOnThePrincipalAxisPlanes) {
     Volume volume = test::random_volume({6, 7, 5}, {1.0, 0.6, 1.4}, {0.5, -1.0, 0.0}, 31);
     for (int n = 0; n < 6; ++n) {
         Projection projection = n < 3 ? Projection::orthographic : Projection::perspective;
-        RenderSpec spec = with_preset(test::base_spec(volume, Preset::shear_warp, projection, 16.0 * test::random_direction(rng), 24),
-                                      Preset::shear_warp);
+        RenderSpec spec = with_preset(
+            test::base_spec(volume, Preset::shear_warp, projection, 16.0 * test::random_direction(rng), 24),
+            Preset::shear_warp);
         int axis = ObjectSliceSampling::principal_axis(spec.view.direction(), volume.spacing);
         int samples = 0;
         check_object_slices(spec, volume, axis, &samples);
@@ -135,10 +141,12 @@ TEST(Table1, ShearWarpPrincipalAxisFollowsDInVoxelUnits) {
         glm::dvec3 d;
         int axis;
     };
-    for (Case c : {Case{{1.0, 0.45, 0.2}, 0}, Case{{1.0, 0.55, 0.2}, 1}, Case{{-1.0, -0.45, 0.2}, 0}, Case{{-1.0, 0.55, -0.2}, 1}})
+    for (Case c : {Case{{1.0, 0.45, 0.2}, 0}, Case{{1.0, 0.55, 0.2}, 1}, Case{{-1.0, -0.45, 0.2}, 0},
+                   Case{{-1.0, 0.55, -0.2}, 1}})
         for (Projection projection : {Projection::orthographic, Projection::perspective}) {
             RenderSpec spec = with_preset(
-                test::base_spec(volume, Preset::shear_warp, projection, -16.0 * glm::normalize(c.d), 24), Preset::shear_warp);
+                test::base_spec(volume, Preset::shear_warp, projection, -16.0 * glm::normalize(c.d), 24),
+                Preset::shear_warp);
             ASSERT_EQ(ObjectSliceSampling::principal_axis(spec.view.direction(), volume.spacing), c.axis);
             int samples = 0;
             check_object_slices(spec, volume, c.axis, &samples);
@@ -153,7 +161,9 @@ TEST(Table1, ShearWarpPrincipalAxisFollowsDInVoxelUnits) {
                 for (int x = 0; x < 24; ++x) {
                     Ray ray = spec.view.pixel_ray(x, y);
                     for (const CompositeEvent &e : events.at(x, y)) {
-                        double index = (ray.origin[other] + e.t * ray.direction[other] - volume.origin[other]) / volume.spacing[other];
+                        double index =
+                            (ray.origin[other] + e.t * ray.direction[other] - volume.origin[other]) /
+                            volume.spacing[other];
                         off += std::abs(index - std::round(index)) > 1e-6;
                     }
                 }
@@ -168,7 +178,8 @@ TEST(Table1, PrincipalAxisTiesGoXThenYThenZ) {
     EXPECT_EQ(ObjectSliceSampling::principal_axis({0.5, -1, 1}, one), 1);
     EXPECT_EQ(ObjectSliceSampling::principal_axis({0.1, 0.2, -0.3}, one), 2);
     EXPECT_EQ(ObjectSliceSampling::principal_axis({0.2, 0.1, 0.3}, {0.1, 1.0, 1.0}), 0);
-    EXPECT_EQ(ObjectSliceSampling::principal_axis({1.0, 0.5, 0.0}, {2.0, 1.0, 1.0}), 0);  // a tie in voxel units
+    EXPECT_EQ(ObjectSliceSampling::principal_axis({1.0, 0.5, 0.0}, {2.0, 1.0, 1.0}),
+              0);  // a tie in voxel units
 }
 
 TEST(Table1, PerspectiveSlicesOpacityCorrectionIsTheCosineFactor) {
@@ -182,7 +193,8 @@ TEST(Table1, PerspectiveSlicesOpacityCorrectionIsTheCosineFactor) {
     std::mt19937 rng(14);
     Box box = volume.box(DataModel::cell);
     for (int n = 0; n < 3; ++n) {
-        RenderSpec spec = test::base_spec(volume, Preset::volume_texture, Projection::perspective, 12.0 * test::random_direction(rng), 32);
+        RenderSpec spec = test::base_spec(volume, Preset::volume_texture, Projection::perspective,
+                                          12.0 * test::random_direction(rng), 32);
         spec = with_preset(spec, Preset::volume_texture);
         spec.view.fov_y_degrees = 60.0;  // wide: cos(theta) down to ~0.82 at the corners
         spec.view.finalize();
@@ -219,6 +231,46 @@ TEST(Table1, PerspectiveSlicesOpacityCorrectionIsTheCosineFactor) {
             }
         EXPECT_GT(checked, 1000);
         EXPECT_GT(largest_difference, 0.01) << "the cosine factor shows off the centre";
+    }
+}
+
+TEST(Table1, EveryAlgorithmGivesTheSameBitsForAnyThreadCount) {
+    // Bands of rows, each from its own list of cells in visibility order: 1 and 2 threads, with
+    // 8-row bands, give the same image and the same events.
+    std::mt19937 rng(15);
+    Volume volume = test::random_volume({8, 7, 9}, {1.0, 0.9, 1.1}, {0.0, 0.0, 0.0}, 41);
+    for (Projection projection : {Projection::orthographic, Projection::perspective}) {
+        RenderSpec base =
+            test::base_spec(volume, Preset::raycast, projection, 16.0 * test::random_direction(rng), 40);
+        for (Preset preset : {Preset::raycast, Preset::raycast_cellface, Preset::volume_texture,
+                              Preset::shear_warp, Preset::reference, Preset::coherent_projection}) {
+            RenderSpec spec = with_preset(base, preset);
+            if (preset == Preset::raycast_cellface) spec.algorithm.sampling = Sampling::cell_face;
+            if (preset == Preset::reference) spec.algorithm.accumulator = Accumulator::float64;
+            if (preset == Preset::coherent_projection) {
+                spec.algorithm.scan_conversion = ScanConversion::polygon;
+                spec.algorithm.sampling = Sampling::cell_face;
+                spec.algorithm.fill_rule = FillRule::top_left;
+            }
+            Image images[2];
+            std::int64_t steps[2];
+            for (int threads : {1, 2}) {
+                ProjectOptions options;
+                options.threads = threads;
+                options.band_rows = 8;
+                test::EventRecorder events(40, 40);
+                options.observer = &events;
+                Frame f = preset == Preset::coherent_projection
+                              ? project_polygon_scan_conversion(spec, volume, options)
+                              : project_volume_scan_conversion(spec, volume, options);
+                images[threads - 1] = f.image;
+                steps[threads - 1] = f.stats.steps;
+            }
+            EXPECT_EQ(steps[0], steps[1]) << to_string(preset);
+            EXPECT_GT(steps[0], 0) << to_string(preset);
+            for (size_t n = 0; n < images[0].pixels.size(); ++n)
+                ASSERT_EQ(images[0].pixels[n], images[1].pixels[n]) << to_string(preset) << " pixel " << n;
+        }
     }
 }
 

@@ -6,18 +6,18 @@
 // contiguous bit for bit from the volume entry to the exit. Axis-aligned views with pixel centres
 // exactly on grid lines (the tie case) cover each pixel once per layer of cells. Finally the events
 // of real renderings arrive in front-to-back order per pixel, the eye inside the volume too.
-#include "core/cell_geometry.h"
-#include "core/grid_projection.h"
-#include "software/project.h"
-#include "software/scan_converter.h"
-#include "test_scenes.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
+
+#include "core/cell_geometry.h"
+#include "core/grid_projection.h"
+#include "software/project.h"
+#include "software/scan_converter.h"
+#include "test_scenes.h"
 
 namespace dvr {
 namespace {
@@ -66,7 +66,8 @@ double distance_to_projected_edges(const glm::dvec2 &p, const std::vector<Projec
         for (int c = 0; c < kCellCorners; ++c)
             for (int bit = 0; bit < 3; ++bit)
                 if (!(c & (1 << bit)))
-                    d = std::min(d, distance_to_segment(p, pc.projection.corners[c], pc.projection.corners[c | (1 << bit)]));
+                    d = std::min(d, distance_to_segment(p, pc.projection.corners[c],
+                                                        pc.projection.corners[c | (1 << bit)]));
     return d;
 }
 
@@ -76,7 +77,8 @@ struct Covering {
 };
 
 // Per pixel: the polygons covering it (at most one per cell is asserted on the way).
-std::vector<std::vector<Covering>> coverage(const View &view, const std::vector<ProjectedCell> &cells, FillRule rule) {
+std::vector<std::vector<Covering>> coverage(const View &view, const std::vector<ProjectedCell> &cells,
+                                            FillRule rule) {
     const int W = view.width, H = view.height;
     ScanConverter scan(rule, view.pixel_center);
     std::vector<std::vector<Covering>> out(size_t(W) * H);
@@ -94,7 +96,8 @@ std::vector<std::vector<Covering>> coverage(const View &view, const std::vector<
                 for (int x = s.x_begin; x < s.x_end; ++x) {
                     size_t p = size_t(s.y) * W + x;
                     ++within[p];
-                    out[p].push_back({int(n), front_back(view.pixel_ray(x, s.y), poly.front_face, poly.back_face, pc.box)});
+                    out[p].push_back({int(n), front_back(view.pixel_ray(x, s.y), poly.front_face,
+                                                         poly.back_face, pc.box)});
                 }
         }
         for (size_t p = 0; p < within.size(); ++p)
@@ -110,7 +113,8 @@ struct WatertightStats {
 // (b): away from projected edges (margin in pixels), a pixel is covered once per cell its ray
 // crosses with positive length (an independent slab test per cell), and the sorted front/back
 // chain runs contiguously, bit for bit, from the volume entry to its exit.
-void check_watertight(const View &view, const Volume &volume, FillRule rule, double margin, WatertightStats &stats) {
+void check_watertight(const View &view, const Volume &volume, FillRule rule, double margin,
+                      WatertightStats &stats) {
     std::vector<ProjectedCell> cells = project_cells(view, volume);
     std::vector<std::vector<Covering>> cover = coverage(view, cells, rule);
     Box box = volume.box(DataModel::cell);
@@ -124,13 +128,15 @@ void check_watertight(const View &view, const Volume &volume, FillRule rule, dou
             ++stats.checked;
             Ray ray = view.pixel_ray(x, y);
             int crossed = 0;
-            for (const ProjectedCell &pc : cells) crossed += test::ray_box(ray, pc.box.lower(), pc.box.upper()).length() > 0.0;
+            for (const ProjectedCell &pc : cells)
+                crossed += test::ray_box(ray, pc.box.lower(), pc.box.upper()).length() > 0.0;
             std::vector<Covering> chain = cover[size_t(y) * view.width + x];
             ASSERT_EQ(int(chain.size()), crossed) << "pixel " << x << "," << y << " rule " << to_string(rule);
             if (chain.empty()) continue;
             ++stats.crossed;
-            std::sort(chain.begin(), chain.end(),
-                      [](const Covering &a, const Covering &b) { return a.front_back.t_front < b.front_back.t_front; });
+            std::sort(chain.begin(), chain.end(), [](const Covering &a, const Covering &b) {
+                return a.front_back.t_front < b.front_back.t_front;
+            });
             test::RaySegment seg = test::ray_box(ray, box);
             // Bit for bit: face planes come from grid indices, t from one division per plane.
             EXPECT_EQ(chain.front().front_back.t_front, seg.t_entry) << "pixel " << x << "," << y;
@@ -151,7 +157,8 @@ TEST(Watertight, RandomOrthographicViewsCoverEachCrossedCellOnce) {
     std::mt19937 rng(4242);
     for (int n = 0; n < 8; ++n) {
         Volume volume = random_grid(rng);
-        RenderSpec spec = test::base_spec(volume, Preset::raycast, Projection::orthographic, 20.0 * test::random_direction(rng), 32);
+        RenderSpec spec = test::base_spec(volume, Preset::raycast, Projection::orthographic,
+                                          20.0 * test::random_direction(rng), 32);
         // exact: edges unsnapped, so only pixel centres within rounding (1e-7 px) of an edge are
         // ambiguous; top_left snaps vertices to 1/256 px (moving an edge by at most 2^-8.5 px), so
         // pixels within 1/128 px of an edge may go either way.
@@ -171,7 +178,8 @@ TEST(Watertight, RandomPerspectiveViewsCoverEachCrossedCellOnce) {
     for (int n = 0; n < 8; ++n) {
         Volume volume = random_grid(rng);
         double d = distance(rng);
-        RenderSpec spec = test::base_spec(volume, Preset::raycast, Projection::perspective, d * test::random_direction(rng), 32);
+        RenderSpec spec = test::base_spec(volume, Preset::raycast, Projection::perspective,
+                                          d * test::random_direction(rng), 32);
         // A field of view that the grid fills: its bounding sphere seen from d.
         Box box = volume.box(DataModel::cell);
         spec.view.fov_y_degrees = 2.0 * glm::degrees(std::atan(0.6 * glm::length(box.upper - box.lower) / d));
@@ -227,14 +235,16 @@ TEST(Watertight, PixelCentresOnGridLinesAreCoveredOncePerLayer) {
                         // Top-left for a rectangle: the left and top edges are inside, right and bottom not.
                         bool inside = lo.x <= cx && cx < hi.x && lo.y <= cy && cy < hi.y;
                         std::vector<int> per_layer(layers, 0);
-                        for (const Covering &c : cover[size_t(y) * 32 + x]) ++per_layer[cells[c.cell].cell[axis]];
+                        for (const Covering &c : cover[size_t(y) * 32 + x])
+                            ++per_layer[cells[c.cell].cell[axis]];
                         for (int l = 0; l < layers; ++l)
                             ASSERT_EQ(per_layer[l], inside ? 1 : 0)
-                                << "axis " << axis << " side " << side << " rule " << to_string(rule) << " pixel " << x
-                                << "," << y << " layer " << l;
+                                << "axis " << axis << " side " << side << " rule " << to_string(rule)
+                                << " pixel " << x << "," << y << " layer " << l;
                         glm::dvec3 q = view.image_plane_point(cx, cy);
                         for (int a = 0; a < 3; ++a)
-                            if (a != axis && inside && std::fmod(q[a], volume.spacing[a]) == 0.0) ++on_grid_lines;
+                            if (a != axis && inside && std::fmod(q[a], volume.spacing[a]) == 0.0)
+                                ++on_grid_lines;
                     }
                 EXPECT_GT(on_grid_lines, 40) << "the tie case is exercised";
             }
@@ -255,9 +265,11 @@ void check_event_order(const RenderSpec &spec, const Volume &volume, bool chaine
             if (e.empty()) continue;
             ++*pixels_with_events;
             for (size_t n = 1; n < e.size(); ++n) {
-                ASSERT_GT(e[n].t, e[n - 1].t) << to_string(spec.algorithm.preset) << " pixel " << x << "," << y << " step " << n;
+                ASSERT_GT(e[n].t, e[n - 1].t)
+                    << to_string(spec.algorithm.preset) << " pixel " << x << "," << y << " step " << n;
                 ASSERT_GE(e[n].t_front, e[n - 1].t_front) << "pixel " << x << "," << y;
-                if (chained) ASSERT_EQ(e[n].t_front, e[n - 1].t_back) << "pixel " << x << "," << y << " step " << n;
+                if (chained)
+                    ASSERT_EQ(e[n].t_front, e[n - 1].t_back) << "pixel " << x << "," << y << " step " << n;
             }
             if (chained) {
                 test::RaySegment seg = test::ray_box(spec.view.pixel_ray(x, y), box);
@@ -286,14 +298,16 @@ TEST(Watertight, EventsArriveFrontToBackForRandomViews) {
             base.view.finalize();
             ASSERT_GT(test::ray_box(base.view.pixel_ray(12, 12), box).t_exit, 0.0);
         }
-        for (Preset preset : {Preset::raycast, Preset::raycast_cellface, Preset::volume_texture, Preset::shear_warp}) {
+        for (Preset preset :
+             {Preset::raycast, Preset::raycast_cellface, Preset::volume_texture, Preset::shear_warp}) {
             RenderSpec spec = base;
             spec.algorithm.preset = preset;
             spec.algorithm.sampling = preset == Preset::raycast_cellface ? Sampling::cell_face
                                       : preset == Preset::volume_texture ? Sampling::slices
                                       : preset == Preset::shear_warp     ? Sampling::object_slices
                                                                          : Sampling::regular;
-            spec.algorithm.sampling_origin = preset == Preset::volume_texture ? SamplingOrigin::eye : SamplingOrigin::entry;
+            spec.algorithm.sampling_origin =
+                preset == Preset::volume_texture ? SamplingOrigin::eye : SamplingOrigin::entry;
             int pixels = 0;
             check_event_order(spec, volume, preset == Preset::raycast_cellface, &pixels);
             // With the eye inside, shear-warp may have no sample at all: a ray that starts in the last
