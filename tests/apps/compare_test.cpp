@@ -55,7 +55,9 @@ void expect_contains(const std::string &text, const std::string &part) {
 class CompareCommand : public ::testing::Test {
   protected:
     void SetUp() override {
-        dir_ = fs::path(DVR_BINARY_DIR) / "compare_command_test";
+        // One directory per test: ctest runs the tests of this fixture in parallel.
+        dir_ = fs::path(DVR_BINARY_DIR) / "compare_command_test" /
+               ::testing::UnitTest::GetInstance()->current_test_info()->name();
         fs::remove_all(dir_);
         fs::create_directories(dir_);
         const std::string base = std::string(DVR_SOURCE_DIR) + "/examples/specs/paper_fig3.json";
