@@ -17,23 +17,20 @@ class GridProjection {
         orthographic_ = view.projection == Projection::orthographic;
         if (orthographic_) {
             ScreenPoint o = view.project(volume.origin);
-            base_ = {o.x, o.y};
+            base_ = {o.x, o.y, o.view_depth};
             for (int a = 0; a < 3; ++a) {
                 glm::dvec3 p = volume.origin;
                 p[a] += volume.spacing[a];
                 ScreenPoint s = view.project(p);
-                axis_[a] = glm::dvec2(s.x, s.y) - base_;
+                axis_[a] = glm::dvec3(s.x, s.y, s.view_depth) - base_;
             }
         }
     }
     bool orthographic() const { return orthographic_; }
-    // Screen position (x, y) and view depth dot(p - eye, d) (z; 1 for orthographic views) of grid
-    // point (i, j, k).
+    // Screen position (x, y) and view depth dot(p - eye, d) (z) of grid point (i, j, k). A cell
+    // with a corner at depth <= 0 reaches behind the eye plane (orthographic views too).
     glm::dvec3 operator()(int i, int j, int k) const {
-        if (orthographic_) {
-            glm::dvec2 s = base_ + ((double(i) * axis_[0] + double(j) * axis_[1]) + double(k) * axis_[2]);
-            return {s.x, s.y, 1.0};
-        }
+        if (orthographic_) return base_ + ((double(i) * axis_[0] + double(j) * axis_[1]) + double(k) * axis_[2]);
         ScreenPoint s = view_->project(volume_->grid_point(i, j, k));
         return {s.x, s.y, s.view_depth};
     }
@@ -42,8 +39,8 @@ class GridProjection {
     const View *view_;
     const Volume *volume_;
     bool orthographic_ = true;
-    glm::dvec2 base_{0.0};
-    glm::dvec2 axis_[3]{};
+    glm::dvec3 base_{0.0};
+    glm::dvec3 axis_[3]{};
 };
 
 }  // namespace dvr

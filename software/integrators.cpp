@@ -19,8 +19,9 @@ namespace {
 // The state of the emission-absorption ODE along a segment: dC/ds = rgb tau T, dT/ds = -tau T.
 using State = std::array<double, 4>;  // C.r, C.g, C.b, T
 
-// Opacities of exactly 1 make tau infinite; the reference caps them at 1 - 1e-15
-// (tau = 34.5 / unit), below every float32 difference.
+// Inside an RK step, opacities of exactly 1 (tau infinite) are capped at 1 - 1e-15 (tau = 34.5 /
+// unit) so the step stays finite; the step control then shrinks the steps towards the opaque point,
+// and a step that starts there ends the segment exactly (see integrate_segment).
 constexpr double kMaxReferenceOpacity = 1.0 - 1e-15;
 
 }  // namespace
@@ -30,11 +31,13 @@ glm::dvec4 ReferenceIntegration::integrate_segment(const CellCorners &corners, c
     double v[8];
     for (int n = 0; n < 8; ++n) v[n] = corners.values[n];
     const double unit = classifier_.transfer_function().opacity_unit_length();
-    auto derivative = [&](double s, const State &y) {
+    auto sample_at = [&](double s) {
         glm::dvec3 p = a + (b - a) * (s / length);
-        Sample<double> smp = classifier_.interpolation() == Interpolation::data
-                                 ? classifier_.classify(trilinear(v, p))
-                                 : classifier_.at(corners, p);
+        return classifier_.interpolation() == Interpolation::data ? classifier_.classify(trilinear(v, p))
+                                                                  : classifier_.at(corners, p);
+    };
+    auto derivative = [&](double s, const State &y) {
+        Sample<double> smp = sample_at(s);
         double tau = -std::log1p(-std::min(smp.opacity, kMaxReferenceOpacity)) / unit;
         double w = tau * y[3];
         return State{smp.rgb.r * w, smp.rgb.g * w, smp.rgb.b * w, -w};
@@ -56,6 +59,14 @@ glm::dvec4 ReferenceIntegration::integrate_segment(const CellCorners &corners, c
     double s = 0.0, h = length * 0.25;
     const double min_step = length * 1e-9;
     while (s < length) {
+        // Opacity 1 (infinite extinction) where the step starts: everything behind is hidden and
+        // the remaining transmittance takes this point's colour, alpha exactly 1 (DESIGN 3).
+        Sample<double> here = sample_at(s);
+        if (here.opacity >= 1.0) {
+            for (int n = 0; n < 3; ++n) y[n] += y[3] * here.rgb[n];
+            y[3] = 0.0;
+            break;
+        }
         h = std::min(h, length - s);
         State full = rk4(s, y, h);
         State half = rk4(s + 0.5 * h, rk4(s, y, 0.5 * h), 0.5 * h);

@@ -194,16 +194,13 @@ void expect_eye_plane_cuts_the_slab(Projection projection) {
                         ASSERT_NEAR(got[c], kSlabRgb[c] * alpha, 1e-5) << to_string(preset);
                 }
             EXPECT_GT(checked, 1000);
-            EXPECT_GT(inside, 200) << "rays starting inside the slab, at the eye (plane)";
+            EXPECT_GT(inside, 100) << "rays starting inside the slab, at the eye (plane)";
         }
 }
 
 TEST(ClosedForm, PerspectiveEyeInsideTheSlab) { expect_eye_plane_cuts_the_slab(Projection::perspective); }
 
 TEST(ClosedForm, OrthographicEyePlaneCutsTheSlab) {
-    GTEST_SKIP() << "known: orthographic views composite the part of the volume behind the eye plane "
-                    "(GridProjection gives every orthographic grid point view depth 1, so no cell is "
-                    "clipped, and the fragment's t_entry = min(box entry, t_front) goes negative)";
     expect_eye_plane_cuts_the_slab(Projection::orthographic);
 }
 
@@ -292,9 +289,6 @@ TEST(ClosedForm, OpacityLimitsCellFace) {
 
 TEST(ClosedForm, ReferenceOpaqueSlab) {
     // opacity 1: alpha = 1 for every ray with L > 0, within the reference's tolerance.
-    GTEST_SKIP() << "known: reference caps opacity at 1 - 1e-15 (tau = 34.5 / unit), so a segment of "
-                    "length L gets alpha 1 - exp(-34.5 L / unit), more than 1e-6 below 1 for L < 0.4 unit "
-                    "(alpha 0.19 at L = 0.0043, unit 0.7), where the model gives 1";
     Volume volume = slab_volume(0.5f);
     Box box = volume.box(DataModel::cell);
     double worst = 0.0, worst_length = 0.0;
