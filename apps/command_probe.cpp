@@ -79,7 +79,7 @@ void print_pixel_probe(const PixelProbeResult &probe, const glm::vec4 &pixel) {
     fmt::print("{:>76}  {:>35}\n", "rendered pixel", rgba(glm::dvec4(pixel)));
 }
 
-void write_pixel_probe(const fs::path &dir, const RenderResult &result, const Volume &volume,
+void write_pixel_probe(const fs::path &dir, const RenderResult &result, const Volume &volume, int channel,
                        const PixelProbeResult &probe) {
     const glm::vec4 pixel = result.frame.image.at(probe.pixel.x, probe.pixel.y);
     nlohmann::json json = {{"spec", result.spec.source_file},
@@ -93,7 +93,7 @@ void write_pixel_probe(const fs::path &dir, const RenderResult &result, const Vo
         for (bool frame_cells : {false, true}) {
             ProbePictureOptions options;
             options.kind = kind;
-            options.channel = 3;
+            options.channel = channel;
             options.frame_cells = frame_cells;
             const std::string stem = fmt::format("probe_{}{}", to_string(kind), frame_cells ? "_cells" : "");
             write_text(dir / (stem + ".svg"), probe_picture_svg(probe, geometry, options));
@@ -194,6 +194,10 @@ void write_directory(const std::string &dir, Write write) {
 }  // namespace
 
 int probe(const ProbeOptions &options) {
+    const std::string channels = "rgba";
+    if (options.channel.size() != 1 || channels.find(options.channel[0]) == std::string::npos)
+        throw_input_error("--channel", "\"{}\" is not one of r, g, b, a", options.channel);
+    const int channel = int(channels.find(options.channel[0]));
     const bool by_pixel = options.pixel.size() == 2, by_cell = options.cell.size() == 3;
     if (by_pixel == by_cell)
         throw_input_error("dvrcompare probe", "give exactly one of --pixel X,Y and --cell I,J,K");
@@ -218,7 +222,7 @@ int probe(const ProbeOptions &options) {
             PixelProbeResult::from_json(result.frame.probes.at("pixel_probe").at(pixel_index));
         print_pixel_probe(probe, result.frame.image.at(probe.pixel.x, probe.pixel.y));
         write_directory(options.output_dir,
-                        [&](const fs::path &dir) { write_pixel_probe(dir, result, volume, probe); });
+                        [&](const fs::path &dir) { write_pixel_probe(dir, result, volume, channel, probe); });
         fmt::print("wrote {}/probe.json, probe.csv, probe_{{absolute,additive}}{{,_cells}}.{{svg,png}}\n",
                    fs::absolute(options.output_dir).string());
     } else {

@@ -33,6 +33,7 @@ struct ProbeOptions {
     std::string output_dir;
     std::vector<int> pixel;  // x, y
     std::vector<int> cell;   // i, j, k
+    std::string channel = "a";  // the channel the pixel-probe pictures draw: r, g, b or a
     int threads = 0;
 };
 int probe(const ProbeOptions &options);

@@ -39,6 +39,7 @@ int main(int argc, char **argv) {
     auto *pixel_opt = probe_cmd->add_option("--pixel", probe.pixel, "Pixel X,Y")->delimiter(',')->expected(2);
     auto *cell_opt = probe_cmd->add_option("--cell", probe.cell, "Cell I,J,K")->delimiter(',')->expected(3);
     pixel_opt->excludes(cell_opt);
+    probe_cmd->add_option("--channel", probe.channel, "Channel the probe pictures draw: r, g, b or a (default a)");
     probe_cmd->add_option("-j,--threads", probe.threads, "Threads (0: all cores)");
 
     dvr::cli::VerifyOptions verify;
