@@ -1,5 +1,7 @@
 // `dvrcompare info` end to end: the bundled volumes print their grid, type and range; bad input is
 // one line on stderr and exit status 2.
+#include "apps/command_runner.h"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,24 +16,8 @@
 
 namespace {
 
-struct Result {
-    int status = -1;
-    std::string output;  // stdout and stderr together
-};
-
-Result run_info(const std::string &volume) {
-    const std::string command = std::string("'") + DVRCOMPARE_EXE + "' info '" + volume + "' 2>&1";
-    Result result;
-    FILE *pipe = popen(command.c_str(), "r");
-    if (!pipe) return result;
-    std::array<char, 4096> buffer;
-    std::size_t got;
-    while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-        result.output.append(buffer.data(), got);
-    const int status = pclose(pipe);
-    result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return result;
-}
+using Result = dvr::test::CommandResult;
+Result run_info(const std::string &volume) { return dvr::test::run_dvrcompare("info '" + volume + "'"); }
 
 std::string data_file(const std::string &name) { return std::string(DVR_TEST_DATA_DIR) + "/" + name; }
 

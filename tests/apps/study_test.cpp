@@ -1,5 +1,7 @@
 // `dvrcompare study` end to end: a smooth volume rendered with raycast at halving steps against the
 // reference; the left Riemann sum of regular sampling converges at first order.
+#include "apps/command_runner.h"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -15,14 +17,9 @@ namespace {
 namespace fs = std::filesystem;
 
 int run(const std::string &arguments, std::string &output) {
-    const std::string command = std::string("'") + DVRCOMPARE_EXE + "' " + arguments + " 2>&1";
-    FILE *pipe = popen(command.c_str(), "r");
-    if (!pipe) return -1;
-    std::array<char, 4096> buffer;
-    std::size_t got;
-    while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), got);
-    int status = pclose(pipe);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    dvr::test::CommandResult r = dvr::test::run_dvrcompare(arguments);
+    output += r.output;
+    return r.status;
 }
 
 TEST(StudyCommand, RaycastConvergesAtFirstOrder) {
