@@ -1,13 +1,516 @@
 // `dvrcompare verify SPEC -o DIR`: the GL hardware path against the software base for one spec.
-// It compares the vertex records of coherent projection, which the GL path does not produce yet,
-// so for now the command only says so.
+// GL renders the spec (backend gl; a spec naming software is rendered with egl and rgba32f, and the
+// report says so); the software base renders the same spec with the hardware's rasterization rules
+// (fill rule top_left for coherent projection and splatting; for coherent projection the triangles GL draws).
+// DIR/verify.json and DIR/verify.html (plus gl.png, software.png, difference.png) report:
+//   (a) the vertex records GL received (transform feedback) against the software's, per field;
+//   (b) the image difference binned by the distance to the nearest projected polygon edge;
+//   (c) which software polygonalization matches the GL image best (coherent projection);
+//   (d) RGBA8 against RGBA32F on GL; (e) llvmpipe against softpipe (EGL: in this process, one
+//       after the other; OSMesa: softpipe in a `dvrcompare render` subprocess);
+// each checked against gl/expected_differences.txt (compiled in), listing the unexpected ones.
+// Exit status: 0 when (a) passes (or does not apply), 1 when it fails, 2 on bad input.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <random>
+#include <sstream>
+
 #include "apps/commands.h"
+#include "compare/image_metrics.h"
+#include "compare/png_encoder.h"
+#include "compare/render_job.h"
+#include "compare/report.h"
 #include "core/error.h"
+#include "core/image_io.h"
+#include "core/spec.h"
+#include "core/volume_io.h"
+#include "software/render_software.h"
+#ifdef DVR_WITH_GL
+#include "gl/coherent_projection.h"
+#include "gl/edge_distance.h"
+#include "gl/expected_differences.h"
+#include "gl/render_gl.h"
+#include "gl/splatting.h"
+#include "gl/vertex_record_check.h"
+#endif
 
 namespace dvr::cli {
 
+#ifndef DVR_WITH_GL
+
 int verify(const VerifyOptions &options) {
-    throw_input_error(options.spec, "verify is not available yet: it needs the GL coherent projection");
+    throw_input_error(options.spec, "this build has no OpenGL path (DVR_WITH_GL=OFF): nothing to verify");
 }
+
+#else
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+double overall_rmse(const ImageMetrics &m) {
+    double sum = 0.0;
+    for (const ChannelMetrics &c : m.channels) sum += c.mse;
+    return std::sqrt(sum / 4.0);
+}
+
+double max_abs(const ImageMetrics &m) {
+    double v = 0.0;
+    for (const ChannelMetrics &c : m.channels) v = std::max(v, c.max_abs_difference);
+    return v;
+}
+
+json image_summary(const ImageMetrics &m) {
+    return {{"max_abs", max_abs(m)}, {"rmse", overall_rmse(m)}, {"metrics", m.to_json()}};
+}
+
+std::string figure(double v) { return fmt::format("{:.3g}", v); }
+
+std::string quoted(const std::string &s) { return "'" + s + "'"; }
+
+// Which driver a context ran, from its renderer string ("llvmpipe (LLVM ...)", "softpipe").
+std::string driver_of(const Frame &frame) {
+    std::string renderer = frame.backend_info.value("renderer", std::string());
+    for (const char *name : {"llvmpipe", "softpipe"})
+        if (renderer.rfind(name, 0) == 0) return name;
+    return renderer;
+}
+
+// Renders `spec` with another process's GL (`dvrcompare render`), for OSMesa, which loads its
+// driver once per process. Throws std::runtime_error with the child's output on failure.
+Image render_in_subprocess(const RenderSpec &spec, const fs::path &scratch) {
+    fs::create_directories(scratch);
+    const fs::path spec_file = scratch / "spec.json", out = scratch / "render", log = scratch / "log.txt";
+    {
+        std::ofstream f(spec_file);
+        f << to_json(spec).dump(2) << "\n";
+    }
+    const std::string exe = fs::read_symlink("/proc/self/exe").string();
+    const std::string command = quoted(exe) + " render " + quoted(spec_file.string()) + " -o " +
+                                quoted(out.string()) + " > " + quoted(log.string()) + " 2>&1";
+    int status = std::system(command.c_str());
+    if (status != 0) {
+        std::ifstream in(log);
+        std::stringstream text;
+        text << in.rdbuf();
+        throw std::runtime_error(fmt::format("`dvrcompare render` in a subprocess failed: {}", text.str()));
+    }
+    return read_render_directory(out.string()).frame.image;
+}
+
+std::string png_base64(const Image &image) {
+    return base64_encode(encode_png_rgb8(image.width, image.height, rgb8_from_image(image)));
+}
+
+std::string html_escape(const std::string &s) {
+    std::string out;
+    for (char c : s) {
+        switch (c) {
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '&':
+                out += "&amp;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            default:
+                out += c;
+        }
+    }
+    return out;
+}
+
+// A plain self-contained page: the summary lines, the images, the verdicts and the JSON.
+std::string make_html(const json &report, const std::vector<std::string> &summary, const Image &gl,
+                      const Image &software, const Image &difference) {
+    std::string h =
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>dvrcompare verify</title>\n"
+        "<style>body{font-family:sans-serif;margin:2em;max-width:70em}table{border-collapse:collapse}"
+        "td,th{border:1px solid #aaa;padding:2px 8px;text-align:left}img{image-rendering:pixelated;"
+        "border:1px solid #888;max-width:30em}.bad{color:#b00}.good{color:#070}pre{background:#f4f4f4;"
+        "padding:1em;overflow:auto}</style></head><body>\n";
+    h += "<h1>dvrcompare verify: " + html_escape(report["spec"].get<std::string>()) + "</h1>\n";
+    bool passed = report["passed"].get<bool>();
+    h += fmt::format("<p class=\"{}\"><b>{}</b></p>\n", passed ? "good" : "bad",
+                     passed ? "vertex records: pass" : "vertex records: FAIL");
+    h += "<ul>\n";
+    for (const std::string &line : summary) h += "<li>" + html_escape(line) + "</li>\n";
+    h += "</ul>\n";
+    if (!report["notes"].empty()) {
+        h += "<h2>Notes</h2><ul>\n";
+        for (const auto &n : report["notes"]) h += "<li>" + html_escape(n.get<std::string>()) + "</li>\n";
+        h += "</ul>\n";
+    }
+    h += "<h2>Images</h2><table><tr><th>GL</th><th>software base</th><th>|GL - software| x 10</th></tr><tr>";
+    for (const Image *image : {&gl, &software, &difference})
+        h += "<td><img src=\"data:image/png;base64," + png_base64(*image) + "\"></td>";
+    h += "</tr></table>\n";
+    if (report["image"].contains("edge_distance") && !report["image"]["edge_distance"].is_null()) {
+        h += "<h2>(b) Difference by distance to the nearest polygon edge</h2>\n<table><tr><th>distance "
+             "(pixels)</th><th>pixels</th><th>differing</th><th>max |d|</th><th>RMSE</th><th>share of "
+             "sum |d|</th></tr>\n";
+        for (const auto &b : report["image"]["edge_distance"]["bins"]) {
+            std::string upper = b["upper"].is_null() ? "inf" : figure(b["upper"].get<double>());
+            h += fmt::format(
+                "<tr><td>[{}, {})</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.2f}%</td></tr>\n",
+                figure(b["lower"].get<double>()), upper, b["pixels"].get<std::int64_t>(),
+                b["pixels_differing"].get<std::int64_t>(), figure(b["max_abs"].get<double>()),
+                figure(b["rmse"].get<double>()), 100.0 * b["share_of_total_abs"].get<double>());
+        }
+        h += "</table>\n";
+    }
+    if (report["triangulation"].contains("policies")) {
+        h += "<h2>(c) Triangulation</h2>\n<table><tr><th>software policy</th><th>RMSE against GL</th></tr>\n";
+        for (const auto &p : report["triangulation"]["policies"])
+            h += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", p["policy"].get<std::string>(),
+                             figure(p["rmse"].get<double>()));
+        h += "</table>\n";
+    }
+    h += "<h2>Against "
+         "gl/expected_differences.txt</h2>\n<table><tr><th>comparison</th><th>verdict</th><th>causes "
+         "and reasons</th></tr>\n";
+    for (const auto &v : report["expected_differences"]) {
+        bool expected = v["expected"].get<bool>();
+        std::string detail;
+        for (const auto &c : v["causes"]) detail += html_escape(c.get<std::string>()) + "<br>";
+        for (const auto &r : v["reasons"])
+            detail += "<span class=\"bad\">" + html_escape(r.get<std::string>()) + "</span><br>";
+        h += fmt::format("<tr><td>{}</td><td class=\"{}\">{}</td><td>{}</td></tr>\n",
+                         html_escape(v["comparison"].get<std::string>()), expected ? "good" : "bad",
+                         expected ? "expected" : "UNEXPECTED", detail);
+    }
+    h += "</table>\n<h2>verify.json</h2><pre>" + html_escape(report.dump(2)) + "</pre>\n</body></html>\n";
+    return h;
+}
+
+// Writes DIR whole or not at all: a temporary sibling directory, renamed into place. An existing
+// DIR is replaced only when it is empty or holds verify.json.
+template <typename Write>
+void write_directory_atomic(const std::string &dir, Write &&write) {
+    const fs::path target = fs::absolute(dir);
+    if (fs::exists(target) && !fs::is_directory(target))
+        throw_input_error(dir, "exists and is not a directory");
+    if (fs::is_directory(target) && !fs::is_empty(target) && !fs::exists(target / "verify.json"))
+        throw_input_error(dir, "exists and is not a verify directory (no verify.json); not replacing it");
+    std::error_code ec;
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw_input_error(target.parent_path().string(), "cannot create directory: {}", ec.message());
+    std::random_device random;
+    const fs::path temp =
+        target.parent_path() / fmt::format(".{}.tmp-{:08x}", target.filename().string(), random());
+    fs::create_directories(temp, ec);
+    if (ec) throw_input_error(temp.string(), "cannot create directory: {}", ec.message());
+    try {
+        write(temp);
+        if (fs::exists(target)) fs::remove_all(target);
+        fs::rename(temp, target);
+    } catch (...) {
+        fs::remove_all(temp, ec);
+        throw;
+    }
+}
+
+void check_output_directory(const std::string &dir) {
+    const fs::path target = fs::absolute(dir);
+    if (fs::exists(target) && !fs::is_directory(target))
+        throw_input_error(dir, "exists and is not a directory");
+    if (fs::is_directory(target) && !fs::is_empty(target) && !fs::exists(target / "verify.json"))
+        throw_input_error(dir, "exists and is not a verify directory (no verify.json); not replacing it");
+}
+
+}  // namespace
+
+int verify(const VerifyOptions &options) {
+    check_output_directory(options.output_dir);
+    gl::expected_differences();  // parsed first: a broken list is an error before any rendering
+    RenderSpec spec = parse_spec_file(options.spec);
+    const Preset preset = spec.algorithm.preset;
+    if (preset != Preset::coherent_projection && preset != Preset::splatting && preset != Preset::raycast &&
+        preset != Preset::volume_texture)
+        throw_input_error(
+            options.spec + ": algorithm.preset",
+            "verify compares the GL path with the software base; backend gl renders coherent_projection, "
+            "splatting, raycast and volume_texture, not {}",
+            to_string(preset));
+    Volume volume = load_volume(spec.volume);
+    resolve_with_volume(spec, volume);
+    const std::string preset_name = to_string(preset);
+    const bool coherent = preset == Preset::coherent_projection;
+    std::vector<std::string> notes;
+
+    RenderSpec gl_spec = spec;
+    if (spec.backend.name == BackendName::software) {
+        gl_spec.backend.name = BackendName::gl;
+        gl_spec.backend.context = GlContext::egl;
+        gl_spec.backend.framebuffer = Framebuffer::rgba32f;
+        gl_spec.backend.gallium_driver.clear();
+        notes.push_back(
+            "the spec names backend software: the GL side renders with backend gl, context egl, "
+            "framebuffer rgba32f");
+    }
+    if (spec.metrics.any())
+        notes.push_back(
+            "the spec's data-level metrics are not collected: verify compares images and vertex records");
+    gl_spec.metrics = MetricsSpec{};
+    gl_spec.metrics.vertex_records = coherent;
+
+    // The software base with the hardware's rules where GL rasterizes what the software scan
+    // converts (coherent projection, splatting): top-left fill with 8 sub-pixel bits, and for
+    // coherent projection the triangles GL draws (quad and hardware: the GL_TRIANGLE_FAN; the other
+    // policies are handed to GL as triangles already). Volume scan conversion keeps its fill rule.
+    RenderSpec base = gl_spec;
+    base.backend.name = BackendName::software;
+    const bool rasterized = coherent || preset == Preset::splatting;  // polygon scan conversion
+    if (rasterized) base.algorithm.fill_rule = FillRule::top_left;
+    const Polygonalization drawn = gl::drawn_polygonalization(spec.algorithm.polygonalization);
+    if (coherent) {
+        base.algorithm.polygonalization = drawn;
+        if (spec.algorithm.polygonalization == Polygonalization::quad)
+            notes.push_back(
+                "polygonalization quad: the GL core profile has no quad primitive, so each polygon is "
+                "drawn as a GL_TRIANGLE_FAN (policy hardware)");
+        if (drawn != Polygonalization::hardware)
+            notes.push_back(
+                fmt::format("polygonalization {}: GL draws the triangles that policy makes, so the "
+                            "software base uses {} too",
+                            to_string(drawn), to_string(drawn)));
+    }
+    if (rasterized && spec.algorithm.fill_rule != FillRule::top_left)
+        notes.push_back(
+            fmt::format("the spec's fill rule {} is replaced by top_left (the hardware's) in the "
+                        "software base",
+                        to_string(spec.algorithm.fill_rule)));
+
+    Frame gl_frame = render_gl(gl_spec, volume);
+    Frame software = render_software(base, volume, nullptr, 0);
+    const std::string driver = driver_of(gl_frame);
+    std::vector<std::string> summary;
+    std::vector<gl::MeasuredDifference> measured;
+    json report;
+    report["spec"] = options.spec;
+    report["resolved_spec"] = to_json(gl_spec);
+    report["gl"] = {{"backend", gl_frame.backend_info}, {"stats", gl_frame.stats.to_json()}};
+    report["software"] = {{"fill_rule", to_string(base.algorithm.fill_rule)},
+                          {"polygonalization", to_string(base.algorithm.polygonalization)},
+                          {"stats", software.stats.to_json()}};
+
+    // (a) vertex records.
+    bool records_pass = true;
+    if (coherent) {
+        gl::VertexRecordComparison records =
+            gl::compare_vertex_records(gl_frame.vertex_records, software.vertex_records);
+        records_pass = records.passed();
+        report["vertex_records"] = records.to_json();
+        report["vertex_records"]["applicable"] = true;
+        gl::MeasuredDifference m{"vertex_records gl vs software", records.max_relative() > 0.0, {}};
+        m.quantities["max_relative"] = records.max_relative();
+        m.quantities["unmatched"] = double(records.only_in_gl + records.only_in_software);
+        measured.push_back(m);
+        summary.push_back(fmt::format(
+            "(a) vertex records: {} matched of {} (GL) and {} (software), max relative "
+            "difference {} (tolerance {} relative): {}",
+            records.matched, records.gl_records, records.software_records, figure(records.max_relative()),
+            figure(records.tolerance), records_pass ? "pass" : "FAIL"));
+    } else {
+        report["vertex_records"] = {{"applicable", false}, {"passed", true}};
+        summary.push_back("(a) vertex records: not applicable (only coherent projection has them)");
+    }
+
+    // (b) the image, binned by edge distance.
+    ImageMetrics image_metrics = compare_images(gl_frame.image, software.image);
+    report["image"] = image_summary(image_metrics);
+    gl::MeasuredDifference image_difference{
+        preset_name + " gl vs software", max_abs(image_metrics) > 0.0, {}};
+    image_difference.quantities["max_abs"] = max_abs(image_metrics);
+    image_difference.quantities["rmse"] = overall_rmse(image_metrics);
+    std::optional<Layer> distance;
+    if (coherent) distance = gl::coherent_projection_edge_distance(gl_spec, volume, drawn);
+    if (preset == Preset::splatting) distance = gl::splatting_edge_distance(gl_spec, volume);
+    if (distance) {
+        gl::EdgeBinnedDifference binned =
+            gl::bin_difference_by_edge_distance(gl_frame.image, software.image, *distance);
+        report["image"]["edge_distance"] = binned.to_json();
+        report["image"]["edge_distance"]["edges"] =
+            coherent ? fmt::format("triangle edges of polygonalization {}", to_string(drawn))
+                     : std::string("footprint quads");
+        image_difference.quantities["max_abs_beyond_1px"] = binned.max_abs_beyond(1.0);
+        image_difference.quantities["max_abs_beyond_2px"] = binned.max_abs_beyond(2.0);
+        image_difference.quantities["share_within_1px"] = binned.share_within_1px();
+        summary.push_back(
+            fmt::format("(b) image: max |gl - software| {}, RMSE {}; {:.2f}% of the total difference "
+                        "within one pixel of an edge; beyond one pixel at most {}",
+                        figure(max_abs(image_metrics)), figure(overall_rmse(image_metrics)),
+                        100.0 * binned.share_within_1px(), figure(binned.max_abs_beyond(1.0))));
+    } else {
+        report["image"]["edge_distance"] = nullptr;
+        summary.push_back(
+            fmt::format("(b) image: max |gl - software| {}, RMSE {} (no projected polygons to bin by)",
+                        figure(max_abs(image_metrics)), figure(overall_rmse(image_metrics))));
+    }
+    measured.push_back(image_difference);
+
+    // (c) the triangulation GL makes, against the software's policies.
+    if (coherent) {
+        json policies = json::array();
+        std::string best;
+        double best_rmse = INFINITY, drawn_rmse = INFINITY;
+        for (Polygonalization policy : {Polygonalization::tri_diag_02, Polygonalization::tri_diag_13,
+                                        Polygonalization::coherent, Polygonalization::hardware}) {
+            double rmse;
+            if (policy == base.algorithm.polygonalization) {
+                rmse = overall_rmse(image_metrics);
+            } else {
+                RenderSpec s = base;
+                s.algorithm.polygonalization = policy;
+                s.metrics.vertex_records = false;
+                rmse = overall_rmse(
+                    compare_images(gl_frame.image, render_software(s, volume, nullptr, 0).image));
+            }
+            policies.push_back({{"policy", to_string(policy)}, {"rmse", rmse}});
+            if (rmse < best_rmse) {
+                best_rmse = rmse;
+                best = to_string(policy);
+            }
+            if (policy == drawn) drawn_rmse = rmse;
+        }
+        std::vector<std::string> tied;
+        for (const auto &p : policies)
+            if (p["rmse"].get<double>() == best_rmse) tied.push_back(p["policy"].get<std::string>());
+        report["triangulation"] = {
+            {"policies", policies},
+            {"best", tied},
+            {"drawn", to_string(drawn)},
+            {"note", "tri_diag_02 and hardware make the same triangles (a fan from vertex 0)"}};
+        gl::MeasuredDifference m{"triangulation, coherent_projection", drawn_rmse > best_rmse, {}};
+        m.quantities["rmse_drawn_minus_best"] = drawn_rmse - best_rmse;
+        measured.push_back(m);
+        std::string list;
+        for (const std::string &t : tied) list += (list.empty() ? "" : ", ") + t;
+        summary.push_back(
+            fmt::format("(c) triangulation: the GL image matches software {} best (RMSE {}); GL drew {}",
+                        list, figure(best_rmse), to_string(drawn)));
+    } else {
+        report["triangulation"] = {{"applicable", false}};
+    }
+
+    // (d) RGBA8 against RGBA32F, both on GL.
+    {
+        RenderSpec other = gl_spec;
+        other.metrics.vertex_records = false;
+        other.backend.framebuffer =
+            gl_spec.backend.framebuffer == Framebuffer::rgba32f ? Framebuffer::rgba8 : Framebuffer::rgba32f;
+        Image other_image = render_gl(other, volume).image;
+        const bool is8 = gl_spec.backend.framebuffer == Framebuffer::rgba8;
+        ImageMetrics m =
+            compare_images(is8 ? gl_frame.image : other_image, is8 ? other_image : gl_frame.image);
+        report["framebuffer"] = image_summary(m);
+        report["framebuffer"]["comparison"] = "rgba8 - rgba32f";
+        gl::MeasuredDifference d{"rgba8 vs rgba32f, " + preset_name, max_abs(m) > 0.0, {}};
+        d.quantities["max_abs"] = max_abs(m);
+        d.quantities["rmse"] = overall_rmse(m);
+        measured.push_back(d);
+        summary.push_back(fmt::format("(d) rgba8 vs rgba32f: max {} ({} steps of 1/255), RMSE {}",
+                                      figure(max_abs(m)), figure(max_abs(m) * 255.0),
+                                      figure(overall_rmse(m))));
+    }
+
+    // (e) llvmpipe against softpipe.
+    {
+        const std::string other_driver = driver == "softpipe" ? "llvmpipe" : "softpipe";
+        RenderSpec other = gl_spec;
+        other.metrics.vertex_records = false;
+        other.backend.gallium_driver = other_driver;
+        try {
+            Image other_image;
+            std::string how;
+            if (other.backend.context == GlContext::egl) {
+                other_image = render_gl(other, volume).image;
+                how = "in this process (EGL loads the driver at each eglInitialize)";
+            } else {
+                const fs::path scratch = fs::temp_directory_path() /
+                                         fmt::format("dvrcompare-verify-{:08x}", std::random_device()());
+                try {
+                    other_image = render_in_subprocess(other, scratch);
+                } catch (...) {
+                    fs::remove_all(scratch);
+                    throw;
+                }
+                fs::remove_all(scratch);
+                how = "in a `dvrcompare render` subprocess (OSMesa loads its driver once per process)";
+            }
+            const bool soft_first = driver == "softpipe";
+            ImageMetrics m = compare_images(soft_first ? gl_frame.image : other_image,
+                                            soft_first ? other_image : gl_frame.image);
+            report["gallium_driver"] = image_summary(m);
+            report["gallium_driver"]["comparison"] = "softpipe - llvmpipe";
+            report["gallium_driver"]["rendered"] = how;
+            gl::MeasuredDifference d{"softpipe vs llvmpipe, " + preset_name, max_abs(m) > 0.0, {}};
+            d.quantities["max_abs"] = max_abs(m);
+            d.quantities["rmse"] = overall_rmse(m);
+            measured.push_back(d);
+            summary.push_back(fmt::format("(e) softpipe vs llvmpipe: max {}, RMSE {} ({} rendered {})",
+                                          figure(max_abs(m)), figure(overall_rmse(m)), other_driver, how));
+        } catch (const std::exception &e) {
+            report["gallium_driver"] = {{"available", false}, {"reason", e.what()}};
+            summary.push_back(fmt::format("(e) softpipe vs llvmpipe: not measured: {}", e.what()));
+        }
+    }
+
+    // Against the list of known differences.
+    std::vector<gl::DifferenceVerdict> verdicts = gl::check_expected(measured, gl::expected_differences());
+    json verdict_json = json::array();
+    json unexpected = json::array();
+    for (const gl::DifferenceVerdict &v : verdicts) {
+        verdict_json.push_back(v.to_json());
+        if (!v.expected) unexpected.push_back(v.comparison);
+    }
+    report["expected_differences"] = verdict_json;
+    report["unexpected"] = unexpected;
+    report["notes"] = notes;
+    report["passed"] = records_pass;
+    report["status"] = records_pass ? 0 : 1;
+    if (unexpected.empty()) {
+        summary.push_back("every difference measured is listed in gl/expected_differences.txt");
+    } else {
+        for (const gl::DifferenceVerdict &v : verdicts)
+            if (!v.expected)
+                for (const std::string &r : v.reasons)
+                    summary.push_back("UNEXPECTED " + v.comparison + ": " + r);
+    }
+
+    Image difference = difference_image(gl_frame.image, software.image, 10.0);
+    write_directory_atomic(options.output_dir, [&](const fs::path &dir) {
+        write_report_json((dir / "verify.json").string(), report);
+        write_text_file_atomic((dir / "verify.html").string(),
+                               make_html(report, summary, gl_frame.image, software.image, difference));
+        write_png((dir / "gl.png").string(), gl_frame.image);
+        write_png((dir / "software.png").string(), software.image);
+        write_png((dir / "difference.png").string(), difference);
+    });
+
+    fmt::print("verify {}: {} on GL ({}, {}, {}) against the software base ({}{})\n", options.spec,
+               preset_name, to_string(gl_spec.backend.context),
+               gl_frame.backend_info.value("renderer", std::string()), to_string(gl_spec.backend.framebuffer),
+               to_string(base.algorithm.fill_rule),
+               coherent ? ", " + std::string(to_string(base.algorithm.polygonalization)) : std::string());
+    for (const std::string &n : notes) fmt::print("note: {}\n", n);
+    for (const std::string &line : summary) fmt::print("{}\n", line);
+    fmt::print("wrote {}/verify.json, verify.html, gl.png, software.png, difference.png\n",
+               options.output_dir);
+    return records_pass ? 0 : 1;
+}
+
+#endif
 
 }  // namespace dvr::cli

@@ -27,3 +27,5 @@ add_custom_command(OUTPUT ${DVR_EXPECTED_HEADER}
 add_custom_target(dvr_gl_expected_differences DEPENDS ${DVR_EXPECTED_HEADER})
 add_dependencies(dvr_gl dvr_gl_expected_differences)
 target_include_directories(dvr_gl PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# Whatever links the GL path (dvr_compare, the dvrcompare command) may use it.
+target_compile_definitions(dvr_gl INTERFACE DVR_WITH_GL)

@@ -1,0 +1,157 @@
+// `dvrcompare verify` end to end on a small coherent-projection spec (a 9 x 8 x 7 Marschner-Lobb
+// grid, 64 x 64, polygonalization quad): exit status 0 with every part of the report, the
+// directory written whole; bad input (status 2, nothing written). Skipped where no OpenGL context
+// can be created.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+    int status = -1;
+    std::string output;  // stdout and stderr together
+};
+
+Result run(const std::string &arguments) {
+    const std::string command = std::string("'") + DVRCOMPARE_EXE + "' " + arguments + " 2>&1";
+    Result result;
+    FILE *pipe = popen(command.c_str(), "r");
+    if (!pipe) return result;
+    std::array<char, 4096> buffer;
+    std::size_t got;
+    while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+        result.output.append(buffer.data(), got);
+    const int status = pclose(pipe);
+    result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return result;
+}
+
+std::string quoted(const fs::path &p) { return "'" + p.string() + "'"; }
+
+void write_file(const fs::path &path, const std::string &text) {
+    std::ofstream out(path);
+    out << text;
+}
+
+nlohmann::json read_json(const fs::path &path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+}
+
+void expect_contains(const std::string &text, const std::string &part) {
+    EXPECT_NE(text.find(part), std::string::npos) << "missing \"" << part << "\" in\n" << text;
+}
+
+const char *kSpec = R"({
+  "volume": { "generator": "marschner_lobb", "size": [9, 8, 7], "data_model": "cell" },
+  "transfer_function": { "points": [[0.0, 0.0, 0.0, 0.0, 0.0], [0.4, 1.0, 0.5, 0.2, 0.2],
+                                    [0.7, 0.2, 0.8, 1.0, 0.6], [1.0, 1.0, 1.0, 1.0, 0.9]],
+                         "opacity_unit_length": 1.0 },
+  "view": { "projection": "orthographic", "eye": [14, 10, 18], "target": [4, 3.5, 3], "up": [0, 1, 0],
+            "width": 64, "height": 64 },
+  "algorithm": { "preset": "coherent_projection", "polygonalization": "quad" },
+  "backend": { "name": "gl", "context": "egl" }
+})";
+
+class VerifyCommand : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = fs::path(DVR_BINARY_DIR) / "verify_command_test";
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        write_file(dir_ / "spec.json", kSpec);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    // GTEST_SKIP when the command reports that no GL context exists here.
+    bool no_gl(const Result &r) {
+        return r.status == 2 && r.output.find("OpenGL context could be created") != std::string::npos;
+    }
+    fs::path dir_;
+};
+
+TEST_F(VerifyCommand, ReportsEveryPartAndPasses) {
+    const fs::path out = dir_ / "out";
+    const Result r = run("verify " + quoted(dir_ / "spec.json") + " -o " + quoted(out));
+    if (no_gl(r)) GTEST_SKIP() << r.output;
+    ASSERT_EQ(r.status, 0) << r.output;
+    expect_contains(r.output, "(a) vertex records:");
+    expect_contains(r.output, ": pass");
+    expect_contains(r.output, "no quad primitive");
+    for (const char *name : {"verify.json", "verify.html", "gl.png", "software.png", "difference.png"})
+        EXPECT_TRUE(fs::exists(out / name)) << name;
+    for (const auto &entry : fs::directory_iterator(dir_))
+        EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+
+    const nlohmann::json report = read_json(out / "verify.json");
+    EXPECT_EQ(report["status"], 0);
+    EXPECT_TRUE(report["passed"].get<bool>());
+    // (a) every record GL received matches the software's to float rounding.
+    const nlohmann::json &records = report["vertex_records"];
+    EXPECT_TRUE(records["passed"].get<bool>());
+    EXPECT_GT(records["matched"].get<int>(), 1000);
+    EXPECT_EQ(records["matched"], records["software_records"]);
+    for (const char *field : {"screen", "t", "data", "thickness", "rgba"}) {
+        EXPECT_EQ(records["fields"][field]["over_tolerance"], 0) << field;
+        EXPECT_LE(records["fields"][field]["max_relative"].get<double>(), 1e-7) << field;
+    }
+    // (b) four distance bins; the difference lies near edges.
+    const nlohmann::json &edges = report["image"]["edge_distance"];
+    ASSERT_EQ(edges["bins"].size(), 4u);
+    EXPECT_GE(edges["share_within_1px"].get<double>(), 0.9);
+    EXPECT_LE(report["image"]["max_abs"].get<double>(), 0.02);
+    // (c) the quad went to GL as a fan: tri_diag_02 and hardware (the same triangles) match best.
+    EXPECT_EQ(report["software"]["polygonalization"], "hardware");
+    EXPECT_EQ(report["triangulation"]["drawn"], "hardware");
+    EXPECT_EQ(report["triangulation"]["policies"].size(), 4u);
+    const nlohmann::json &best = report["triangulation"]["best"];
+    EXPECT_NE(std::find(best.begin(), best.end(), "hardware"), best.end()) << best.dump();
+    EXPECT_EQ(std::find(best.begin(), best.end(), "tri_diag_13"), best.end()) << best.dump();
+    // (d) RGBA8 rounds; (e) softpipe was rendered (EGL, in one process) or says why not.
+    EXPECT_GT(report["framebuffer"]["max_abs"].get<double>(), 0.5 / 255.0);
+    EXPECT_TRUE(report["gallium_driver"].contains("max_abs") || report["gallium_driver"].contains("reason"));
+    // Every comparison was checked against gl/expected_differences.txt.
+    EXPECT_GE(report["expected_differences"].size(), 4u);
+    EXPECT_TRUE(report["unexpected"].empty()) << report["unexpected"].dump();
+    std::ifstream html(out / "verify.html");
+    std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+    expect_contains(page, "data:image/png;base64,");
+    expect_contains(page, "expected_differences.txt");
+
+    // Running again replaces the verify directory.
+    const Result again = run("verify " + quoted(dir_ / "spec.json") + " -o " + quoted(out));
+    EXPECT_EQ(again.status, 0) << again.output;
+}
+
+TEST_F(VerifyCommand, BadInputIsStatus2AndWritesNothing) {
+    const fs::path out = dir_ / "out";
+    Result r = run("verify " + quoted(dir_ / "missing.json") + " -o " + quoted(out));
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+    // A preset the GL path does not render.
+    write_file(dir_ / "shear.json",
+               std::string(kSpec).replace(std::string(kSpec).find("coherent_projection"),
+                                          std::string("coherent_projection").size(), "shear_warp"));
+    r = run("verify " + quoted(dir_ / "shear.json") + " -o " + quoted(out));
+    EXPECT_EQ(r.status, 2) << r.output;
+    expect_contains(r.output, "algorithm.preset");
+    EXPECT_FALSE(fs::exists(out));
+    // A directory that is not a verify directory is not replaced.
+    fs::create_directories(out);
+    write_file(out / "keep.txt", "mine");
+    r = run("verify " + quoted(dir_ / "spec.json") + " -o " + quoted(out));
+    EXPECT_EQ(r.status, 2) << r.output;
+    expect_contains(r.output, "not a verify directory");
+    EXPECT_TRUE(fs::exists(out / "keep.txt"));
+}
+
+}  // namespace
