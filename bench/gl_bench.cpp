@@ -1,7 +1,9 @@
 // Speed of the GL hardware path (llvmpipe on offscreen Mesa) against the software base, on the CT
-// stent at 512 x 512 (../shared/specs/stent_bench.json). Run: build/bench/gl_bench
+// stent at 512 x 512 (examples/specs/stent_bench.json, with each preset's defaults), each GL
+// benchmark beside the software base on the same spec in one run. Run: build/bench/gl_bench
 // (LP_NUM_THREADS sets llvmpipe's threads; --benchmark_filter=Gl to pick). One context serves
-// every iteration; each iteration uploads the volume, draws and reads the image back.
+// every iteration; each iteration uploads the volume (or walks the cells and streams their
+// triangles, or uploads the splats), draws and reads the image back.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -19,6 +21,11 @@ using namespace dvr;
 RenderSpec stent_spec(Preset preset, BackendName backend) {
     RenderSpec spec = parse_spec_file(std::string(DVR_SOURCE_DIR) + "/examples/specs/stent_bench.json");
     spec.algorithm.preset = preset;
+    if (preset == Preset::coherent_projection || preset == Preset::splatting) {
+        // The preset's own defaults (colour interpolation, cell faces or splats).
+        spec.algorithm = preset_defaults(preset);
+        spec.volume.data_model = preset_data_model(preset);
+    }
     if (preset == Preset::volume_texture) {
         spec.algorithm.interpolation = Interpolation::color;
         spec.algorithm.sampling = Sampling::slices;
@@ -29,7 +36,10 @@ RenderSpec stent_spec(Preset preset, BackendName backend) {
 }
 
 const Volume &stent_volume(RenderSpec &spec) {
-    static const Volume volume = load_volume(spec.volume);
+    static const Volume volume = [&] {
+        VolumeSpec v = spec.volume;
+        return load_volume(v);
+    }();
     resolve_with_volume(spec, volume);
     return volume;
 }
@@ -44,23 +54,30 @@ void gl_benchmark(benchmark::State &state, Preset preset, GlContext kind) {
         state.SkipWithError(e.what());
         return;
     }
-    std::int64_t fragments = 0;
+    std::int64_t fragments = 0, cells = 0;
     for (auto _ : state) {
         Frame frame = render_gl(spec, volume, *context);
         fragments = frame.stats.fragments;
+        cells = frame.stats.cells_visited;
         benchmark::DoNotOptimize(frame.image.pixels.data());
     }
     state.counters["fragments"] = double(fragments);
+    state.counters["cells"] = double(cells);
     state.SetLabel(context->info().renderer);
 }
 
 void software_benchmark(benchmark::State &state, Preset preset) {
     RenderSpec spec = stent_spec(preset, BackendName::software);
     const Volume &volume = stent_volume(spec);
+    std::int64_t fragments = 0, cells = 0;
     for (auto _ : state) {
         Frame frame = render_software(spec, volume, nullptr, int(state.range(0)));
+        fragments = frame.stats.fragments;
+        cells = frame.stats.cells_visited;
         benchmark::DoNotOptimize(frame.image.pixels.data());
     }
+    state.counters["fragments"] = double(fragments);
+    state.counters["cells"] = double(cells);
 }
 
 void GlRaycastEgl(benchmark::State &state) { gl_benchmark(state, Preset::raycast, GlContext::egl); }
@@ -68,12 +85,24 @@ void GlRaycastOsmesa(benchmark::State &state) { gl_benchmark(state, Preset::rayc
 void GlVolumeTextureEgl(benchmark::State &state) {
     gl_benchmark(state, Preset::volume_texture, GlContext::egl);
 }
+void GlCoherentProjectionEgl(benchmark::State &state) {
+    gl_benchmark(state, Preset::coherent_projection, GlContext::egl);
+}
+void GlSplattingEgl(benchmark::State &state) { gl_benchmark(state, Preset::splatting, GlContext::egl); }
 void SoftwareRaycast(benchmark::State &state) { software_benchmark(state, Preset::raycast); }
+void SoftwareCoherentProjection(benchmark::State &state) {
+    software_benchmark(state, Preset::coherent_projection);
+}
+void SoftwareSplatting(benchmark::State &state) { software_benchmark(state, Preset::splatting); }
 void SoftwareVolumeTexture(benchmark::State &state) { software_benchmark(state, Preset::volume_texture); }
 
 BENCHMARK(GlRaycastEgl)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(GlRaycastOsmesa)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(GlVolumeTextureEgl)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(GlCoherentProjectionEgl)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(SoftwareCoherentProjection)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(GlSplattingEgl)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(SoftwareSplatting)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(SoftwareRaycast)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(SoftwareVolumeTexture)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
