@@ -1,7 +1,7 @@
 // `dvrcompare verify` end to end on a small coherent-projection spec (a 9 x 8 x 7 Marschner-Lobb
 // grid, 64 x 64, polygonalization quad): exit status 0 with every part of the report, the
 // directory written whole; bad input (status 2, nothing written). Skipped where no OpenGL context
-// can be created.
+// can be created or the build has no GL path.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -74,7 +74,8 @@ class VerifyCommand : public ::testing::Test {
     void TearDown() override { fs::remove_all(dir_); }
     // GTEST_SKIP when the command reports that no GL context exists here.
     bool no_gl(const Result &r) {
-        return r.status == 2 && r.output.find("OpenGL context could be created") != std::string::npos;
+        return r.status == 2 && (r.output.find("OpenGL context could be created") != std::string::npos ||
+                                 r.output.find("has no OpenGL path") != std::string::npos);
     }
     fs::path dir_;
 };
