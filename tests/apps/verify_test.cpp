@@ -3,38 +3,21 @@
 // directory written whole; bad input (status 2, nothing written). Skipped where no OpenGL context
 // can be created or the build has no GL path.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "apps/command_runner.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-    int status = -1;
-    std::string output;  // stdout and stderr together
-};
-
-Result run(const std::string &arguments) {
-    const std::string command = std::string("'") + DVRCOMPARE_EXE + "' " + arguments + " 2>&1";
-    Result result;
-    FILE *pipe = popen(command.c_str(), "r");
-    if (!pipe) return result;
-    std::array<char, 4096> buffer;
-    std::size_t got;
-    while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-        result.output.append(buffer.data(), got);
-    const int status = pclose(pipe);
-    result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return result;
-}
+using Result = dvr::test::CommandResult;
+Result run(const std::string &arguments) { return dvr::test::run_dvrcompare(arguments); }
 
 std::string quoted(const fs::path &p) { return "'" + p.string() + "'"; }
 
