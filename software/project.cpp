@@ -322,7 +322,9 @@ class VolumeScanConversion {
     template <typename Shade>
     void gouraud_triangle(const ShadedVertex &a, const ShadedVertex &b, const ShadedVertex &c,
                           const PixelRect &clip, Shade &&shade) const {
-        glm::dvec2 p0 = scan_.snap(a.screen), p1 = scan_.snap(b.screen), p2 = scan_.snap(c.screen);
+        // Coverage by the fill rule (snapped under top_left); the colours interpolated from the
+        // unsnapped positions, as llvmpipe's plane equations do.
+        glm::dvec2 p0 = a.screen, p1 = b.screen, p2 = c.screen;
         double area = (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
         if (area == 0.0) return;
         thread_local std::vector<Span> spans;
@@ -353,10 +355,11 @@ class VolumeScanConversion {
     template <typename Shade>
     void gouraud_polygon(const ShadedPolygon &sp, const PixelRect &clip, Shade &&shade) const {
         const size_t n = sp.vertices.size();
+        // Coverage by the fill rule; the edge crossings and colours from the unsnapped positions.
         thread_local std::vector<glm::dvec2> p;
         thread_local std::vector<Span> spans;
         p.resize(n);
-        for (size_t k = 0; k < n; ++k) p[k] = scan_.snap(sp.vertices[k].screen);
+        for (size_t k = 0; k < n; ++k) p[k] = sp.vertices[k].screen;
         spans.clear();
         scan_.spans(p, clip, spans);
         const double pc = view_.pixel_center;
