@@ -49,7 +49,9 @@ const char *kSpec = R"({
 class VerifyCommand : public ::testing::Test {
   protected:
     void SetUp() override {
-        dir_ = fs::path(DVR_BINARY_DIR) / "verify_command_test";
+        // One directory per test: ctest runs the tests of this fixture in parallel.
+        dir_ = fs::path(DVR_BINARY_DIR) / "verify_command_test" /
+               ::testing::UnitTest::GetInstance()->current_test_info()->name();
         fs::remove_all(dir_);
         fs::create_directories(dir_);
         write_file(dir_ / "spec.json", kSpec);
