@@ -26,6 +26,19 @@ struct Fragment {
     const CellCorners *corners = nullptr;
 };
 
+// The step of one point sample standing for [t, t + spacing) along the ray, its opacity corrected
+// to a segment of `length`: alpha = 1 - (1 - o)^(length / unit), C = rgb * alpha.
+inline Step point_sample_step(double t, double spacing, const Sample<float> &s, float length, float unit) {
+    float alpha = segment_alpha(s.opacity, length, unit);
+    Step step;
+    step.t = t;
+    step.t_front = t;
+    step.t_back = t + spacing;
+    step.sample = glm::vec4(s.rgb, alpha);
+    step.color = glm::dvec4(glm::dvec3(s.rgb * alpha), alpha);
+    return step;
+}
+
 // Regular sampling (raycast, volume texture slices): samples at t_k = t_0 + k dt_ray with
 // t_front <= t_k < t_back, each standing for a segment of `length` (left Riemann sum).
 class RegularSampling {
@@ -60,14 +73,7 @@ class RegularSampling {
             if (!(t < fb.t_back)) break;
             glm::vec3 p(fb.local_front + ((t - fb.t_front) * inv_span) * dl);
             Sample<float> s = classifier_.at(*f.corners, p);
-            float alpha = segment_alpha(s.opacity, float(length), unit_);
-            Step step;
-            step.t = t;
-            step.t_front = t;
-            step.t_back = t + dt;
-            step.sample = glm::vec4(s.rgb, alpha);
-            step.color = glm::dvec4(glm::dvec3(s.rgb * alpha), alpha);
-            if (!emit(step)) return;
+            if (!emit(point_sample_step(t, dt, s, float(length), unit_))) return;
         }
     }
 
@@ -150,14 +156,7 @@ class ObjectSliceSampling {
             glm::dvec3 local = local_point(f.ray, t, *f.box);
             local[axis_] = face_side(face);
             Sample<float> s = classifier_.at(*f.corners, glm::vec3(local));
-            float alpha = segment_alpha(s.opacity, length, unit_);
-            Step step;
-            step.t = t;
-            step.t_front = t;
-            step.t_back = t + length;
-            step.sample = glm::vec4(s.rgb, alpha);
-            step.color = glm::dvec4(glm::dvec3(s.rgb * alpha), alpha);
-            if (!emit(step)) return;
+            if (!emit(point_sample_step(t, length, s, length, unit_))) return;
         }
     }
 
