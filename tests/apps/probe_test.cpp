@@ -1,0 +1,59 @@
+// `dvrcompare probe` end to end: a pixel probe's files, its additive contributions summing to the
+// rendered pixel, the --channel option, and bad input (status 2, nothing written).
+#include "apps/command_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class ProbeCommand : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = fs::path(DVR_BINARY_DIR) / "probe_command_test" /
+               ::testing::UnitTest::GetInstance()->current_test_info()->name();
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        std::ofstream(dir_ / "spec.json") << R"({
+          "volume": { "generator": "marschner_lobb", "size": [12, 12, 12] },
+          "transfer_function": { "points": [[0, 0.9, 0.2, 0.1, 0.0], [1, 0.2, 0.4, 1.0, 0.5]] },
+          "view": { "eye": [30, 20, 40], "target": [5.5, 5.5, 5.5], "width": 24, "height": 24 },
+          "algorithm": { "preset": "raycast_cellface" }
+        })";
+    }
+    fs::path dir_;
+};
+
+TEST_F(ProbeCommand, PixelProbeWithChannel) {
+    auto r = dvr::test::run_dvrcompare("probe '" + (dir_ / "spec.json").string() + "' --pixel 12,12 --channel r -o '" +
+                                       (dir_ / "out").string() + "'");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char *name : {"probe.json", "probe.csv", "probe_absolute.svg", "probe_additive.png"})
+        EXPECT_TRUE(fs::exists(dir_ / "out" / name)) << name;
+    std::ifstream in(dir_ / "out" / "probe.json");
+    nlohmann::json probe = nlohmann::json::parse(in);
+    const auto &cells = probe["pixel_probe"]["cells"];
+    ASSERT_GT(cells.size(), 2u);
+    // Additive contributions sum to the rendered pixel: float32 compositing over ~20 cells, 1e-5.
+    for (int c = 0; c < 4; ++c) {
+        double sum = 0.0;
+        for (const auto &cell : cells) sum += cell["additive"][c].get<double>();
+        EXPECT_NEAR(sum, probe["rendered_pixel"][c].get<double>(), 1e-5) << "channel " << c;
+    }
+}
+
+TEST_F(ProbeCommand, BadChannelIsStatus2AndWritesNothing) {
+    auto r = dvr::test::run_dvrcompare("probe '" + (dir_ / "spec.json").string() + "' --pixel 12,12 --channel q -o '" +
+                                       (dir_ / "out").string() + "'");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("--channel"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+}  // namespace
