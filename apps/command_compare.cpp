@@ -16,6 +16,7 @@
 #include <random>
 
 #include "apps/commands.h"
+#include "compare/output_directory.h"
 #include "compare/render_job.h"
 #include "compare/report.h"
 #include "core/error.h"
@@ -60,33 +61,6 @@ Side load_side(const std::string &path, int threads) {
     }
     side.name = stem;
     return side;
-}
-
-// Writes into a temporary sibling of `dir`, then renames it into place.
-template <typename Write>
-void write_directory_atomic(const std::string &dir, Write &&write) {
-    const fs::path target = fs::absolute(dir);
-    if (fs::exists(target) && !fs::is_directory(target))
-        throw_input_error(dir, "exists and is not a directory");
-    if (fs::is_directory(target) && !fs::is_empty(target) && !fs::exists(target / "report.json")) {
-        throw_input_error(dir, "exists and is not a comparison directory (no report.json); not replacing it");
-    }
-    std::error_code ec;
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) throw_input_error(target.parent_path().string(), "cannot create directory: {}", ec.message());
-    std::random_device random;
-    const fs::path temp =
-        target.parent_path() / fmt::format(".{}.tmp-{:08x}", target.filename().string(), random());
-    fs::create_directories(temp, ec);
-    if (ec) throw_input_error(temp.string(), "cannot create directory: {}", ec.message());
-    try {
-        write(temp);
-        if (fs::exists(target)) fs::remove_all(target);
-        fs::rename(temp, target);
-    } catch (...) {
-        fs::remove_all(temp, ec);
-        throw;
-    }
 }
 
 // A - B in float RGBA (for EXR; not clamped, not magnified).
@@ -194,7 +168,7 @@ int compare(const CompareOptions &options) {
                          {"fail_percent", options.fail_percent},
                          {"warn", options.warn}};
 
-    write_directory_atomic(options.output_dir, [&](const fs::path &dir) {
+    write_directory_atomically(options.output_dir, "report.json", "comparison", [&](const fs::path &dir) {
         write_report_json((dir / "report.json").string(), report);
         write_report_html((dir / "report.html").string(), side_a, side_b, comparison, report_options);
         if (m.width > 0 && m.height > 0) {

@@ -15,6 +15,7 @@
 #include "compare/colormap.h"
 #include "compare/contribution_metrics.h"
 #include "compare/probe_picture.h"
+#include "compare/output_directory.h"
 #include "compare/render_job.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -159,38 +160,6 @@ void write_cell_probe(const fs::path &dir, const RenderResult &result, const Cel
     }
 }
 
-// An existing DIR is replaced only when it is empty or a probe directory (holds probe.json).
-void check_output_directory(const std::string &dir) {
-    const fs::path target = fs::absolute(dir);
-    if (fs::exists(target) && !fs::is_directory(target))
-        throw_input_error(dir, "exists and is not a directory");
-    if (fs::is_directory(target) && !fs::is_empty(target) && !fs::exists(target / "probe.json")) {
-        throw_input_error(dir, "exists and is not a probe directory (no probe.json); not replacing it");
-    }
-}
-
-// Writes into a temporary sibling of `dir`, then renames it into place, so DIR is complete or absent.
-template <typename Write>
-void write_directory(const std::string &dir, Write write) {
-    check_output_directory(dir);
-    const fs::path target = fs::absolute(dir);
-    std::error_code ec;
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) throw_input_error(target.parent_path().string(), "cannot create directory: {}", ec.message());
-    std::random_device random;
-    const fs::path temp =
-        target.parent_path() / fmt::format(".{}.tmp-{:08x}", target.filename().string(), random());
-    fs::create_directories(temp);
-    try {
-        write(temp);
-        if (fs::exists(target)) fs::remove_all(target);
-        fs::rename(temp, target);
-    } catch (...) {
-        fs::remove_all(temp, ec);
-        throw;
-    }
-}
-
 }  // namespace
 
 int probe(const ProbeOptions &options) {
@@ -201,7 +170,7 @@ int probe(const ProbeOptions &options) {
     const bool by_pixel = options.pixel.size() == 2, by_cell = options.cell.size() == 3;
     if (by_pixel == by_cell)
         throw_input_error("dvrcompare probe", "give exactly one of --pixel X,Y and --cell I,J,K");
-    check_output_directory(options.output_dir);  // before the rendering, not after
+    check_output_directory(options.output_dir, "probe.json", "probe");  // before the rendering, not after
     RenderSpec spec = parse_spec_file(options.spec);
     // The probe is added to whatever the spec already asks for; its results are the last entries.
     const int pixel_index = static_cast<int>(spec.metrics.pixel_probe.size());
@@ -221,7 +190,7 @@ int probe(const ProbeOptions &options) {
         const PixelProbeResult probe =
             PixelProbeResult::from_json(result.frame.probes.at("pixel_probe").at(pixel_index));
         print_pixel_probe(probe, result.frame.image.at(probe.pixel.x, probe.pixel.y));
-        write_directory(options.output_dir,
+        write_directory_atomically(options.output_dir, "probe.json", "probe",
                         [&](const fs::path &dir) { write_pixel_probe(dir, result, volume, channel, probe); });
         fmt::print("wrote {}/probe.json, probe.csv, probe_{{absolute,additive}}{{,_cells}}.{{svg,png}}\n",
                    fs::absolute(options.output_dir).string());
@@ -229,7 +198,7 @@ int probe(const ProbeOptions &options) {
         const CellProbeResult probe =
             CellProbeResult::from_json(result.frame.probes.at("cell_probe").at(cell_index));
         print_cell_probe(probe);
-        write_directory(options.output_dir,
+        write_directory_atomically(options.output_dir, "probe.json", "probe",
                         [&](const fs::path &dir) { write_cell_probe(dir, result, probe, data_index); });
         fmt::print(
             "wrote {}/probe.json, probe.csv, data_probe_absolute.exr/.png, data_probe_additive.exr/.png\n",

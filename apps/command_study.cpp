@@ -4,6 +4,7 @@
 // scale, per channel) with the measured order of convergence between successive steps.
 #include "apps/commands.h"
 #include "compare/image_metrics.h"
+#include "compare/output_directory.h"
 #include "compare/render_job.h"
 #include "compare/report.h"
 #include "core/error.h"
@@ -22,9 +23,7 @@ int study(const StudyOptions &options) {
         if (!(s > 0.0)) throw_input_error("--steps", "{} is not a positive step (world units)", s);
     if (!(options.tolerance > 0.0)) throw_input_error("--tolerance", "{} is not positive", options.tolerance);
     namespace fs = std::filesystem;
-    if (fs::exists(options.output_dir) && !fs::is_empty(options.output_dir) &&
-        !fs::exists(fs::path(options.output_dir) / "study.json"))
-        throw_input_error(options.output_dir, "exists and is not a study directory (no study.json); not replacing it");
+    check_output_directory(options.output_dir, "study.json", "study");
 
     RenderSpec spec = parse_spec_file(options.spec);
     Volume volume = load_volume(spec.volume);

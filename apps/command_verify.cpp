@@ -23,6 +23,7 @@
 #include "apps/commands.h"
 #include "compare/image_metrics.h"
 #include "compare/png_encoder.h"
+#include "compare/output_directory.h"
 #include "compare/render_job.h"
 #include "compare/report.h"
 #include "core/error.h"
@@ -194,45 +195,10 @@ std::string make_html(const json &report, const std::vector<std::string> &summar
     return h;
 }
 
-// Writes DIR whole or not at all: a temporary sibling directory, renamed into place. An existing
-// DIR is replaced only when it is empty or holds verify.json.
-template <typename Write>
-void write_directory_atomic(const std::string &dir, Write &&write) {
-    const fs::path target = fs::absolute(dir);
-    if (fs::exists(target) && !fs::is_directory(target))
-        throw_input_error(dir, "exists and is not a directory");
-    if (fs::is_directory(target) && !fs::is_empty(target) && !fs::exists(target / "verify.json"))
-        throw_input_error(dir, "exists and is not a verify directory (no verify.json); not replacing it");
-    std::error_code ec;
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) throw_input_error(target.parent_path().string(), "cannot create directory: {}", ec.message());
-    std::random_device random;
-    const fs::path temp =
-        target.parent_path() / fmt::format(".{}.tmp-{:08x}", target.filename().string(), random());
-    fs::create_directories(temp, ec);
-    if (ec) throw_input_error(temp.string(), "cannot create directory: {}", ec.message());
-    try {
-        write(temp);
-        if (fs::exists(target)) fs::remove_all(target);
-        fs::rename(temp, target);
-    } catch (...) {
-        fs::remove_all(temp, ec);
-        throw;
-    }
-}
-
-void check_output_directory(const std::string &dir) {
-    const fs::path target = fs::absolute(dir);
-    if (fs::exists(target) && !fs::is_directory(target))
-        throw_input_error(dir, "exists and is not a directory");
-    if (fs::is_directory(target) && !fs::is_empty(target) && !fs::exists(target / "verify.json"))
-        throw_input_error(dir, "exists and is not a verify directory (no verify.json); not replacing it");
-}
-
 }  // namespace
 
 int verify(const VerifyOptions &options) {
-    check_output_directory(options.output_dir);
+    check_output_directory(options.output_dir, "verify.json", "verify");
     gl::expected_differences();  // parsed first: a broken list is an error before any rendering
     RenderSpec spec = parse_spec_file(options.spec);
     const Preset preset = spec.algorithm.preset;
@@ -490,7 +456,7 @@ int verify(const VerifyOptions &options) {
     }
 
     Image difference = difference_image(gl_frame.image, software.image, 10.0);
-    write_directory_atomic(options.output_dir, [&](const fs::path &dir) {
+    write_directory_atomically(options.output_dir, "verify.json", "verify", [&](const fs::path &dir) {
         write_report_json((dir / "verify.json").string(), report);
         write_text_file_atomic((dir / "verify.html").string(),
                                make_html(report, summary, gl_frame.image, software.image, difference));

@@ -1,6 +1,7 @@
 #include "compare/render_job.h"
 
 #include "compare/collectors.h"
+#include "compare/output_directory.h"
 #include "compare/colormap.h"
 #include "compare/report.h"
 #include "core/error.h"
@@ -102,20 +103,8 @@ bool is_render_directory(const std::string &path) {
 }
 
 void write_render_directory(const std::string &dir, const RenderResult &result) {
-    fs::path target = fs::absolute(dir);
-    if (fs::exists(target) && !fs::is_directory(target))
-        throw_input_error(dir, "exists and is not a directory");
-    if (fs::is_directory(target) && !fs::is_empty(target) && !is_render_directory(target.string()))
-        throw_input_error(dir, "exists and is not a render directory (no render.json); not replacing it");
-    fs::path parent = target.parent_path();
-    std::error_code ec;
-    fs::create_directories(parent, ec);
-    if (ec) throw_input_error(parent.string(), "cannot create directory: {}", ec.message());
-
-    std::random_device rd;
-    fs::path temp = parent / fmt::format(".{}.tmp-{:08x}", target.filename().string(), rd());
-    fs::create_directories(temp / "layers");
-    try {
+    write_directory_atomically(dir, "render.json", "render", [&](const fs::path &temp) {
+        fs::create_directories(temp / "layers");
         const Frame &f = result.frame;
         write_exr((temp / "image.exr").string(), f.image);
         write_png((temp / "image.png").string(), f.image);
@@ -144,12 +133,7 @@ void write_render_directory(const std::string &dir, const RenderResult &result) 
         }
         if (!f.vertex_records.empty()) write_text(temp / "vertex_records.csv", vertex_records_csv(f.vertex_records));
         write_text(temp / "render.json", render.dump(2) + "\n");
-        if (fs::exists(target)) fs::remove_all(target);
-        fs::rename(temp, target);
-    } catch (...) {
-        fs::remove_all(temp, ec);
-        throw;
-    }
+    });
 }
 
 RenderDirectory read_render_directory(const std::string &dir) {
