@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/convergence_scene.h"
 #include "core/generators.h"
 #include "core/spec.h"
 #include "software/render_software.h"
@@ -24,43 +25,7 @@ namespace {
 
 using namespace dvr;
 
-constexpr double kBoxSize = 4.0;
-
-Volume smooth_field(int n) {
-    VolumeSpec vs;
-    vs.generator = "marschner_lobb";
-    vs.size = glm::ivec3(n);
-    vs.spacing = glm::dvec3(kBoxSize / (n - 1));
-    vs.f_m = 2.0;
-    vs.alpha = 0.25;
-    return generate_volume(vs);
-}
-
-TransferFunction smooth_tf() {
-    return TransferFunction({{0.0, {0.2, 0.4, 0.9}, 0.02}, {1.0, {1.0, 0.7, 0.2}, 0.5}}, 1.0);
-}
-
-RenderSpec scene(Preset preset, int size) {
-    RenderSpec s;
-    s.transfer_function = smooth_tf();
-    s.view.projection = Projection::orthographic;
-    glm::dvec3 centre(0.5 * kBoxSize);
-    s.view.target = centre;
-    s.view.eye = centre + 12.0 * glm::normalize(glm::dvec3(0.48, 0.36, 0.8));
-    s.view.up = {0.0, 1.0, 0.0};
-    s.view.width = s.view.height = size;
-    s.view.extent = 1.05 * std::sqrt(3.0) * kBoxSize;
-    s.view.finalize();
-    s.algorithm = preset_defaults(preset);
-    s.algorithm.interpolation = Interpolation::data;
-    s.algorithm.cell_face_rule = CellFaceRule::average_data;
-    s.algorithm.fill_rule = FillRule::exact;
-    if (preset == Preset::reference) {
-        s.algorithm.tolerance = 1e-8;
-        s.algorithm.accumulator = Accumulator::float64;
-    }
-    return s;
-}
+using namespace convergence;
 
 struct Error {
     double rms = 0.0, max = 0.0;

@@ -11,45 +11,14 @@
 #include <cmath>
 #include <vector>
 
+#include "bench/convergence_scene.h"
 #include "core/generators.h"
 #include "software/render_software.h"
 
 namespace dvr {
 namespace {
 
-constexpr double kBoxSize = 4.0;
-
-Volume smooth_field(int n) {
-    VolumeSpec vs;
-    vs.generator = "marschner_lobb";
-    vs.size = glm::ivec3(n);
-    vs.spacing = glm::dvec3(kBoxSize / (n - 1));  // the same world box for every grid
-    vs.f_m = 2.0;
-    vs.alpha = 0.25;
-    return generate_volume(vs);
-}
-
-RenderSpec scene(Preset preset, int size = 24) {
-    RenderSpec s;
-    s.transfer_function = TransferFunction({{0.0, {0.2, 0.4, 0.9}, 0.02}, {1.0, {1.0, 0.7, 0.2}, 0.5}}, 1.0);
-    s.view.projection = Projection::orthographic;
-    glm::dvec3 centre(0.5 * kBoxSize);
-    s.view.target = centre;
-    s.view.eye = centre + 12.0 * glm::normalize(glm::dvec3(0.48, 0.36, 0.8));
-    s.view.up = {0.0, 1.0, 0.0};
-    s.view.width = s.view.height = size;
-    s.view.extent = 1.05 * std::sqrt(3.0) * kBoxSize;
-    s.view.finalize();
-    s.algorithm = preset_defaults(preset);
-    s.algorithm.interpolation = Interpolation::data;
-    s.algorithm.cell_face_rule = CellFaceRule::average_data;
-    s.algorithm.fill_rule = FillRule::exact;
-    if (preset == Preset::reference) {
-        s.algorithm.tolerance = 1e-8;
-        s.algorithm.accumulator = Accumulator::float64;
-    }
-    return s;
-}
+using namespace convergence;
 
 // RMS over every pixel and channel.
 double rms_error(const Image &a, const Image &b) {
