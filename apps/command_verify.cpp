@@ -25,6 +25,7 @@
 #include "compare/png_encoder.h"
 #include "compare/output_directory.h"
 #include "compare/render_job.h"
+#include "compare/svg_text.h"
 #include "compare/report.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -109,29 +110,6 @@ std::string png_base64(const Image &image) {
     return base64_encode(encode_png_rgb8(image.width, image.height, rgb8_from_image(image)));
 }
 
-std::string html_escape(const std::string &s) {
-    std::string out;
-    for (char c : s) {
-        switch (c) {
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '&':
-                out += "&amp;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            default:
-                out += c;
-        }
-    }
-    return out;
-}
-
 // A plain self-contained page: the summary lines, the images, the verdicts and the JSON.
 std::string make_html(const json &report, const std::vector<std::string> &summary, const Image &gl,
                       const Image &software, const Image &difference) {
@@ -141,16 +119,16 @@ std::string make_html(const json &report, const std::vector<std::string> &summar
         "td,th{border:1px solid #aaa;padding:2px 8px;text-align:left}img{image-rendering:pixelated;"
         "border:1px solid #888;max-width:30em}.bad{color:#b00}.good{color:#070}pre{background:#f4f4f4;"
         "padding:1em;overflow:auto}</style></head><body>\n";
-    h += "<h1>dvrcompare verify: " + html_escape(report["spec"].get<std::string>()) + "</h1>\n";
+    h += "<h1>dvrcompare verify: " + xml_escape(report["spec"].get<std::string>()) + "</h1>\n";
     bool passed = report["passed"].get<bool>();
     h += fmt::format("<p class=\"{}\"><b>{}</b></p>\n", passed ? "good" : "bad",
                      passed ? "vertex records: pass" : "vertex records: FAIL");
     h += "<ul>\n";
-    for (const std::string &line : summary) h += "<li>" + html_escape(line) + "</li>\n";
+    for (const std::string &line : summary) h += "<li>" + xml_escape(line) + "</li>\n";
     h += "</ul>\n";
     if (!report["notes"].empty()) {
         h += "<h2>Notes</h2><ul>\n";
-        for (const auto &n : report["notes"]) h += "<li>" + html_escape(n.get<std::string>()) + "</li>\n";
+        for (const auto &n : report["notes"]) h += "<li>" + xml_escape(n.get<std::string>()) + "</li>\n";
         h += "</ul>\n";
     }
     h += "<h2>Images</h2><table><tr><th>GL</th><th>software base</th><th>|GL - software| x 10</th></tr><tr>";
@@ -184,14 +162,14 @@ std::string make_html(const json &report, const std::vector<std::string> &summar
     for (const auto &v : report["expected_differences"]) {
         bool expected = v["expected"].get<bool>();
         std::string detail;
-        for (const auto &c : v["causes"]) detail += html_escape(c.get<std::string>()) + "<br>";
+        for (const auto &c : v["causes"]) detail += xml_escape(c.get<std::string>()) + "<br>";
         for (const auto &r : v["reasons"])
-            detail += "<span class=\"bad\">" + html_escape(r.get<std::string>()) + "</span><br>";
+            detail += "<span class=\"bad\">" + xml_escape(r.get<std::string>()) + "</span><br>";
         h += fmt::format("<tr><td>{}</td><td class=\"{}\">{}</td><td>{}</td></tr>\n",
-                         html_escape(v["comparison"].get<std::string>()), expected ? "good" : "bad",
+                         xml_escape(v["comparison"].get<std::string>()), expected ? "good" : "bad",
                          expected ? "expected" : "UNEXPECTED", detail);
     }
-    h += "</table>\n<h2>verify.json</h2><pre>" + html_escape(report.dump(2)) + "</pre>\n</body></html>\n";
+    h += "</table>\n<h2>verify.json</h2><pre>" + xml_escape(report.dump(2)) + "</pre>\n</body></html>\n";
     return h;
 }
 

@@ -109,13 +109,7 @@ void render_coherent_projection(const RenderSpec &spec, const Volume &volume, Fr
     }
     check_gl("the coherent projection vertex buffers");
 
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    glEnable(GL_BLEND);
-    // Front to back "under": the destination holds (C_acc, a_acc), the fragment the polygon's
-    // associated (C_i, a_i): C_acc += (1 - a_acc) C_i, a_acc += (1 - a_acc) a_i (DESIGN 5).
-    glBlendEquation(GL_FUNC_ADD);
-    glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE);
+    set_front_to_back_blending();
 
     GlFramebuffer target(tiles.front().width, tiles.front().height, spec.backend.framebuffer);
     GLuint query = 0;

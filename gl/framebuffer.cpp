@@ -103,4 +103,12 @@ void GlFramebuffer::read(const Tile &tile, Image &image) const {
     }
 }
 
+void set_front_to_back_blending() {
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_BLEND);
+    glBlendEquation(GL_FUNC_ADD);
+    glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE);
+}
+
 }  // namespace dvr::gl

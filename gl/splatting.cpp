@@ -212,12 +212,7 @@ void render_splatting(const RenderSpec &spec, const Volume &volume, Frame &frame
         glVertexAttribDivisor(location, 1);
     }
 
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    glEnable(GL_BLEND);
-    // Front to back "under", as coherent projection and slicing: C_acc += (1 - a_acc) C_i.
-    glBlendEquation(GL_FUNC_ADD);
-    glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE);
+    set_front_to_back_blending();
 
     GlFramebuffer target(tiles.front().width, tiles.front().height, spec.backend.framebuffer);
     GLuint query = 0;

@@ -132,13 +132,7 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
                           reinterpret_cast<void *>(offsetof(Vertex, world)));
 
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    glEnable(GL_BLEND);
-    // Front to back "under": the destination holds the accumulation (C_acc, a_acc) and the
-    // fragment the sample's associated (C_i, a_i): C_acc += (1 - a_acc) C_i, a_acc += (1 - a_acc) a_i.
-    glBlendEquation(GL_FUNC_ADD);
-    glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE);
+    set_front_to_back_blending();
 
     GlFramebuffer target(tiles.front().width, tiles.front().height, spec.backend.framebuffer);
     Texture resident;
