@@ -39,6 +39,19 @@ inline Step point_sample_step(double t, double spacing, const Sample<float> &s, 
     return step;
 }
 
+// The step of one ray segment [t_front, t_back] with associated colour c; its position is the back
+// point, its sample the colour c / alpha (0 where alpha is 0) and alpha.
+inline Step segment_step(double t_front, double t_back, const glm::dvec4 &c) {
+    Step step;
+    step.t = t_back;
+    step.t_front = t_front;
+    step.t_back = t_back;
+    glm::dvec3 rgb = c.a > 0.0 ? glm::dvec3(c) / c.a : glm::dvec3(0.0);
+    step.sample = glm::vec4(glm::vec3(rgb), float(c.a));
+    step.color = c;
+    return step;
+}
+
 // Regular sampling (raycast, volume texture slices): samples at t_k = t_0 + k dt_ray with
 // t_front <= t_k < t_back, each standing for a segment of `length` (left Riemann sum).
 class RegularSampling {
@@ -102,15 +115,7 @@ class CellFaceSampling {
         double length = fb.t_back - fb.t_front;
         if (!(length > 0.0)) return;
         SegmentEnds ends = segment_ends(*f.corners, fb.local_front, fb.local_back);
-        glm::dvec4 c = cell_face_segment(rule_, classifier_, ends, length);
-        Step step;
-        step.t = fb.t_back;
-        step.t_front = fb.t_front;
-        step.t_back = fb.t_back;
-        glm::dvec3 rgb = c.a > 0.0 ? glm::dvec3(c) / c.a : glm::dvec3(0.0);
-        step.sample = glm::vec4(glm::vec3(rgb), float(c.a));
-        step.color = c;
-        emit(step);
+        emit(segment_step(fb.t_front, fb.t_back, cell_face_segment(rule_, classifier_, ends, length)));
     }
 
     SegmentEnds segment_ends(const CellCorners &corners, const glm::dvec3 &front, const glm::dvec3 &back) const {
@@ -183,15 +188,7 @@ class ReferenceIntegration {
         const FrontBack &fb = f.front_back;
         double length = fb.t_back - fb.t_front;
         if (!(length > 0.0)) return;
-        glm::dvec4 c = integrate_segment(*f.corners, fb.local_front, fb.local_back, length);
-        Step step;
-        step.t = fb.t_back;
-        step.t_front = fb.t_front;
-        step.t_back = fb.t_back;
-        glm::dvec3 rgb = c.a > 0.0 ? glm::dvec3(c) / c.a : glm::dvec3(0.0);
-        step.sample = glm::vec4(glm::vec3(rgb), float(c.a));
-        step.color = c;
-        emit(step);
+        emit(segment_step(fb.t_front, fb.t_back, integrate_segment(*f.corners, fb.local_front, fb.local_back, length)));
     }
 
     // Associated RGBA of the segment from local point a to b (world length L).

@@ -300,15 +300,8 @@ class VolumeScanConversion {
                     px.cells_entered += traversal_.cells_between(ray, px.last_cell, c);
                     px.last_cell = c;
                 }
-                Step step;
-                step.t = g.t_back;
-                step.t_front = g.t_front;
-                step.t_back = g.t_back;
-                step.color = glm::clamp(g.rgba, 0.0, 1.0);
-                glm::dvec3 rgb = step.color.a > 0.0 ? glm::dvec3(step.color) / step.color.a : glm::dvec3(0.0);
-                step.sample = glm::vec4(glm::vec3(rgb), float(step.color.a));
                 ++stats.steps;
-                compositor_.composite(px, x, y, c, step);
+                compositor_.composite(px, x, y, c, segment_step(g.t_front, g.t_back, glm::clamp(g.rgba, 0.0, 1.0)));
             };
             if (shading.policy == Polygonalization::quad) {
                 gouraud_polygon(sp, clip, shade_pixel);
