@@ -3,7 +3,7 @@ project(dvrcompare VERSION 0.1.0 LANGUAGES C CXX)
 
 # dvrcompare: explains why two direct volume rendering images differ (Kim & Pang's
 # projection-based data level comparison). One library per top-level folder:
-#   dvr_core <- dvr_software, dvr_gl <- dvr_compare <- dvrcompare (apps/)
+#   dvr_core <- dvr_io, dvr_software, dvr_gl <- dvr_compare <- dvrcompare (apps/)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -23,6 +23,7 @@ include(DvrDependencies)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 add_subdirectory(core)
+add_subdirectory(io)
 add_subdirectory(software)
 if(DVR_WITH_GL)
   add_subdirectory(shaders)

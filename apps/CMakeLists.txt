@@ -2,4 +2,4 @@
 # subcommand lives in its own command_*.cpp.
 file(GLOB DVR_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(dvrcompare ${DVR_APP_SOURCES})
-target_link_libraries(dvrcompare PRIVATE dvr_compare dvr_software dvr_core CLI11::CLI11 TBB::tbb)
+target_link_libraries(dvrcompare PRIVATE dvr_compare dvr_io dvr_software dvr_core CLI11::CLI11 TBB::tbb)

@@ -20,7 +20,8 @@
 #include "compare/render_job.h"
 #include "compare/report.h"
 #include "core/error.h"
-#include "core/image_io.h"
+#include "io/exr_file.h"
+#include "io/png_file.h"
 
 namespace dvr::cli {
 namespace {

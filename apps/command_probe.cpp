@@ -18,7 +18,8 @@
 #include "compare/output_directory.h"
 #include "compare/render_job.h"
 #include "core/error.h"
-#include "core/image_io.h"
+#include "io/exr_file.h"
+#include "io/png_file.h"
 #include "core/volume_io.h"
 
 namespace dvr::cli {

@@ -9,6 +9,11 @@ find_package(TBB CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 
+# OpenEXR and libpng write (and read) the project's own images; OpenImageIO only reads images of
+# other formats, in a module loaded on first use (io/CMakeLists.txt).
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+
 # OpenImageIO: Debian's config lists a missing /usr/include/opencv4; drop it.
 find_package(OpenImageIO CONFIG REQUIRED)
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)

@@ -5,7 +5,8 @@
 #include "compare/colormap.h"
 #include "compare/report.h"
 #include "core/error.h"
-#include "core/image_io.h"
+#include "io/exr_file.h"
+#include "io/png_file.h"
 #include "core/volume_io.h"
 #include "software/render_software.h"
 #ifdef DVR_WITH_GL

@@ -10,7 +10,8 @@
 #include <fstream>
 
 #include "compare/colormap.h"
-#include "compare/png_encoder.h"
+#include "compare/base64.h"
+#include "io/png_file.h"
 #include "compare/svg_plot.h"
 #include "compare/svg_text.h"
 #include "core/error.h"

@@ -1,6 +1,6 @@
 // `dvrcompare render` end to end: the render directory's files, and spec.resolved.json reproducing
 // the same bits; any thread count giving the same bits.
-#include "core/image_io.h"
+#include "io/exr_file.h"
 
 #include "apps/command_runner.h"
 

@@ -10,7 +10,9 @@
 #include <limits>
 #include <sstream>
 
-#include "compare/png_encoder.h"
+#include "compare/base64.h"
+#include "io/png_file.h"
+#include "png_decoder.h"
 #include "core/error.h"
 
 namespace dvr {
@@ -24,66 +26,8 @@ std::size_t count_of(const std::string &text, const std::string &what) {
     return n;
 }
 
-std::uint32_t read_u32(const std::vector<unsigned char> &b, std::size_t at) {
-    return (std::uint32_t{b[at]} << 24) | (std::uint32_t{b[at + 1]} << 16) | (std::uint32_t{b[at + 2]} << 8) |
-           std::uint32_t{b[at + 3]};
-}
-
-struct DecodedPng {
-    std::uint32_t width = 0, height = 0;
-    int bit_depth = 0, color_type = 0;
-    std::vector<unsigned char> rgb;
-};
-
-// A minimal PNG reader for 8-bit RGB, filter 0 rows: checks the signature, every chunk's CRC and
-// the chunk order, inflates IDAT with zlib's uncompress. ADD_FAILURE()s on anything unexpected.
-DecodedPng decode_png(const std::vector<unsigned char> &png) {
-    DecodedPng out;
-    const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    if (png.size() < 8 || !std::equal(signature, signature + 8, png.begin())) {
-        ADD_FAILURE() << "bad signature";
-        return out;
-    }
-    std::vector<unsigned char> idat;
-    std::vector<std::string> order;
-    std::size_t at = 8;
-    while (at + 12 <= png.size()) {
-        const std::uint32_t length = read_u32(png, at);
-        const std::string type(png.begin() + static_cast<std::ptrdiff_t>(at + 4),
-                               png.begin() + static_cast<std::ptrdiff_t>(at + 8));
-        const unsigned char *data = png.data() + at + 8;
-        const std::uint32_t crc = read_u32(png, at + 8 + length);
-        const uLong expected = crc32(crc32(0L, Z_NULL, 0), png.data() + at + 4, length + 4);
-        EXPECT_EQ(crc, static_cast<std::uint32_t>(expected)) << type;
-        order.push_back(type);
-        if (type == "IHDR") {
-            out.width = read_u32(png, at + 8);
-            out.height = read_u32(png, at + 12);
-            out.bit_depth = data[8];
-            out.color_type = data[9];
-            EXPECT_EQ(data[10], 0);  // deflate
-            EXPECT_EQ(data[11], 0);  // filter method 0
-            EXPECT_EQ(data[12], 0);  // no interlace
-        } else if (type == "IDAT") {
-            idat.insert(idat.end(), data, data + length);
-        }
-        at += 12 + length;
-    }
-    EXPECT_EQ(at, png.size());
-    EXPECT_EQ(order.front(), "IHDR");
-    EXPECT_EQ(order.back(), "IEND");
-    const std::size_t row = static_cast<std::size_t>(out.width) * 3;
-    std::vector<unsigned char> raw((row + 1) * out.height);
-    uLongf raw_size = static_cast<uLongf>(raw.size());
-    EXPECT_EQ(uncompress(raw.data(), &raw_size, idat.data(), static_cast<uLong>(idat.size())), Z_OK);
-    EXPECT_EQ(raw_size, raw.size());
-    for (std::uint32_t y = 0; y < out.height; ++y) {
-        EXPECT_EQ(raw[y * (row + 1)], 0) << "filter byte of row " << y;
-        out.rgb.insert(out.rgb.end(), raw.begin() + static_cast<std::ptrdiff_t>(y * (row + 1) + 1),
-                       raw.begin() + static_cast<std::ptrdiff_t>((y + 1) * (row + 1)));
-    }
-    return out;
-}
+using test::DecodedPng;
+using test::decode_png;
 
 std::vector<unsigned char> base64_decode(const std::string &text) {
     auto value = [](char c) -> int {
@@ -119,11 +63,11 @@ TEST(PngEncoder, OutputDecodesToTheSameBytes) {
     std::vector<unsigned char> rgb(w * h * 3);
     for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<unsigned char>((i * 37 + 11) % 256);
     const DecodedPng png = decode_png(encode_png_rgb8(w, h, rgb));
-    EXPECT_EQ(png.width, 5u);
-    EXPECT_EQ(png.height, 3u);
+    EXPECT_EQ(png.width, 5);
+    EXPECT_EQ(png.height, 3);
     EXPECT_EQ(png.bit_depth, 8);
     EXPECT_EQ(png.color_type, 2);  // RGB
-    EXPECT_EQ(png.rgb, rgb);
+    EXPECT_EQ(png.pixels, rgb);
 }
 
 TEST(PngEncoder, RejectsAWrongByteCount) {
@@ -251,14 +195,14 @@ TEST(Report, HtmlIsOneSelfContainedDocumentWithEveryImageAsPng) {
         at += marker.size();
         const std::string payload = html.substr(at, html.find('"', at) - at);
         const DecodedPng png = decode_png(base64_decode(payload));
-        EXPECT_EQ(png.width, 12u);
-        EXPECT_EQ(png.height, 8u);
+        EXPECT_EQ(png.width, 12);
+        EXPECT_EQ(png.height, 8);
         if (seen == 0) {
             // The first is image A: pixel (6, 4) = (0.5, 0.5, 0.25) over black.
             const std::size_t p = (4 * 12 + 6) * 3;
-            EXPECT_EQ(png.rgb[p], 128);
-            EXPECT_EQ(png.rgb[p + 1], 128);
-            EXPECT_EQ(png.rgb[p + 2], 64);
+            EXPECT_EQ(png.pixels[p], 128);
+            EXPECT_EQ(png.pixels[p + 1], 128);
+            EXPECT_EQ(png.pixels[p + 2], 64);
         }
         ++seen;
     }

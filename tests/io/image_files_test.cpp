@@ -1,6 +1,11 @@
 // Image files: EXR round trips bit for bit (NaN and Inf included), PNG bytes checked with an
-// independent decoder (zlib + the PNG filters), and writes that fail leave nothing behind.
-#include "core/image_io.h"
+// independent decoder (zlib + the PNG filters), writes that fail leave nothing behind, and images of
+// other formats read through OpenImageIO (loaded on first use) give the values written.
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <Imath/half.h>
 
 #include <gtest/gtest.h>
 
@@ -13,7 +18,11 @@
 #include <limits>
 
 #include "core/error.h"
+#include "io/exr_file.h"
+#include "io/foreign_image.h"
+#include "io/png_file.h"
 #include "io_test_util.h"
+#include "png_decoder.h"
 
 namespace dvr {
 namespace {
@@ -21,82 +30,7 @@ namespace {
 using test::Bytes;
 using test::TempDir;
 
-// ---- a minimal PNG decoder: 8-bit greyscale/RGB/RGBA, non-interlaced ------------------------------
-struct Png {
-    int width = 0, height = 0, channels = 0;
-    Bytes pixels;  // row-major from the top, `channels` bytes per pixel
-};
-
-std::uint32_t be32(const unsigned char *p) {
-    return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | p[3];
-}
-
-Png decode_png(const std::string &path) {
-    const Bytes file = test::read_bytes(path);
-    const unsigned char signature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
-    if (file.size() < 8 || std::memcmp(file.data(), signature, 8) != 0) throw std::runtime_error("not a PNG");
-    Png png;
-    Bytes idat;
-    int depth = 0, colour = 0, interlace = 0;
-    for (std::size_t at = 8; at + 12 <= file.size();) {
-        const std::uint32_t length = be32(&file[at]);
-        const std::string type(file.begin() + at + 4, file.begin() + at + 8);
-        const unsigned char *data = &file[at + 8];
-        if (type == "IHDR") {
-            png.width = static_cast<int>(be32(data));
-            png.height = static_cast<int>(be32(data + 4));
-            depth = data[8];
-            colour = data[9];
-            interlace = data[12];
-        } else if (type == "IDAT") {
-            idat.insert(idat.end(), data, data + length);
-        }
-        at += 12 + length;
-    }
-    if (depth != 8 || interlace != 0) throw std::runtime_error("unsupported PNG");
-    png.channels = colour == 0 ? 1 : colour == 2 ? 3 : colour == 6 ? 4 : 0;
-    if (png.channels == 0) throw std::runtime_error("unsupported PNG colour type");
-    const Bytes raw = test::gunzip(idat.data(), idat.size());
-    const std::size_t row = static_cast<std::size_t>(png.width) * png.channels;
-    if (raw.size() != (row + 1) * png.height) throw std::runtime_error("bad PNG data size");
-    png.pixels.assign(row * png.height, 0);
-    const int bpp = png.channels;
-    for (int y = 0; y < png.height; ++y) {
-        const unsigned char filter = raw[y * (row + 1)];
-        const unsigned char *in = &raw[y * (row + 1) + 1];
-        unsigned char *out = &png.pixels[y * row];
-        const unsigned char *up = y > 0 ? &png.pixels[(y - 1) * row] : nullptr;
-        for (std::size_t x = 0; x < row; ++x) {
-            const int a = x >= static_cast<std::size_t>(bpp) ? out[x - bpp] : 0;
-            const int b = up ? up[x] : 0;
-            const int c = (up && x >= static_cast<std::size_t>(bpp)) ? up[x - bpp] : 0;
-            int predictor = 0;
-            switch (filter) {
-                case 0:
-                    predictor = 0;
-                    break;
-                case 1:
-                    predictor = a;
-                    break;
-                case 2:
-                    predictor = b;
-                    break;
-                case 3:
-                    predictor = (a + b) / 2;
-                    break;
-                case 4: {
-                    const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
-                    predictor = (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
-                    break;
-                }
-                default:
-                    throw std::runtime_error("bad PNG filter");
-            }
-            out[x] = static_cast<unsigned char>(in[x] + predictor);
-        }
-    }
-    return png;
-}
+test::DecodedPng decode_png(const std::string &path) { return test::decode_png(test::read_bytes(path)); }
 
 bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }
 
@@ -191,7 +125,7 @@ TEST(ImageIo, PngIsPremultipliedColourOverBlack) {
     const std::string path = dir.file("image.png");
     write_png(path, image);
     expect_only_files(dir, {"image.png"});
-    const Png png = decode_png(path);
+    const test::DecodedPng png = decode_png(path);
     ASSERT_EQ(png.width, 3);
     ASSERT_EQ(png.height, 2);
     ASSERT_EQ(png.channels, 3);  // alpha dropped
@@ -204,7 +138,7 @@ TEST(ImageIo, Rgb8Png) {
     Bytes rgb(5 * 4 * 3);
     for (std::size_t n = 0; n < rgb.size(); ++n) rgb[n] = static_cast<unsigned char>(n * 37 % 256);
     write_rgb8_png(dir.file("map.png"), 5, 4, rgb);
-    const Png png = decode_png(dir.file("map.png"));
+    const test::DecodedPng png = decode_png(dir.file("map.png"));
     EXPECT_EQ(png.width, 5);
     EXPECT_EQ(png.height, 4);
     EXPECT_EQ(png.pixels, rgb);
@@ -229,6 +163,78 @@ TEST(ImageIo, FailedWritesLeaveNothing) {
     expect_input_error([&] { read_exr(dir.file("absent.exr")); }, {"absent.exr", "not found"});
     test::write_bytes(dir.file("junk.exr"), Bytes(100, 42));
     expect_input_error([&] { read_exr(dir.file("junk.exr")); }, {"junk.exr"});
+}
+
+// Writes an EXR with the named channels (half or float), each pixel's channel c = value(x, y, c).
+void write_test_exr(const std::string &path, int width, int height, const std::vector<std::string> &names,
+                    Imf::PixelType type) {
+    Imf::Header header(width, height);
+    std::vector<std::vector<float>> planes(names.size(), std::vector<float>(width * height));
+    std::vector<std::vector<half>> halves(names.size(), std::vector<half>(width * height));
+    Imf::FrameBuffer frame_buffer;
+    for (std::size_t c = 0; c < names.size(); ++c) {
+        for (int n = 0; n < width * height; ++n) {
+            planes[c][n] = 0.25f * static_cast<float>(c) + 0.5f * static_cast<float>(n);
+            halves[c][n] = half(planes[c][n]);  // quarters of small integers: exact in half
+        }
+        header.channels().insert(names[c], Imf::Channel(type));
+        char *base = type == Imf::HALF ? reinterpret_cast<char *>(halves[c].data())
+                                       : reinterpret_cast<char *>(planes[c].data());
+        const std::size_t size = type == Imf::HALF ? sizeof(half) : sizeof(float);
+        frame_buffer.insert(names[c], Imf::Slice(type, base, size, size * width));
+    }
+    Imf::OutputFile file(path.c_str(), header);
+    file.setFrameBuffer(frame_buffer);
+    file.writePixels(height);
+}
+
+TEST(ImageIo, ReadsHalfRgbaByChannelName) {
+    TempDir dir;
+    // Stored in the file's own (alphabetical) order A, B, G, R; read back as R, G, B, A.
+    write_test_exr(dir.file("half.exr"), 3, 2, {"A", "B", "G", "R"}, Imf::HALF);
+    const Image image = read_exr(dir.file("half.exr"));
+    ASSERT_EQ(image.width, 3);
+    ASSERT_EQ(image.height, 2);
+    for (int n = 0; n < 6; ++n) {
+        const float base = 0.5f * static_cast<float>(n);
+        EXPECT_EQ(image.pixels[n], glm::vec4(base + 0.75f, base + 0.5f, base + 0.25f, base)) << n;
+    }
+    write_test_exr(dir.file("xyzw.exr"), 2, 2, {"X", "Y", "Z", "W"}, Imf::FLOAT);
+    expect_input_error([&] { read_exr(dir.file("xyzw.exr")); }, {"xyzw.exr", "R, G, B and A"});
+}
+
+TEST(ImageIo, PngInMemoryIsTheFile) {
+    TempDir dir;
+    const Image image = test_image();
+    write_png(dir.file("image.png"), image);
+    const std::vector<unsigned char> rgb = rgb8_from_image(image);
+    EXPECT_EQ(test::read_bytes(dir.file("image.png")), encode_png_rgb8(image.width, image.height, rgb));
+    EXPECT_EQ(decode_png(dir.file("image.png")).pixels, rgb);
+}
+
+// The foreign-image reader is OpenImageIO, an implementation independent of the writers: our PNG
+// reads back as byte / 255 with alpha 1, our EXR bit for bit (NaN and Inf included).
+TEST(ForeignImage, ReadsTheProjectsOwnFilesThroughOpenImageIo) {
+    TempDir dir;
+    const Image image = test_image();
+    write_png(dir.file("image.png"), image);
+    const Image png = read_foreign_image(dir.file("image.png"));
+    ASSERT_EQ(png.width, image.width);
+    ASSERT_EQ(png.height, image.height);
+    const std::vector<unsigned char> rgb = rgb8_from_image(image);
+    for (std::size_t n = 0; n < png.pixels.size(); ++n) {
+        for (int c = 0; c < 3; ++c)  // 8-bit to float: exact to float rounding of byte / 255
+            EXPECT_NEAR(png.pixels[n][c], rgb[3 * n + c] / 255.0f, 1e-7f) << n << " channel " << c;
+        EXPECT_EQ(png.pixels[n][3], 1.0f);
+    }
+    write_exr(dir.file("image.exr"), image);
+    const Image exr = read_foreign_image(dir.file("image.exr"));
+    ASSERT_EQ(exr.width, image.width);
+    for (std::size_t n = 0; n < exr.pixels.size(); ++n)
+        for (int c = 0; c < 4; ++c) EXPECT_TRUE(same_bits(exr.pixels[n][c], image.pixels[n][c])) << n;
+    expect_input_error([&] { read_foreign_image(dir.file("absent.tif")); }, {"absent.tif", "not found"});
+    test::write_bytes(dir.file("junk.tif"), Bytes(100, 42));
+    expect_input_error([&] { read_foreign_image(dir.file("junk.tif")); }, {"junk.tif", "cannot read"});
 }
 
 }  // namespace
