@@ -2,11 +2,11 @@
 
 #include "core/error.h"
 #include "gl/gl_api.h"
+#include "gl/osmesa_library.h"
 
 // After glad (GL/osmesa.h would otherwise pull in the system GL/gl.h).
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
-#include <GL/osmesa.h>
 #include <fmt/format.h>
 
 #include <atomic>
@@ -148,7 +148,7 @@ struct GlContext::Impl {
             eglDestroyContext(display, egl_context);
             release_display(display);
         }
-        if (osmesa) OSMesaDestroyContext(osmesa);
+        if (osmesa) osmesa_library().destroy_context(osmesa);
     }
 };
 
@@ -281,7 +281,7 @@ std::unique_ptr<GlContext> GlContext::create(GlContextKind kind, int width, int 
                                           OSMESA_CONTEXT_MINOR_VERSION,
                                           v.minor,
                                           0};
-                impl.osmesa = OSMesaCreateContextAttribs(attributes, nullptr);
+                impl.osmesa = osmesa_library().create_context_attribs(attributes, nullptr);
                 if (impl.osmesa) {
                     created = v;
                     info.provider = "osmesa";
@@ -329,7 +329,7 @@ void GlContext::make_current() {
                 throw GlUnavailable(
                     fmt::format("{}: eglMakeCurrent failed: {}", info_.provider, egl_error()));
         } else {
-            if (!OSMesaMakeCurrent(impl_->osmesa, impl_->buffer.data(), GL_UNSIGNED_BYTE, impl_->width,
+            if (!osmesa_library().make_current(impl_->osmesa, impl_->buffer.data(), GL_UNSIGNED_BYTE, impl_->width,
                                    impl_->height))
                 throw GlUnavailable(
                     fmt::format("osmesa: OSMesaMakeCurrent({} x {}) failed", impl_->width, impl_->height));
@@ -339,7 +339,7 @@ void GlContext::make_current() {
     if (g_loaded_for != impl_->id) {
         int version = kind_ == GlContextKind::egl
                           ? gladLoadGL(reinterpret_cast<GLADloadfunc>(eglGetProcAddress))
-                          : gladLoadGL(reinterpret_cast<GLADloadfunc>(OSMesaGetProcAddress));
+                          : gladLoadGL(reinterpret_cast<GLADloadfunc>(osmesa_library().get_proc_address));
         if (version == 0)
             throw GlUnavailable(fmt::format("{}: glad could not load the GL functions", info_.provider));
         g_loaded_for = impl_->id;
@@ -351,7 +351,7 @@ void GlContext::release() {
     if (kind_ == GlContextKind::egl)
         eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     else
-        OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+        osmesa_library().make_current(nullptr, nullptr, 0, 0, 0);
     t_current = nullptr;
 }
 
