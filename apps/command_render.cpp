@@ -2,15 +2,27 @@
 #include "apps/commands.h"
 #include "compare/render_job.h"
 
+#include "core/spec.h"
+#include "core/volume_io.h"
+
 #include <fmt/format.h>
 
+#include <chrono>
 #include <filesystem>
 
 namespace dvr::cli {
 
 int render(const RenderOptions &options) {
-    RenderResult result = render_spec_file(options.spec, options.threads);
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    RenderSpec spec = parse_spec_file(options.spec);
+    const Volume volume = load_volume(spec.volume);
+    const auto loaded = clock::now();
+    RenderResult result = render_spec(std::move(spec), volume, options.threads);
+    const auto rendered = clock::now();
     write_render_directory(options.output_dir, result);
+    const auto written = clock::now();
+    auto seconds = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
     const RenderStats &s = result.frame.stats;
     fmt::print("{}: {} {}x{} in {:.3f} s ({} cells visited, {} skipped as transparent, {} fragments, {} steps)\n",
                options.spec, to_string(result.spec.algorithm.preset), result.frame.image.width,
@@ -20,6 +32,9 @@ int render(const RenderOptions &options) {
     if (!result.frame.layers.empty()) fmt::print(", {} layers in layers/", result.frame.layers.size());
     if (!result.frame.probes.empty()) fmt::print(", probes.json, probes.csv");
     fmt::print("\n");
+    // Where the process's time went (the whole process adds only start-up and exit to these).
+    fmt::print("times: spec and volume loaded in {:.3f} s, rendered in {:.3f} s, written in {:.3f} s\n",
+               seconds(loaded - start), seconds(rendered - loaded), seconds(written - rendered));
     return 0;
 }
 

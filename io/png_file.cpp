@@ -3,7 +3,8 @@
 #include <png.h>
 
 #include <cmath>
-#include <cstring>
+#include <csetjmp>
+#include <cstdio>
 
 #include "core/error.h"
 #include "io/written_file.h"
@@ -27,26 +28,62 @@ void check_rgb8(const std::string &where, int width, int height, const std::vect
                           height, expected);
 }
 
-// libpng's simplified API: one call sizes the stream, a second writes it (no setjmp error handling).
+// zlib level 3 with the "up" filter: a 512 x 512 render encodes in about 25 ms where libpng's default
+// (level 6, adaptive filters) takes 80 ms, for files about 10 % larger (measured on a stent render).
+constexpr int kCompressionLevel = 3;
+constexpr int kFilters = PNG_FILTER_UP;
+
+struct Encoding {
+    std::vector<unsigned char> bytes;
+    char message[256] = "";
+};
+
+void append(png_structp png, png_bytep data, png_size_t size) {
+    auto *encoding = static_cast<Encoding *>(png_get_io_ptr(png));
+    encoding->bytes.insert(encoding->bytes.end(), data, data + size);
+}
+
+void flush(png_structp) {}
+
+void fail(png_structp png, png_const_charp message) {
+    auto *encoding = static_cast<Encoding *>(png_get_error_ptr(png));
+    std::snprintf(encoding->message, sizeof encoding->message, "%s", message);
+    png_longjmp(png, 1);
+}
+
+void ignore_warning(png_structp, png_const_charp) {}
+
+// libpng reports errors by longjmp: nothing with a destructor lives between setjmp and the calls.
+bool encode_rows(Encoding &encoding, int width, int height, const unsigned char *rgb) {
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &encoding, fail, ignore_warning);
+    if (!png) return false;
+    png_infop info = png_create_info_struct(png);
+    if (!info || setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        return false;
+    }
+    png_set_write_fn(png, &encoding, append, flush);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_compression_level(png, kCompressionLevel);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, kFilters);
+    png_write_info(png, info);
+    const std::size_t row_bytes = static_cast<std::size_t>(width) * 3;
+    for (int y = 0; y < height; ++y) png_write_row(png, rgb + row_bytes * y);
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    return true;
+}
+
 std::vector<unsigned char> encode(const std::string &where, int width, int height,
                                   const std::vector<unsigned char> &rgb) {
     check_rgb8(where, width, height, rgb);
-    png_image image;
-    std::memset(&image, 0, sizeof image);
-    image.version = PNG_IMAGE_VERSION;
-    image.width = static_cast<png_uint_32>(width);
-    image.height = static_cast<png_uint_32>(height);
-    image.format = PNG_FORMAT_RGB;
-    const png_int_32 stride = width * 3;
-    png_alloc_size_t size = 0;
-    if (!png_image_write_to_memory(&image, nullptr, &size, 0, rgb.data(), stride, nullptr))
-        throw_input_error(where, "libpng cannot encode the image: {}", image.message);
-    std::vector<unsigned char> png(size);
-    if (!png_image_write_to_memory(&image, png.data(), &size, 0, rgb.data(), stride, nullptr))
-        throw_input_error(where, "libpng cannot encode the image: {}", image.message);
-    png.resize(size);
-    png_image_free(&image);
-    return png;
+    Encoding encoding;
+    encoding.bytes.reserve(rgb.size() / 4);
+    if (!encode_rows(encoding, width, height, rgb.data()))
+        throw_input_error(where, "libpng cannot encode the image: {}",
+                          encoding.message[0] ? encoding.message : "out of memory");
+    return std::move(encoding.bytes);
 }
 
 }  // namespace
