@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
-  libopenimageio-dev openimageio-tools libglm-dev
+  libopenimageio-dev openimageio-tools libopenexr-dev libpng-dev libglm-dev
   libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri python3-glad
   libteem-dev libnifti2-dev zlib1g-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libtbb-dev
