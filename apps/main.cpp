@@ -1,10 +1,13 @@
 // dvrcompare: the command line. Parses arguments (CLI11) and dispatches to apps/command_*.cpp.
 // Input errors print one line on stderr and exit 2; differences found by `compare` exit 1.
+// SIGINT and SIGTERM stop the work (core/cancellation.h): one line, no output, exit 128 + signal.
 #include "apps/commands.h"
+#include "core/cancellation.h"
 #include "core/error.h"
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
@@ -60,6 +63,7 @@ int main(int argc, char **argv) {
     } catch (const CLI::ParseError &e) {
         return app.exit(e) == 0 ? 0 : 2;
     }
+    dvr::install_cancellation_handlers();
     try {
         if (*render_cmd) return dvr::cli::render(render);
         if (*info_cmd) return dvr::cli::info(info);
@@ -67,6 +71,11 @@ int main(int argc, char **argv) {
         if (*probe_cmd) return dvr::cli::probe(probe);
         if (*verify_cmd) return dvr::cli::verify(verify);
         if (*study_cmd) return dvr::cli::study(study);
+    } catch (const dvr::Cancelled &) {
+        const int signal_number = dvr::cancellation_signal();
+        std::fprintf(stderr, "dvrcompare: interrupted (%s); no output written\n",
+                     signal_number == SIGTERM ? "SIGTERM" : "SIGINT");
+        return 128 + (signal_number ? signal_number : SIGINT);
     } catch (const dvr::InputError &e) {
         std::fprintf(stderr, "dvrcompare: %s\n", e.what());
         return 2;

@@ -1,5 +1,6 @@
 #include "compare/output_directory.h"
 
+#include "core/cancellation.h"
 #include "core/error.h"
 
 #include <fmt/format.h>
@@ -30,6 +31,7 @@ void write_directory_atomically(const std::string &dir, const std::string &marke
     if (ec) throw_input_error(temp.string(), "cannot create directory: {}", ec.message());
     try {
         write(temp);
+        throw_if_cancelled();  // interrupted while writing: the temporary goes, the target stays
         if (fs::exists(target)) fs::remove_all(target);
         fs::rename(temp, target);
     } catch (...) {

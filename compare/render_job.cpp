@@ -4,6 +4,7 @@
 #include "compare/output_directory.h"
 #include "compare/colormap.h"
 #include "compare/report.h"
+#include "core/cancellation.h"
 #include "core/error.h"
 #include "io/exr_file.h"
 #include "io/png_file.h"
@@ -51,6 +52,7 @@ RenderResult render_spec(RenderSpec spec, const Volume &volume, int threads) {
 
 RenderResult render_spec(RenderSpec spec, int threads) {
     Volume volume = load_volume(spec.volume);
+    throw_if_cancelled();  // loading does not poll; stop before the render starts
     return render_spec(std::move(spec), volume, threads);
 }
 

@@ -4,7 +4,9 @@
 #include <chrono>
 #include <mutex>
 
+#include "core/cancellation.h"
 #include "core/error.h"
+#include "core/progress.h"
 #include "gl/coherent_projection.h"
 #include "gl/context.h"
 #include "gl/framebuffer.h"
@@ -50,6 +52,9 @@ Frame render_in_context(const RenderSpec &spec, const Volume &volume, gl::GlCont
     check_common(spec, volume);
     context.make_current();
     auto start = std::chrono::steady_clock::now();
+    // The draw calls run inside the GL driver: no share done to report, only the time so far.
+    Progress progress(std::string("render ") + to_string(spec.algorithm.preset) + " · gl");
+    throw_if_cancelled();
     Frame frame;
     switch (spec.algorithm.preset) {
         case Preset::raycast:
@@ -70,6 +75,7 @@ Frame render_in_context(const RenderSpec &spec, const Volume &volume, gl::GlCont
                 "backend gl supports volume_texture, raycast, coherent_projection and splatting, not {}",
                 to_string(spec.algorithm.preset));
     }
+    throw_if_cancelled();
     frame.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const gl::GlContextInfo &info = context.info();
     frame.backend_info["backend"] = "gl";

@@ -1,8 +1,10 @@
 #include "software/project.h"
 
+#include "core/cancellation.h"
 #include "core/cell_geometry.h"
 #include "core/classification.h"
 #include "core/error.h"
+#include "core/progress.h"
 #include "core/grid_projection.h"
 #include "core/cell_shading.h"
 #include "software/cell_traversal.h"
@@ -11,6 +13,7 @@
 #include "software/scan_converter.h"
 #include "core/visibility_order.h"
 
+#include <fmt/format.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -61,15 +64,26 @@ class VolumeScanConversion {
         const int rows = std::max(1, options_.band_rows);
         const int bands = (H + rows - 1) / rows;
 
-        if (grid_.orthographic()) make_template();
-        bin_cells(bands, rows);
+        Progress progress(fmt::format("render {}", to_string(spec_.algorithm.preset)));
+        {
+            Progress::Phase phase(progress, "ordering and binning cells");
+            if (grid_.orthographic()) make_template();
+            bin_cells(bands, rows);
+        }
+        throw_if_cancelled();
 
+        // Progress counts (cell, band) pairs: the units the bands work through.
+        std::int64_t units = 0;
+        for (const auto &bin : bins_) units += std::int64_t(bin.size());
+        progress.set_total(units);
+        Progress::Phase phase(progress, "compositing");
         Frame frame;
         frame.image = Image(W, H);
         std::vector<BandStats> stats(bands);
         tbb::parallel_for(tbb::blocked_range<int>(0, bands, 1), [&](const tbb::blocked_range<int> &r) {
-            for (int b = r.begin(); b < r.end(); ++b) render_band(b, rows, frame.image, stats[b]);
+            for (int b = r.begin(); b < r.end(); ++b) render_band(b, rows, frame.image, stats[b], progress);
         }, tbb::simple_partitioner());
+        throw_if_cancelled();  // a cancelled band stopped part way: the image is not whole
 
         for (const BandStats &s : stats) {
             frame.stats.fragments += s.fragments;
@@ -145,6 +159,7 @@ class VolumeScanConversion {
         tbb::parallel_for(tbb::blocked_range<int>(0, nk), [&](const tbb::blocked_range<int> &r) {
             std::int64_t v_local = 0, s_local = 0;
             for (int kk = r.begin(); kk < r.end(); ++kk) {
+                if (cancellation_requested()) break;
                 auto &bins = chunk_bins[kk];
                 bins.resize(bands);
                 for (int j : oj)
@@ -171,6 +186,7 @@ class VolumeScanConversion {
         cells_visited_ = visited;
         cells_skipped_ = skipped;
         bins_.assign(bands, {});
+        if (cancellation_requested()) return;
         for (int b = 0; b < bands; ++b) {
             size_t total = 0;
             for (auto &cb : chunk_bins) total += cb.empty() ? 0 : cb[b].size();
@@ -186,14 +202,22 @@ class VolumeScanConversion {
         return {i, j, k};
     }
 
-    void render_band(int band, int rows, Image &image, BandStats &stats) const {
+    void render_band(int band, int rows, Image &image, BandStats &stats, Progress &progress) const {
         const int W = view_.width;
         const PixelRect clip{0, band * rows, W, std::min(view_.height, (band + 1) * rows)};
         std::vector<PixelState<Acc>> pixels(size_t(W) * (clip.y1 - clip.y0));
         CellCorners corners;
         CellProjection projection;
+        // Progress in batches of cells: one atomic add per batch, not per cell.
+        constexpr std::int64_t kProgressBatch = 64;
+        std::int64_t pending = 0;
 
         for (std::uint32_t linear : bins_[band]) {
+            if (cancellation_requested()) return;  // render() throws Cancelled
+            if (++pending == kProgressBatch) {
+                progress.advance(pending);
+                pending = 0;
+            }
             glm::ivec3 c = cell_of(linear);
             load_corners(c, corners.values);
             if (classifier_.interpolation() == Interpolation::color) classifier_.classify_corners(corners);
@@ -240,6 +264,7 @@ class VolumeScanConversion {
                 volume_scan_conversion(c, box, corners, projection, clip, pixels, stats);
             }
         }
+        progress.advance(pending);
 
         for (int y = clip.y0; y < clip.y1; ++y)
             for (int x = 0; x < W; ++x)
@@ -439,7 +464,8 @@ class VolumeScanConversion {
             px.last_cell = c;
         }
         integrator_.integrate(f, [&](const Step &step) {
-            ++stats.steps;
+            // A fragment may hold millions of samples (a tiny step): poll the flag every 4096.
+            if ((++stats.steps & 4095) == 0 && cancellation_requested()) return false;
             return compositor_.composite(px, x, y, c, step);
         });
     }

@@ -1,7 +1,9 @@
 #include "software/shear_warp_warp.h"
 
+#include "core/cancellation.h"
 #include "core/classification.h"
 #include "core/error.h"
+#include "core/progress.h"
 #include "software/compositor.h"
 #include "software/integrators.h"
 
@@ -39,7 +41,10 @@ IntermediateImage render_intermediate_image(const RenderSpec &spec, const Volume
     const float unit = float(spec.transfer_function.opacity_unit_length());
     Compositor compositor;
     compositor.early_termination = alg.early_termination;
+    Progress progress("render shear_warp · intermediate image", ii.image.height);
     tbb::parallel_for(0, ii.image.height, [&](int row) {
+        if (cancellation_requested()) return;
+        progress.advance();
         for (int col = 0; col < ii.image.width; ++col) {
             PixelState<float> px;
             // The intermediate pixel's ray, from the first slice's plane along d; samples with
@@ -79,6 +84,7 @@ IntermediateImage render_intermediate_image(const RenderSpec &spec, const Volume
             ii.image.at(col, row) = px.accumulated;
         }
     });
+    throw_if_cancelled();
     return ii;
 }
 

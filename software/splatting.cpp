@@ -13,8 +13,10 @@
 #include <optional>
 #include <utility>
 
+#include "core/cancellation.h"
 #include "core/classification.h"
 #include "core/error.h"
+#include "core/progress.h"
 #include "software/compositor.h"
 #include "software/integrators.h"
 #include "software/scan_converter.h"
@@ -278,18 +280,30 @@ class Splatting {
         const int rows = std::max(1, options_.band_rows);
         const int bands = (H + rows - 1) / rows;
 
-        collect_and_sort();
-        bin_splats(bands, rows);
+        Progress progress("render splatting");
+        {
+            Progress::Phase phase(progress, "sorting and binning splats");
+            collect_and_sort();
+            throw_if_cancelled();
+            bin_splats(bands, rows);
+            throw_if_cancelled();
+        }
 
+        // Progress counts (splat, band) pairs: the units the bands work through.
+        std::int64_t units = 0;
+        for (const auto &bin : bins_) units += std::int64_t(bin.size());
+        progress.set_total(units);
+        Progress::Phase phase(progress, "splatting");
         Frame frame;
         frame.image = Image(W, H);
         std::vector<BandStats> stats(bands);
         tbb::parallel_for(
             tbb::blocked_range<int>(0, bands, 1),
             [&](const tbb::blocked_range<int> &r) {
-                for (int b = r.begin(); b < r.end(); ++b) render_band(b, rows, frame.image, stats[b]);
+                for (int b = r.begin(); b < r.end(); ++b) render_band(b, rows, frame.image, stats[b], progress);
             },
             tbb::simple_partitioner());
+        throw_if_cancelled();  // a cancelled band stopped part way: the image is not whole
 
         for (const BandStats &s : stats) {
             frame.stats.fragments += s.fragments;
@@ -310,7 +324,8 @@ class Splatting {
         std::atomic<std::int64_t> skipped{0};
         tbb::parallel_for(tbb::blocked_range<int>(0, nk), [&](const tbb::blocked_range<int> &r) {
             std::int64_t local = 0;
-            for (int k = r.begin(); k < r.end(); ++k)
+            for (int k = r.begin(); k < r.end(); ++k) {
+                if (cancellation_requested()) break;
                 for (int j = 0; j < volume_.dims.y; ++j)
                     for (int i = 0; i < volume_.dims.x; ++i) {
                         std::uint32_t linear = std::uint32_t(volume_.index(i, j, k));
@@ -329,9 +344,11 @@ class Splatting {
                             sheets_ ? sheet_rank(view_, volume_, axis_, {i, j, k}) : geometry_.depth(c);
                         slices[k].push_back({key, linear});
                     }
+            }
             skipped += local;
         });
         cells_skipped_ = skipped;
+        if (cancellation_requested()) return;
         std::vector<KeyedVoxel> all;
         size_t total = 0;
         for (auto &s : slices) total += s.size();
@@ -352,6 +369,7 @@ class Splatting {
             for (size_t ch = r.begin(); ch < r.end(); ++ch) {
                 auto &bins = chunk_bins[ch];
                 bins.resize(bands);
+                if (cancellation_requested()) continue;
                 for (size_t n = ch * chunk; n < std::min(order_.size(), (ch + 1) * chunk); ++n) {
                     glm::ivec3 v = voxel_of(volume_, order_[n]);
                     SplatGeometry::ScreenBox box;
@@ -389,7 +407,7 @@ class Splatting {
         px.has_entry = true;
     }
 
-    void render_band(int band, int rows, Image &image, BandStats &stats) const {
+    void render_band(int band, int rows, Image &image, BandStats &stats, Progress &progress) const {
         const int W = view_.width;
         const PixelRect clip{0, band * rows, W, std::min(view_.height, (band + 1) * rows)};
         const size_t count = size_t(W) * size_t(clip.y1 - clip.y0);
@@ -401,8 +419,16 @@ class Splatting {
         std::vector<std::uint32_t> touched;
         int current_sheet = -1;
         std::vector<Span> spans;
+        // Progress in batches of splats: one atomic add per batch, not per splat.
+        constexpr std::int64_t kProgressBatch = 256;
+        std::int64_t pending = 0;
 
         for (std::uint32_t linear : bins_[band]) {
+            if (cancellation_requested()) return;  // render() throws Cancelled
+            if (++pending == kProgressBatch) {
+                progress.advance(pending);
+                pending = 0;
+            }
             const glm::ivec3 v = voxel_of(volume_, linear);
             const glm::dvec3 c = volume_.grid_point(v.x, v.y, v.z);
             const glm::dvec4 classified = tf_.evaluate(double(volume_.values[linear]));
@@ -443,6 +469,7 @@ class Splatting {
                 }
         }
         if (sheets_) flush_sheet(clip, touched, sheet, pixels, rays, stats);
+        progress.advance(pending);
 
         for (int y = clip.y0; y < clip.y1; ++y)
             for (int x = 0; x < W; ++x)

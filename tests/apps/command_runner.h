@@ -2,11 +2,15 @@
 // status and its standard output and error together: the command-line tests' one way to call it.
 #pragma once
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 
 namespace dvr::test {
 
@@ -26,6 +30,53 @@ inline CommandResult run_dvrcompare(const std::string &arguments) {
     const int status = pclose(pipe);
     result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return result;
+}
+
+// Starts dvrcompare in the background (the shell execs it, so the pid is dvrcompare's own), its
+// stdout and stderr going to the files named. Returns the pid, or -1.
+inline pid_t spawn_dvrcompare(const std::string &arguments, const std::string &stdout_path,
+                              const std::string &stderr_path) {
+    const std::string command = std::string("exec '") + DVRCOMPARE_EXE + "' " + arguments + " > '" + stdout_path +
+                                "' 2> '" + stderr_path + "'";
+    const pid_t pid = fork();
+    if (pid == 0) {
+        execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char *>(nullptr));
+        _exit(127);
+    }
+    return pid;
+}
+
+struct Finished {
+    bool exited = false;  // false: still running after the timeout (then killed) or killed by a signal
+    int status = -1;      // exit status when exited
+    int signal = 0;       // the signal that ended it, if one did
+    double seconds = 0.0;
+};
+
+// Waits up to `timeout_seconds` for `pid`; kills it with SIGKILL after that.
+inline Finished wait_for(pid_t pid, double timeout_seconds) {
+    Finished f;
+    const auto start = std::chrono::steady_clock::now();
+    int status = 0;
+    for (;;) {
+        const pid_t got = waitpid(pid, &status, WNOHANG);
+        f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (got == pid) break;
+        if (f.seconds > timeout_seconds) {
+            kill(pid, SIGKILL);
+            waitpid(pid, &status, 0);
+            f.signal = SIGKILL;
+            return f;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (WIFEXITED(status)) {
+        f.exited = true;
+        f.status = WEXITSTATUS(status);
+    } else if (WIFSIGNALED(status)) {
+        f.signal = WTERMSIG(status);
+    }
+    return f;
 }
 
 }  // namespace dvr::test

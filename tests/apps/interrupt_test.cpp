@@ -1,0 +1,110 @@
+// Ctrl-C and SIGTERM during a render: the render stops promptly, prints one line, exits 128 + the
+// signal, and leaves neither the output directory nor its temporary. And the progress line: drawn
+// on a terminal (a pseudo-terminal from script(1)), never into a file.
+#include "apps/command_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const fs::path &path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// A render of several seconds (the MRI head, step 0.1: about 2e7 samples).
+fs::path slow_spec(const fs::path &dir) {
+    fs::create_directories(dir);
+    std::ofstream(dir / "slow.json") << R"({ "base": ")" << DVR_SOURCE_DIR
+                                     << R"(/examples/specs/mri_head_raycast.json", "algorithm": { "step": 0.1 } })";
+    return dir / "slow.json";
+}
+
+// Entries of `dir` that are the target `name` or one of its hidden siblings (.NAME.tmp-*, .NAME.lock).
+int entries_naming(const fs::path &dir, const std::string &name) {
+    int n = 0;
+    for (const auto &e : fs::directory_iterator(dir)) {
+        const std::string f = e.path().filename().string();
+        if (f == name || f.rfind("." + name + ".", 0) == 0) ++n;
+    }
+    return n;
+}
+
+void interrupt_render(int signal_number, int expected_status, const char *signal_name) {
+    const fs::path dir = fs::path(DVR_BINARY_DIR) / (std::string("interrupt_test_") + signal_name);
+    fs::remove_all(dir);
+    const fs::path spec = slow_spec(dir);
+    const pid_t pid = dvr::test::spawn_dvrcompare("render '" + spec.string() + "' -o '" + (dir / "out").string() + "'",
+                                                  (dir / "stdout").string(), (dir / "stderr").string());
+    ASSERT_GT(pid, 0);
+    // Long enough to be compositing (the volume loads in about 0.3 s), far shorter than the render.
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    const auto signalled = std::chrono::steady_clock::now();
+    ASSERT_EQ(kill(pid, signal_number), 0);
+    dvr::test::Finished f = dvr::test::wait_for(pid, 60.0);
+    const double stop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+    ASSERT_TRUE(f.exited) << "signal " << f.signal;
+    EXPECT_EQ(f.status, expected_status) << read_text(dir / "stderr");
+    // "Promptly": bands poll the flag per cell, so the stop takes well under a second; 5 s leaves
+    // room for a loaded machine.
+    EXPECT_LT(stop_seconds, 5.0);
+    const std::string err = read_text(dir / "stderr");
+    EXPECT_EQ(err, std::string("dvrcompare: interrupted (") + signal_name + "); no output written\n");
+    EXPECT_FALSE(fs::exists(dir / "out"));
+    EXPECT_EQ(entries_naming(dir, "out"), 0) << "a temporary or lock was left";
+}
+
+TEST(Interrupt, SigintStopsTheRenderWithStatus130AndNoOutput) { interrupt_render(SIGINT, 130, "SIGINT"); }
+
+TEST(Interrupt, SigtermStopsTheRenderWithStatus143AndNoOutput) { interrupt_render(SIGTERM, 143, "SIGTERM"); }
+
+TEST(Interrupt, AnInterruptedRenderKeepsThePreviousOutput) {
+    // A render directory already there is only replaced by a whole new one.
+    const fs::path dir = fs::path(DVR_BINARY_DIR) / "interrupt_test_keep";
+    fs::remove_all(dir);
+    const fs::path spec = slow_spec(dir);
+    fs::create_directories(dir / "out");
+    std::ofstream(dir / "out" / "render.json") << "{}\n";
+    const pid_t pid = dvr::test::spawn_dvrcompare("render '" + spec.string() + "' -o '" + (dir / "out").string() + "'",
+                                                  (dir / "stdout").string(), (dir / "stderr").string());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    kill(pid, SIGINT);
+    dvr::test::Finished f = dvr::test::wait_for(pid, 60.0);
+    EXPECT_TRUE(f.exited && f.status == 130) << read_text(dir / "stderr");
+    EXPECT_EQ(read_text(dir / "out" / "render.json"), "{}\n");
+    EXPECT_EQ(entries_naming(dir, "out"), 1);  // the old directory alone
+}
+
+TEST(Progress, DrawnOnATerminalAndNotIntoAFile) {
+    const fs::path dir = fs::path(DVR_BINARY_DIR) / "progress_test";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    // About 2 s, most of it compositing: long enough for a few of the line's refreshes (0.25 s).
+    std::ofstream(dir / "spec.json") << R"({ "base": ")" << DVR_SOURCE_DIR << R"(/examples/specs/mri_head_raycast.json" })";
+    if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "script(1) is not installed";
+    // script(1) runs the command on a pseudo-terminal; DVRCOMPARE_PROGRESS_DELAY=0 draws at once.
+    const std::string render = std::string("DVRCOMPARE_PROGRESS_DELAY=0 '") + DVRCOMPARE_EXE + "' render '" +
+                               (dir / "spec.json").string() + "' -o '" + (dir / "a").string() + "'";
+    const std::string on_terminal = "script -qec \"" + render + "\" /dev/null > '" + (dir / "terminal.txt").string() + "'";
+    ASSERT_EQ(std::system(on_terminal.c_str()), 0);
+    const std::string shown = read_text(dir / "terminal.txt");
+    EXPECT_NE(shown.find("render raycast"), std::string::npos) << shown;
+    EXPECT_NE(shown.find("% "), std::string::npos) << shown;
+    EXPECT_NE(shown.find("\r\x1b[K"), std::string::npos) << "the line is cleared at the end: " << shown;
+    // The same into a file: no progress line at all.
+    dvr::test::CommandResult r = dvr::test::run_dvrcompare("render '" + (dir / "spec.json").string() + "' -o '" +
+                                                           (dir / "b").string() + "'");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(r.output.find('\r'), std::string::npos) << r.output;
+}
+
+}  // namespace
