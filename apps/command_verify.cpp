@@ -31,6 +31,7 @@
 #include "io/png_file.h"
 #include "core/spec.h"
 #include "core/volume_io.h"
+#include "core/cost_estimate.h"
 #include "software/render_software.h"
 #ifdef DVR_WITH_GL
 #include "gl/coherent_projection.h"
@@ -189,6 +190,7 @@ int verify(const VerifyOptions &options) {
             to_string(preset));
     Volume volume = load_volume(spec.volume);
     resolve_with_volume(spec, volume);
+    check_cost(spec, estimate_cost(spec, volume), cost_budget());  // before either backend renders
     const std::string preset_name = to_string(preset);
     const bool coherent = preset == Preset::coherent_projection;
     std::vector<std::string> notes;

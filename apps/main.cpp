@@ -3,6 +3,7 @@
 // SIGINT and SIGTERM stop the work (core/cancellation.h): one line, no output, exit 128 + signal.
 #include "apps/commands.h"
 #include "core/cancellation.h"
+#include "core/cost_estimate.h"
 #include "core/error.h"
 
 #include <CLI/CLI.hpp>
@@ -58,11 +59,21 @@ int main(int argc, char **argv) {
     study_cmd->add_option("--tolerance", study.tolerance, "Error bound of the reference per channel");
     study_cmd->add_option("-j,--threads", study.threads, "Threads (0: all cores)");
 
+    // The cost guard's options, on every command that renders (core/cost_estimate.h).
+    dvr::CostBudget budget;
+    for (CLI::App *cmd : {render_cmd, compare_cmd, probe_cmd, verify_cmd, study_cmd}) {
+        cmd->add_option("--budget", budget.work,
+                        "Refuse a spec estimated to need more composite steps or fragments than this (default 5e9)")
+            ->check(CLI::PositiveNumber);
+        cmd->add_flag("--force", budget.force, "Render even when the estimate is over the budget or the memory available");
+    }
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError &e) {
         return app.exit(e) == 0 ? 0 : 2;
     }
+    dvr::set_cost_budget(budget);
     dvr::install_cancellation_handlers();
     try {
         if (*render_cmd) return dvr::cli::render(render);

@@ -29,6 +29,8 @@ namespace fs = std::filesystem;
 RenderResult render_spec(RenderSpec spec, const Volume &volume, int threads) {
     resolve_with_volume(spec, volume);
     RenderResult result;
+    result.estimate = estimate_cost(spec, volume);
+    check_cost(spec, result.estimate, cost_budget());
     std::unique_ptr<MetricCollection> collectors = make_collectors(spec);
     if (spec.backend.name == BackendName::gl) {
 #ifdef DVR_WITH_GL
@@ -114,6 +116,7 @@ void write_render_directory(const std::string &dir, const RenderResult &result) 
         write_text(temp / "spec.resolved.json", result.resolved.dump(2) + "\n");
         nlohmann::json render = f.stats.to_json();
         render["threads"] = result.threads;
+        render["estimate"] = result.estimate.to_json();
         render["backend"] = f.backend_info.empty() ? nlohmann::json("software") : f.backend_info;
         render["width"] = f.image.width;
         render["height"] = f.image.height;

@@ -4,6 +4,7 @@
 // the GL path by spec.backend; collects the metrics the spec asks for (none: no observer at all).
 #pragma once
 
+#include "core/cost_estimate.h"
 #include "core/frame.h"
 #include "core/spec.h"
 #include "core/volume.h"
@@ -19,9 +20,11 @@ struct RenderResult {
     nlohmann::json resolved;   // to_json(spec)
     Frame frame;
     int threads = 0;
+    CostEstimate estimate;     // what the cost guard estimated before rendering (render.json "estimate")
 };
 
-// Loads the volume, resolves the spec, renders, collects metrics.
+// Loads the volume, resolves the spec, checks the estimated cost against the process's budget
+// (core/cost_estimate.h: InputError when over it), renders, collects metrics.
 RenderResult render_spec(RenderSpec spec, int threads = 0);
 RenderResult render_spec(RenderSpec spec, const Volume &volume, int threads = 0);
 RenderResult render_spec_file(const std::string &path, int threads = 0);
