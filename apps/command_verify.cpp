@@ -9,7 +9,8 @@
 //   (d) RGBA8 against RGBA32F on GL; (e) llvmpipe against softpipe (EGL: in this process, one
 //       after the other; OSMesa: softpipe in a `dvrcompare render` subprocess);
 // each checked against gl/expected_differences.txt (compiled in), listing the unexpected ones.
-// Exit status: 0 when (a) passes (or does not apply), 1 when it fails, 2 on bad input.
+// Exit status: 0 when (a) passes (or does not apply) and every measured difference is expected, 1
+// when (a) fails or a difference is unexpected (as dEQP fails a test), 2 on bad input.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -39,6 +40,7 @@
 #include "gl/expected_differences.h"
 #include "gl/render_gl.h"
 #include "gl/splatting.h"
+#include "gl/texture_slicing.h"
 #include "gl/vertex_record_check.h"
 #endif
 
@@ -122,8 +124,9 @@ std::string make_html(const json &report, const std::vector<std::string> &summar
         "padding:1em;overflow:auto}</style></head><body>\n";
     h += "<h1>dvrcompare verify: " + xml_escape(report["spec"].get<std::string>()) + "</h1>\n";
     bool passed = report["passed"].get<bool>();
-    h += fmt::format("<p class=\"{}\"><b>{}</b></p>\n", passed ? "good" : "bad",
-                     passed ? "vertex records: pass" : "vertex records: FAIL");
+    h += fmt::format("<p class=\"{}\"><b>{}</b> (vertex records: {}; unexpected differences: {})</p>\n",
+                     passed ? "good" : "bad", passed ? "verify: pass" : "verify: FAIL",
+                     report["vertex_records_passed"].get<bool>() ? "pass" : "FAIL", report["unexpected"].size());
     h += "<ul>\n";
     for (const std::string &line : summary) h += "<li>" + xml_escape(line) + "</li>\n";
     h += "</ul>\n";
@@ -157,9 +160,8 @@ std::string make_html(const json &report, const std::vector<std::string> &summar
                              figure(p["rmse"].get<double>()));
         h += "</table>\n";
     }
-    h += "<h2>Against "
-         "gl/expected_differences.txt</h2>\n<table><tr><th>comparison</th><th>verdict</th><th>causes "
-         "and reasons</th></tr>\n";
+    h += "<h2>Against " + xml_escape(report["expected_differences_list"].get<std::string>()) +
+         "</h2>\n<table><tr><th>comparison</th><th>verdict</th><th>causes and reasons</th></tr>\n";
     for (const auto &v : report["expected_differences"]) {
         bool expected = v["expected"].get<bool>();
         std::string detail;
@@ -178,7 +180,17 @@ std::string make_html(const json &report, const std::vector<std::string> &summar
 
 int verify(const VerifyOptions &options) {
     check_output_directory(options.output_dir, "verify.json", "verify");
-    gl::expected_differences();  // parsed first: a broken list is an error before any rendering
+    // Parsed first: a broken list is an error before any rendering.
+    std::vector<gl::ExpectedDifference> expected_list = gl::expected_differences();
+    if (!options.expected_differences.empty()) {
+        std::ifstream in(options.expected_differences);
+        if (!in) throw_input_error(options.expected_differences, "cannot read the list of expected differences");
+        std::stringstream text;
+        text << in.rdbuf();
+        expected_list = gl::parse_expected_differences(text.str(), options.expected_differences);
+    }
+    const std::string expected_name =
+        options.expected_differences.empty() ? "gl/expected_differences.txt" : options.expected_differences;
     RenderSpec spec = parse_spec_file(options.spec);
     const Preset preset = spec.algorithm.preset;
     if (preset != Preset::coherent_projection && preset != Preset::splatting && preset != Preset::raycast &&
@@ -281,23 +293,45 @@ int verify(const VerifyOptions &options) {
     image_difference.quantities["max_abs"] = max_abs(image_metrics);
     image_difference.quantities["rmse"] = overall_rmse(image_metrics);
     std::optional<Layer> distance;
+    std::vector<double> limits = gl::kDefaultEdgeDistanceLimits;
+    const bool slicing = preset == Preset::volume_texture;
     if (coherent) distance = gl::coherent_projection_edge_distance(gl_spec, volume, drawn);
     if (preset == Preset::splatting) distance = gl::splatting_edge_distance(gl_spec, volume);
+    if (slicing) {
+        // Slice edges lie on the box's faces, a fraction of a pixel apart on faces seen
+        // obliquely, so nearly every pixel is within half a pixel of one: the bin that tells the
+        // samples GL's snapped coverage may take or miss is the first 1/32 pixel (snapping moves
+        // an edge by at most 1/512 pixel per coordinate).
+        distance = gl::texture_slicing_edge_distance(gl_spec, volume);
+        limits.insert(limits.begin() + 1, 1.0 / 32.0);
+    }
     if (distance) {
         gl::EdgeBinnedDifference binned =
-            gl::bin_difference_by_edge_distance(gl_frame.image, software.image, *distance);
+            gl::bin_difference_by_edge_distance(gl_frame.image, software.image, *distance, limits);
         report["image"]["edge_distance"] = binned.to_json();
         report["image"]["edge_distance"]["edges"] =
-            coherent ? fmt::format("triangle edges of polygonalization {}", to_string(drawn))
-                     : std::string("footprint quads");
+            coherent  ? fmt::format("triangle edges of polygonalization {}", to_string(drawn))
+            : slicing ? std::string("slice polygons of the volume box")
+                      : std::string("footprint quads");
         image_difference.quantities["max_abs_beyond_1px"] = binned.max_abs_beyond(1.0);
         image_difference.quantities["max_abs_beyond_2px"] = binned.max_abs_beyond(2.0);
         image_difference.quantities["share_within_1px"] = binned.share_within_1px();
-        summary.push_back(
-            fmt::format("(b) image: max |gl - software| {}, RMSE {}; {:.2f}% of the total difference "
-                        "within one pixel of an edge; beyond one pixel at most {}",
-                        figure(max_abs(image_metrics)), figure(overall_rmse(image_metrics)),
-                        100.0 * binned.share_within_1px(), figure(binned.max_abs_beyond(1.0))));
+        if (slicing) {
+            image_difference.quantities["max_abs_beyond_1/32px"] = binned.max_abs_beyond(1.0 / 32.0);
+            report["image"]["edge_distance"]["max_abs_beyond_1/32px"] = binned.max_abs_beyond(1.0 / 32.0);
+        }
+        if (slicing)
+            summary.push_back(fmt::format(
+                "(b) image: max |gl - software| {}, RMSE {}; beyond 1/32 pixel from every slice "
+                "polygon edge at most {}",
+                figure(max_abs(image_metrics)), figure(overall_rmse(image_metrics)),
+                figure(binned.max_abs_beyond(1.0 / 32.0))));
+        else
+            summary.push_back(
+                fmt::format("(b) image: max |gl - software| {}, RMSE {}; {:.2f}% of the total difference "
+                            "within one pixel of an edge; beyond one pixel at most {}",
+                            figure(max_abs(image_metrics)), figure(overall_rmse(image_metrics)),
+                            100.0 * binned.share_within_1px(), figure(binned.max_abs_beyond(1.0))));
     } else {
         report["image"]["edge_distance"] = nullptr;
         summary.push_back(
@@ -414,7 +448,8 @@ int verify(const VerifyOptions &options) {
     }
 
     // Against the list of known differences.
-    std::vector<gl::DifferenceVerdict> verdicts = gl::check_expected(measured, gl::expected_differences());
+    std::vector<gl::DifferenceVerdict> verdicts = gl::check_expected(measured, expected_list);
+    report["expected_differences_list"] = expected_name;
     json verdict_json = json::array();
     json unexpected = json::array();
     for (const gl::DifferenceVerdict &v : verdicts) {
@@ -424,10 +459,13 @@ int verify(const VerifyOptions &options) {
     report["expected_differences"] = verdict_json;
     report["unexpected"] = unexpected;
     report["notes"] = notes;
-    report["passed"] = records_pass;
-    report["status"] = records_pass ? 0 : 1;
+    // An unexpected difference fails verify as failed vertex records do.
+    const bool passed = records_pass && unexpected.empty();
+    report["vertex_records_passed"] = records_pass;
+    report["passed"] = passed;
+    report["status"] = passed ? 0 : 1;
     if (unexpected.empty()) {
-        summary.push_back("every difference measured is listed in gl/expected_differences.txt");
+        summary.push_back("every difference measured is listed in " + expected_name);
     } else {
         for (const gl::DifferenceVerdict &v : verdicts)
             if (!v.expected)
@@ -454,7 +492,8 @@ int verify(const VerifyOptions &options) {
     for (const std::string &line : summary) fmt::print("{}\n", line);
     fmt::print("wrote {}/verify.json, verify.html, gl.png, software.png, difference.png\n",
                options.output_dir);
-    return records_pass ? 0 : 1;
+    fmt::print("{}\n", passed ? "verify: pass" : "verify: FAIL");
+    return passed ? 0 : 1;
 }
 
 #endif

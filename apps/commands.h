@@ -41,6 +41,7 @@ int probe(const ProbeOptions &options);
 struct VerifyOptions {
     std::string spec;
     std::string output_dir;
+    std::string expected_differences;  // a list to check against instead of the compiled-in one
 };
 int verify(const VerifyOptions &options);
 

@@ -50,6 +50,9 @@ int main(int argc, char **argv) {
     auto *verify_cmd = app.add_subcommand("verify", "Hardware (GL) against the software base for one spec");
     verify_cmd->add_option("spec", verify.spec, "Spec file (JSON)")->required();
     verify_cmd->add_option("-o,--output", verify.output_dir, "Output directory")->required();
+    verify_cmd->add_option("--expected", verify.expected_differences,
+                           "A list of expected differences (the format of gl/expected_differences.txt) to "
+                           "check against instead of the compiled-in one");
 
     dvr::cli::StudyOptions study;
     auto *study_cmd = app.add_subcommand("study", "Speed against accuracy: the spec at several steps against the reference");

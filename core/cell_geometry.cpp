@@ -30,6 +30,17 @@ std::array<FaceClass, kCellFaces> classify_faces(const View &view, const CellBox
     return faces;
 }
 
+bool owns_ray_on_face_planes(const View &view, const Ray &ray, const CellBox &box) {
+    for (int a = 0; a < 3; ++a) {
+        if (ray.direction[a] != 0.0) continue;
+        const double ra = view.right()[a], ua = view.upward()[a];
+        const bool plus_side_owns = ra > 0.0 || (ra == 0.0 && ua < 0.0);
+        if (ray.origin[a] == box.planes[2 * a] && !plus_side_owns) return false;      // cell on the + side
+        if (ray.origin[a] == box.planes[2 * a + 1] && plus_side_owns) return false;  // cell on the - side
+    }
+    return true;
+}
+
 namespace {
 
 struct LabelledPoint {
@@ -89,9 +100,20 @@ CellProjection decompose_cell(const std::array<glm::dvec2, kCellCorners> &corner
     }
     double scale = std::max(hi.x - lo.x, hi.y - lo.y);
     if (!(scale > 0.0)) return cp;
-    // Points closer than this are one vertex: clipping coincident edges (a face and the face
-    // opposite it projected onto each other) makes points that differ only by rounding.
+    // Points closer than `weld` are one vertex: clipping coincident edges (a face and the face
+    // opposite it projected onto each other) makes points that differ only by rounding. A clipped
+    // point comes from orient() values, differences of products of coordinate differences, each
+    // rounded to about eps M (M: the largest screen coordinate, eps = 2^-52); a point that should
+    // coincide with a corner lands about eps M / sin(angle between the edges) away. For cells up
+    // to 10^3 of their own size from the screen origin (M / scale <= 10^3) and edges meeting at
+    // more than 10^-3 rad that is below 2.2e-16 * 10^6 = 2.2e-10 scale, under the 1e-9 scale
+    // welded here; two genuinely distinct vertices of one cell closer than 1e-9 of its size bound
+    // a sliver that holds no pixel centre apart from exact ties, so welding them loses nothing.
     const double weld = 1e-9 * scale;
+    // Polygons below (1e-6 scale)^2 are dropped: the signed area of a polygon that is truly empty
+    // (a front face clipped against the back face it is edge-on to) computes as rounding noise of
+    // about 8 eps M scale, 2e-12 scale^2 at M / scale = 10^3; anything that small covers no pixel
+    // centre of a cell larger than a thousandth of a pixel except by ties on its edges.
     const double min_area = 1e-12 * scale * scale;
 
     std::vector<int> front, back;

@@ -81,6 +81,15 @@ inline double face_t(const Ray &ray, int face, const CellBox &box) {
 }
 FrontBack front_back(const Ray &ray, int front_face, int back_face, const CellBox &box);
 
+// Whether a ray that lies exactly in a plane of the cell's faces (direction[a] == 0 and origin[a]
+// on lower or upper) belongs to this cell rather than to the neighbour across that plane; true for
+// rays in no face plane. The rule is the scan converter's top-left rule carried to 3D, so a cell
+// clipped per ray (cut by a perspective eye plane) splits a shared face with its neighbours as
+// projected cells split a shared edge: the plane's image is a line, moving along +a moves the image
+// by (r_a, -u_a) (y down), and the cell on the +a side owns the line's pixel centres when that
+// points right (a left edge of its projection) or straight down (a top edge).
+bool owns_ray_on_face_planes(const View &view, const Ray &ray, const CellBox &box);
+
 // Front/back/edge-on classification of the faces of a cell for a view.
 std::array<FaceClass, kCellFaces> classify_faces(const View &view, const CellBox &box);
 // Cell-local coordinates of the ray point at t.

@@ -69,6 +69,11 @@ double piece_optical_depth(const Piece &p, double s, double unit) {
     double k = (p.o1 - p.o0) / p.length;
     double os = p.o0 + k * s;
     if (std::max(p.o0, os) >= 1.0 && s > 0.0) return std::numeric_limits<double>::infinity();
+    // Opacity all but constant on the piece: (G(os) - G(o0)) / k cancels catastrophically (G is
+    // of order 1, rounded to eps = 2.2e-16, so the difference loses about eps / |os - o0| of its
+    // value: 2e-9 relative at |o1 - o0| = 1e-7), while the midpoint rule -ln(1 - o_mid) s is
+    // exact for constant opacity and off by s (o1 - o0)^2 / (24 (1 - o)^2) for linear opacity
+    // (below 2e-15 s at 1e-7, for o < 1/2): below 1e-7 the midpoint rule is the accurate one.
     if (std::abs(p.o1 - p.o0) < 1e-7) return -std::log1p(-0.5 * (p.o0 + os)) * s / unit;
     return (capital_g(os) - capital_g(p.o0)) / k / unit;
 }

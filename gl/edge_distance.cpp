@@ -21,14 +21,28 @@ void EdgeDistanceMap::add_segment(const glm::dvec2 &a, const glm::dvec2 &b) {
     int y1 = int(std::min(double(layer_.height - 1), std::ceil(std::max(a.y, b.y) + cap_ - c)));
     const glm::dvec2 ab = b - a;
     const double length2 = glm::dot(ab, ab);
-    for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
+    for (int y = y0; y <= y1; ++y) {
+        // Only the pixels within `cap` of the segment's part with |y - row| <= cap can be nearer
+        // than cap: a long diagonal edge visits a band, not its bounding box.
+        const double yc = y + c;
+        double xa = x0, xb = x1;
+        if (ab.y != 0.0) {
+            double s0 = std::clamp((yc - cap_ - a.y) / ab.y, 0.0, 1.0), s1 = std::clamp((yc + cap_ - a.y) / ab.y, 0.0, 1.0);
+            xa = std::min(a.x + s0 * ab.x, a.x + s1 * ab.x);
+            xb = std::max(a.x + s0 * ab.x, a.x + s1 * ab.x);
+        } else {
+            xa = std::min(a.x, b.x);
+            xb = std::max(a.x, b.x);
+        }
+        const int xr0 = std::max(x0, int(std::floor(xa - cap_ - c))), xr1 = std::min(x1, int(std::ceil(xb + cap_ - c)));
+        for (int x = xr0; x <= xr1; ++x) {
             glm::dvec2 p(x + c, y + c);
             double s = length2 > 0.0 ? std::clamp(glm::dot(p - a, ab) / length2, 0.0, 1.0) : 0.0;
             double d = glm::length(p - (a + s * ab));
             float &v = layer_.at(x, y);
             if (d < v) v = float(d);
         }
+    }
 }
 
 void EdgeDistanceMap::add_outline(const std::vector<glm::dvec2> &polygon) {
@@ -119,15 +133,18 @@ nlohmann::json EdgeBinnedDifference::to_json() const {
             {"max_abs_beyond_2px", max_abs_beyond(2.0)}};
 }
 
-EdgeBinnedDifference bin_difference_by_edge_distance(const Image &a, const Image &b, const Layer &distance) {
+EdgeBinnedDifference bin_difference_by_edge_distance(const Image &a, const Image &b, const Layer &distance,
+                                                     const std::vector<double> &limits) {
     if (a.width != b.width || a.height != b.height || a.width != distance.width ||
         a.height != distance.height)
         throw_input_error("edge distance",
                           "images {} x {} and {} x {} and distance layer {} x {} differ in size", a.width,
                           a.height, b.width, b.height, distance.width, distance.height);
+    if (limits.size() < 2 || limits.front() != 0.0 || !std::isinf(limits.back()) ||
+        !std::is_sorted(limits.begin(), limits.end()))
+        throw_input_error("edge distance", "bin limits must increase from 0 to infinity");
     EdgeBinnedDifference out;
-    const double limits[] = {0.0, 0.5, 1.0, 2.0, INFINITY};
-    for (int i = 0; i < 4; ++i) out.bins.push_back({limits[i], limits[i + 1]});
+    for (std::size_t i = 0; i + 1 < limits.size(); ++i) out.bins.push_back({limits[i], limits[i + 1]});
     for (std::size_t p = 0; p < a.pixels.size(); ++p) {
         double d = distance.values[p];
         EdgeDistanceBin *bin = &out.bins.back();

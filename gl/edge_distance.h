@@ -6,6 +6,7 @@
 // so a difference that is all within one pixel of an edge is a boundary difference.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -62,9 +63,12 @@ struct EdgeBinnedDifference {
     nlohmann::json to_json() const;
 };
 
-// |a - b| per pixel binned by distance.layer: bins [0, 0.5), [0.5, 1), [1, 2), [2, inf) (the last
-// holds the pixels at or beyond the map's cap too). The images and the layer must have one size
+// |a - b| per pixel binned by distance.layer: bins between consecutive `limits` (pixels; from 0,
+// increasing, the last infinite; by default [0, 0.5), [0.5, 1), [1, 2), [2, inf)); the last bin
+// holds the pixels at or beyond the map's cap too. The images and the layer must have one size
 // (InputError otherwise).
-EdgeBinnedDifference bin_difference_by_edge_distance(const Image &a, const Image &b, const Layer &distance);
+inline const std::vector<double> kDefaultEdgeDistanceLimits{0.0, 0.5, 1.0, 2.0, INFINITY};
+EdgeBinnedDifference bin_difference_by_edge_distance(const Image &a, const Image &b, const Layer &distance,
+                                                     const std::vector<double> &limits = kDefaultEdgeDistanceLimits);
 
 }  // namespace dvr::gl

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "gl/edge_distance.h"
 #include "gl/framebuffer.h"
 #include "gl/objects.h"
 #include "gl/screen_mapping.h"
@@ -67,6 +68,20 @@ std::vector<SlicePolygon> slice_polygons(const View &view, const Box &box, doubl
         polygons.push_back(std::move(polygon));
     }
     return polygons;
+}
+
+Layer texture_slicing_edge_distance(const RenderSpec &spec, const Volume &volume, double cap) {
+    EdgeDistanceMap map(spec.view.width, spec.view.height, spec.view.pixel_center, cap);
+    std::vector<glm::dvec2> outline;
+    for (const SlicePolygon &polygon : slice_polygons(spec.view, volume.box(DataModel::cell), spec.algorithm.step)) {
+        outline.clear();
+        for (const glm::dvec3 &v : polygon.vertices) {
+            ScreenPoint s = spec.view.project(v);
+            outline.push_back({s.x, s.y});
+        }
+        map.add_outline(outline);
+    }
+    return map.layer();
 }
 
 void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame &frame) {

@@ -28,6 +28,12 @@ struct SlicePolygon {
 // share a face produce the same vertices on it.
 std::vector<SlicePolygon> slice_polygons(const View &view, const Box &box, double step);
 
+// The edge distance of slicing (gl/edge_distance.h): every edge of every slice polygon of the
+// volume box, projected. A slice's edges lie on the box's faces, where its sample is the first or
+// the last of a ray; a pixel centre within the rasterizer's snapping of such an edge (1/512 pixel
+// per coordinate) may take or miss that sample on GL while the software base decides it exactly.
+Layer texture_slicing_edge_distance(const RenderSpec &spec, const Volume &volume, double cap = 3.0);
+
 // Renders spec (preset volume_texture, sampling slices from the eye) into frame.image with the
 // current context; frame.stats.fragments counts the fragments drawn (one sample each).
 void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame &frame);

@@ -7,6 +7,7 @@
 #include "core/progress.h"
 #include "core/grid_projection.h"
 #include "core/cell_shading.h"
+#include "software/barycentric.h"
 #include "software/cell_traversal.h"
 #include "software/compositor.h"
 #include "software/integrators.h"
@@ -126,23 +127,34 @@ class VolumeScanConversion {
         for (int n = 0; n < 8; ++n) v[n] = volume_.at(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
     }
 
-    // Rows [begin, end) a cell's projection may cover, or begin >= end if none. Cells reaching
-    // behind the eye plane ("near cells", perspective only) cover the whole image.
+    // Rows [begin, end) a cell's projection may cover, or begin >= end if none. A cell wholly
+    // behind the eye plane covers none; one reaching behind it under perspective ("near cell":
+    // its projection is unbounded) covers the whole image. Orthographic projections of cut cells
+    // stay bounded: they are binned as any cell and clipped at t = 0 per pixel.
     void cell_rows(const glm::ivec3 &c, int &begin, int &end, bool &near) const {
         double ymin = 1e300, ymax = -1e300;
+        bool behind = true;
         near = false;
         for (int n = 0; n < kCellCorners; ++n) {
             glm::dvec3 s = grid_(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
             if (!(s.z > 0.0)) near = true;
+            else behind = false;
             ymin = std::min(ymin, s.y);
             ymax = std::max(ymax, s.y);
         }
-        if (near) {
+        if (behind) {
+            begin = end = 0;
+            return;
+        }
+        if (near && !grid_.orthographic()) {
             begin = 0;
             end = view_.height;
             return;
         }
-        // Rows whose centres may lie inside, with a margin for the snapping of the top-left rule.
+        // Rows whose centres may lie inside. The bounds come from the unsnapped corners, while
+        // the top-left rule covers pixels by the snapped ones, each moved by at most 1/512 pixel
+        // (half of a 1/256 step) per coordinate: a margin of 1/128 (four times that) keeps every
+        // row the snapped polygon may cover, at the cost of at most one empty row per side.
         const double pc = view_.pixel_center, margin = 1.0 / 128.0;
         begin = int(std::clamp(std::ceil(ymin - pc - margin), 0.0, double(view_.height)));
         end = int(std::clamp(std::ceil(ymax - pc + margin), 0.0, double(view_.height)));
@@ -231,11 +243,17 @@ class VolumeScanConversion {
                 cs[n] = {s.x, s.y};
             }
             if (near) {
-                // Polygon projection cannot draw a cell reaching behind the eye; volume scan
-                // conversion clips each ray against it.
-                if constexpr (!std::is_same_v<Integrator, PolygonShading>)
-                    render_near_cell(c, box, corners, clip, pixels, stats);
-                continue;
+                // Polygon projection cannot draw a cell cut by the eye plane (its vertex colours
+                // would need clipping): coherent projection leaves it out. Volume scan conversion
+                // scan converts an orthographic cut cell as any other, clipping each fragment at
+                // t = 0 (so it keeps the fill rule); under perspective its projection is unbounded
+                // and each ray is clipped against the cell instead.
+                if constexpr (std::is_same_v<Integrator, PolygonShading>) continue;
+                if (!grid_.orthographic()) {
+                    if constexpr (!std::is_same_v<Integrator, PolygonShading>)
+                        render_near_cell(c, box, corners, clip, pixels, stats);
+                    continue;
+                }
             }
             // No pixel centre inside the corners' bounding box: nothing to scan convert.
             {
@@ -244,6 +262,7 @@ class VolumeScanConversion {
                     xmin = std::min(xmin, p.x);
                     xmax = std::max(xmax, p.x);
                 }
+                // The margin of cell_rows: snapping moves a corner by at most 1/512 pixel.
                 const double pc = view_.pixel_center, margin = 1.0 / 128.0;
                 if (std::ceil(xmin - pc - margin) >= std::ceil(xmax - pc + margin)) continue;
             }
@@ -291,6 +310,12 @@ class VolumeScanConversion {
                         if (px.terminated) continue;
                         Ray ray = view_.pixel_ray(x, s.y);
                         FrontBack fb = front_back(ray, poly.front_face, poly.back_face, box);
+                        if (!(fb.t_front >= 0.0)) {
+                            // An orthographic cell cut by the eye plane: only t >= 0 counts.
+                            if (!(fb.t_back > 0.0)) continue;
+                            fb.t_front = 0.0;
+                            fb.local_front = local_point(ray, 0.0, box);
+                        }
                         composite_fragment(x, s.y, ray, fb, c, box, corners, px, stats);
                     }
             }
@@ -343,8 +368,7 @@ class VolumeScanConversion {
         // Coverage by the fill rule (snapped under top_left); the colours interpolated from the
         // unsnapped positions, as llvmpipe's plane equations do.
         glm::dvec2 p0 = a.screen, p1 = b.screen, p2 = c.screen;
-        double area = (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
-        if (area == 0.0) return;
+        const Barycentric plane(p0, p1, p2);
         thread_local std::vector<Span> spans;
         thread_local std::vector<glm::dvec2> triangle(3);
         triangle[0] = p0;
@@ -355,10 +379,8 @@ class VolumeScanConversion {
         const double pc = view_.pixel_center;
         for (const Span &s : spans)
             for (int x = s.x_begin; x < s.x_end; ++x) {
-                glm::dvec2 q(x + pc, s.y + pc);
-                double w1 = ((q.x - p0.x) * (p2.y - p0.y) - (q.y - p0.y) * (p2.x - p0.x)) / area;
-                double w2 = ((p1.x - p0.x) * (q.y - p0.y) - (p1.y - p0.y) * (q.x - p0.x)) / area;
-                double w0 = 1.0 - w1 - w2;
+                const glm::dvec3 w = plane.weights(glm::dvec2(x + pc, s.y + pc));
+                const double w0 = w[0], w1 = w[1], w2 = w[2];
                 GouraudValue g;
                 g.rgba = w0 * a.rgba + w1 * b.rgba + w2 * c.rgba;
                 g.t_front = w0 * a.t_front + w1 * b.t_front + w2 * c.t_front;
@@ -384,22 +406,18 @@ class VolumeScanConversion {
         for (const Span &s : spans) {
             double yc = s.y + pc;
             // the edge crossings of this row, with their interpolated attributes
+            RowCrossing crossing[2];
+            if (polygon_row_crossings(p, yc, crossing) < 2) continue;
             GouraudValue side[2];
             double xs[2];
-            int found = 0;
-            for (size_t k = 0; k < n && found < 2; ++k) {
-                size_t l = (k + 1) % n;
-                double y0 = p[k].y, y1 = p[l].y;
-                if (y0 == y1 || yc < std::min(y0, y1) || yc > std::max(y0, y1)) continue;
-                double w = (yc - y0) / (y1 - y0);
-                xs[found] = p[k].x + w * (p[l].x - p[k].x);
-                const ShadedVertex &a = sp.vertices[k], &b = sp.vertices[l];
-                side[found].rgba = a.rgba + w * (b.rgba - a.rgba);
-                side[found].t_front = a.t_front + w * (b.t_front - a.t_front);
-                side[found].t_back = a.t_back + w * (b.t_back - a.t_back);
-                ++found;
+            for (int f = 0; f < 2; ++f) {
+                const double w = crossing[f].weight;
+                const ShadedVertex &a = sp.vertices[crossing[f].edge], &b = sp.vertices[(crossing[f].edge + 1) % n];
+                xs[f] = crossing[f].x;
+                side[f].rgba = a.rgba + w * (b.rgba - a.rgba);
+                side[f].t_front = a.t_front + w * (b.t_front - a.t_front);
+                side[f].t_back = a.t_back + w * (b.t_back - a.t_back);
             }
-            if (found < 2) continue;
             if (xs[1] < xs[0]) {
                 std::swap(xs[0], xs[1]);
                 std::swap(side[0], side[1]);
@@ -426,6 +444,9 @@ class VolumeScanConversion {
                 PixelState<Acc> &px = pixels[size_t(y - clip.y0) * view_.width + x];
                 if (px.terminated) continue;
                 Ray ray = view_.pixel_ray(x, y);
+                // A ray on a face plane belongs to one of the two cells sharing it, as the fill
+                // rule gives it to one of two projected polygons sharing an edge.
+                if (!owns_ray_on_face_planes(view_, ray, box)) continue;
                 std::optional<Interval> iv = intersect_box(ray, b);
                 if (!iv) continue;
                 FrontBack fb;

@@ -32,6 +32,19 @@ struct Span {
     int x_end = 0;
 };
 
+// Where the horizontal line at height y crosses a convex polygon's outline, for scanline
+// interpolation (Gouraud shading of a whole polygon): edge k runs from vertex k to vertex k + 1
+// and is crossed at x = p_k.x + weight (p_{k+1}.x - p_k.x). Each edge is taken half-open in y,
+// [min y, max y), so a line through a vertex between an upper and a lower edge meets it once, not
+// once per edge. A line through the bottom vertex alone (no half-open edge reaches it) takes its
+// two edges closed. Returns the number of crossings written (0 or 2; 0 when the line misses).
+struct RowCrossing {
+    std::size_t edge = 0;
+    double weight = 0.0;
+    double x = 0.0;
+};
+int polygon_row_crossings(const std::vector<glm::dvec2> &polygon, double y, RowCrossing (&out)[2]);
+
 class ScanConverter {
   public:
     ScanConverter(FillRule rule, double pixel_center) : rule_(rule), center_(pixel_center) {}

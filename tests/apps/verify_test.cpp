@@ -140,4 +140,63 @@ TEST_F(VerifyCommand, BadInputIsStatus2AndWritesNothing) {
     EXPECT_TRUE(fs::exists(out / "keep.txt"));
 }
 
+TEST_F(VerifyCommand, AnUnexpectedDifferenceFails) {
+    // Checked against a list that lacks the coherent projection image's lines: the image
+    // difference is unexpected, so verify fails (status 1) though the vertex records pass.
+    const fs::path out = dir_ / "out", list = dir_ / "expected.txt";
+    write_file(list,
+               "vertex_records gl vs software | records | float32 attributes | bound: max_relative <= 1e-7\n"
+               "triangulation, coherent_projection | fan | GL_TRIANGLE_FAN | bound: rmse_drawn_minus_best <= 0\n"
+               "rgba8 vs rgba32f, coherent_projection | all | rounding | bound: max_abs <= 0.5\n"
+               "softpipe vs llvmpipe, coherent_projection | all | set-up | bound: max_abs <= 0.01\n");
+    const Result r = run("verify " + quoted(dir_ / "spec.json") + " -o " + quoted(out) + " --expected " + quoted(list));
+    if (no_gl(r)) GTEST_SKIP() << r.output;
+    EXPECT_EQ(r.status, 1) << r.output;
+    expect_contains(r.output, "UNEXPECTED coherent_projection gl vs software");
+    expect_contains(r.output, "verify: FAIL");
+    const nlohmann::json report = read_json(out / "verify.json");
+    EXPECT_EQ(report["status"], 1);
+    EXPECT_FALSE(report["passed"].get<bool>());
+    EXPECT_TRUE(report["vertex_records_passed"].get<bool>());
+    EXPECT_EQ(report["expected_differences_list"], list.string());
+    ASSERT_EQ(report["unexpected"].size(), 1u) << report["unexpected"].dump();
+    EXPECT_EQ(report["unexpected"][0], "coherent_projection gl vs software");
+    // A list that does not parse, or cannot be read, is bad input.
+    write_file(list, "only one field\n");
+    const fs::path other = dir_ / "other";
+    Result bad = run("verify " + quoted(dir_ / "spec.json") + " -o " + quoted(other) + " --expected " + quoted(list));
+    EXPECT_EQ(bad.status, 2) << bad.output;
+    expect_contains(bad.output, "expected.txt:1");
+    bad = run("verify " + quoted(dir_ / "spec.json") + " -o " + quoted(other) + " --expected " +
+              quoted(dir_ / "missing.txt"));
+    EXPECT_EQ(bad.status, 2) << bad.output;
+    EXPECT_FALSE(fs::exists(other));
+}
+
+TEST_F(VerifyCommand, ObliqueTextureSlicingIsExpectedAndBinnedBySliceEdges) {
+    // Slicing seen obliquely: the differences at slice polygon edges (samples GL's snapped coverage
+    // takes or misses) are expected; away from them by 1/32 pixel the bound is 1e-3.
+    const fs::path out = dir_ / "out";
+    write_file(dir_ / "slicing.json", R"({
+  "volume": { "generator": "marschner_lobb", "size": [9, 8, 7], "data_model": "cell" },
+  "transfer_function": { "points": [[0.0, 0.0, 0.0, 0.0, 0.0], [0.4, 1.0, 0.5, 0.2, 0.2],
+                                    [0.7, 0.2, 0.8, 1.0, 0.6], [1.0, 1.0, 1.0, 1.0, 0.9]],
+                         "opacity_unit_length": 1.0 },
+  "view": { "projection": "orthographic", "eye": [-12, 16, 14], "target": [4, 3.5, 3], "up": [0, 0, 1],
+            "width": 64, "height": 64 },
+  "algorithm": { "preset": "volume_texture", "step": 0.13 },
+  "backend": { "name": "gl", "context": "egl" }
+})");
+    const Result r = run("verify " + quoted(dir_ / "slicing.json") + " -o " + quoted(out));
+    if (no_gl(r)) GTEST_SKIP() << r.output;
+    EXPECT_EQ(r.status, 0) << r.output;
+    expect_contains(r.output, "beyond 1/32 pixel from every slice polygon edge");
+    const nlohmann::json report = read_json(out / "verify.json");
+    const nlohmann::json &edges = report["image"]["edge_distance"];
+    ASSERT_EQ(edges["bins"].size(), 5u);
+    EXPECT_EQ(edges["bins"][0]["upper"].get<double>(), 1.0 / 32.0);
+    EXPECT_LE(edges["max_abs_beyond_1/32px"].get<double>(), 1e-3);
+    EXPECT_TRUE(report["unexpected"].empty()) << report["unexpected"].dump();
+}
+
 }  // namespace

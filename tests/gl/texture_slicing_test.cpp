@@ -8,8 +8,10 @@
 #include <sstream>
 
 #include "gl/context.h"
+#include "gl/edge_distance.h"
 #include "gl/render_gl.h"
 #include "gl_test_support.h"
+#include "software/render_software.h"
 
 namespace dvr::gl {
 namespace {
@@ -153,6 +155,38 @@ TEST(TextureSlicing, PerRayCorrectionMattersUnderPerspective) {
         sum_none += none.image.pixels[i].a;
     }
     EXPECT_GT(sum_per_ray, sum_none + 0.01);
+}
+
+TEST(TextureSlicing, ObliqueViewsDifferFromTheSoftwareBaseOnlyAtSliceEdges) {
+    // GL decides a slice's coverage on vertices snapped to 1/256 pixel, the software base on the
+    // exact ray: a pixel centre within that snapping of a slice polygon's edge (where the plane
+    // meets a box face: its sample is the ray's first or last) may take or miss that sample. Away
+    // from every edge by 1/32 pixel (the bin verify reports), the two agree to the float bound of
+    // gl/expected_differences.txt (1e-3; measured below 1e-5). Oblique views put slice edges a
+    // fraction of a pixel apart on faces seen at a slant, and parallel to the rows on faces whose
+    // normal is perpendicular to r.
+    DVR_REQUIRE_SOME_GL_CONTEXT();
+    Volume volume = small_volume();
+    int near_edges = 0;
+    for (Projection projection : {Projection::orthographic, Projection::perspective})
+        for (glm::dvec3 eye : {glm::dvec3(-9.0, 12.0, 7.5), glm::dvec3(11.0, -4.0, 9.0), glm::dvec3(3.0, 13.0, -6.0)}) {
+            RenderSpec spec = small_spec(Preset::volume_texture, projection, 48, 40);
+            spec.view.eye = eye;
+            spec.view.up = {0.0, 0.0, 1.0};
+            spec.view.finalize();
+            spec.algorithm.step = 0.23;
+            Frame gl = render_gl(spec, volume);
+            RenderSpec base = spec;
+            base.backend.name = BackendName::software;
+            Frame software = render_software(base, volume);
+            Layer distance = texture_slicing_edge_distance(spec, volume);
+            EdgeBinnedDifference binned = bin_difference_by_edge_distance(
+                gl.image, software.image, distance, {0.0, 1.0 / 32.0, 0.5, 1.0, 2.0, INFINITY});
+            EXPECT_LE(binned.max_abs_beyond(1.0 / 32.0), 1e-3)
+                << to_string(projection) << " eye " << eye.x << "," << eye.y << "," << eye.z;
+            near_edges += int(binned.bins[0].pixels);
+        }
+    EXPECT_GT(near_edges, 0) << "some pixel centres lie within 1/32 pixel of a slice edge";
 }
 
 }  // namespace

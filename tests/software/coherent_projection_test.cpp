@@ -132,9 +132,11 @@ TEST(CoherentProjection, SameBitsForAnyThreadCount) {
     Volume volume = test::random_volume({6, 5, 7}, {1, 1, 1}, {0, 0, 0}, 9);
     std::mt19937 rng(3);
     RenderSpec spec = coherent_spec(volume, 12.0 * test::random_direction(rng), Polygonalization::coherent, 64);
-    ProjectOptions one, two;
+    ProjectOptions one, two;  // other band layouts too: one band, and bands of 7 rows
     one.threads = 1;
+    one.band_rows = 64;
     two.threads = 2;
+    two.band_rows = 7;
     Frame a = project_polygon_scan_conversion(spec, volume, one), b = project_polygon_scan_conversion(spec, volume, two);
     for (size_t n = 0; n < a.image.pixels.size(); ++n)
         for (int c = 0; c < 4; ++c) ASSERT_EQ(a.image.pixels[n][c], b.image.pixels[n][c]);

@@ -152,11 +152,12 @@ TEST(Raycast, SameBitsForAnyThreadCount) {
     std::mt19937 rng(77);
     Volume volume = test::random_volume({9, 8, 7}, {1, 1, 1}, {0, 0, 0}, 5);
     RenderSpec spec = test::base_spec(volume, Preset::raycast, Projection::perspective, 18.0 * test::random_direction(rng), 64);
-    ProjectOptions one;
+    ProjectOptions one;  // one band: the whole image
     one.threads = 1;
-    ProjectOptions two;
+    one.band_rows = 64;
+    ProjectOptions two;  // 5-row bands, which split cells' projections at other rows
     two.threads = 2;
-    two.band_rows = 16;
+    two.band_rows = 5;
     Frame a = project_volume_scan_conversion(spec, volume, one);
     Frame b = project_volume_scan_conversion(spec, volume, two);
     ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());

@@ -235,8 +235,9 @@ TEST(Table1, PerspectiveSlicesOpacityCorrectionIsTheCosineFactor) {
 }
 
 TEST(Table1, EveryAlgorithmGivesTheSameBitsForAnyThreadCount) {
-    // Bands of rows, each from its own list of cells in visibility order: 1 and 2 threads, with
-    // 8-row bands, give the same image and the same events.
+    // Bands of rows, each from its own list of cells in visibility order: 1 thread with the whole
+    // image as one band and 2 threads with 3-row bands (which cut cells' projections at other
+    // rows) give the same image and the same events.
     std::mt19937 rng(15);
     Volume volume = test::random_volume({8, 7, 9}, {1.0, 0.9, 1.1}, {0.0, 0.0, 0.0}, 41);
     for (Projection projection : {Projection::orthographic, Projection::perspective}) {
@@ -254,12 +255,12 @@ TEST(Table1, EveryAlgorithmGivesTheSameBitsForAnyThreadCount) {
             }
             Image images[2];
             std::int64_t steps[2];
+            std::vector<test::EventRecorder> events(2, test::EventRecorder(40, 40));
             for (int threads : {1, 2}) {
                 ProjectOptions options;
                 options.threads = threads;
-                options.band_rows = 8;
-                test::EventRecorder events(40, 40);
-                options.observer = &events;
+                options.band_rows = threads == 1 ? 40 : 3;
+                options.observer = &events[threads - 1];
                 Frame f = preset == Preset::coherent_projection
                               ? project_polygon_scan_conversion(spec, volume, options)
                               : project_volume_scan_conversion(spec, volume, options);
@@ -268,6 +269,16 @@ TEST(Table1, EveryAlgorithmGivesTheSameBitsForAnyThreadCount) {
             }
             EXPECT_EQ(steps[0], steps[1]) << to_string(preset);
             EXPECT_GT(steps[0], 0) << to_string(preset);
+            for (int y = 0; y < 40; ++y)
+                for (int x = 0; x < 40; ++x) {
+                    const auto &a = events[0].at(x, y), &b = events[1].at(x, y);
+                    ASSERT_EQ(a.size(), b.size()) << to_string(preset) << " pixel " << x << "," << y;
+                    for (size_t n = 0; n < a.size(); ++n) {
+                        ASSERT_EQ(a[n].cell, b[n].cell) << to_string(preset);
+                        ASSERT_EQ(a[n].t, b[n].t) << to_string(preset);
+                        ASSERT_EQ(a[n].absolute, b[n].absolute) << to_string(preset);
+                    }
+                }
             for (size_t n = 0; n < images[0].pixels.size(); ++n)
                 ASSERT_EQ(images[0].pixels[n], images[1].pixels[n]) << to_string(preset) << " pixel " << n;
         }
