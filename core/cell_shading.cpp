@@ -60,10 +60,20 @@ std::vector<std::array<int, 3>> triangulate(const ShadedPolygon &polygon, Polygo
         case Polygonalization::tri_diag_13:
             apex = 1 % n;
             break;
-        case Polygonalization::coherent:
+        case Polygonalization::coherent: {
+            // The thickest vertex. Thicknesses that are equal in exact arithmetic (a polygon of
+            // one visible face has constant thickness) differ by the rounding of t_back - t_front,
+            // a few ulps of the ray's t (2.2e-16 t each), which depend on the eye's distance and
+            // the screen position: a vertex must be thicker by more than 1e-13 of the largest t
+            // (450 ulps) to win, so such ties go to the first vertex whatever the rounding.
+            double t_scale = 0.0;
+            for (const ShadedVertex &v : polygon.vertices)
+                t_scale = std::max({t_scale, std::abs(v.t_front), std::abs(v.t_back)});
+            const double tie = 1e-13 * t_scale;
             for (int k = 1; k < n; ++k)
-                if (polygon.vertices[k].thickness > polygon.vertices[apex].thickness) apex = k;
+                if (polygon.vertices[k].thickness > polygon.vertices[apex].thickness + tie) apex = k;
             break;
+        }
         case Polygonalization::quad:
             break;
     }

@@ -1,5 +1,7 @@
 #include "gl/raycaster.h"
 
+#include <cmath>
+
 #include <shaders/shader_sources.h>
 
 #include <optional>
@@ -50,6 +52,13 @@ void render_raycast(const RenderSpec &spec, const Volume &volume, Frame &frame) 
     glUniform1f(glGetUniformLocation(p, "u_step"), float(algorithm.step));
     glUniform1i(glGetUniformLocation(p, "u_sampling_from_entry"),
                 algorithm.sampling_origin == SamplingOrigin::entry);
+    {
+        // The shader's orthographic t starts at the target's plane; the samples from the eye lie
+        // at k step from the eye plane, i.e. at -phase + k' step there (phase in double here).
+        const double distance = spec.view.target_distance();
+        glUniform1f(glGetUniformLocation(p, "u_eye_phase"),
+                    float(distance - algorithm.step * std::floor(distance / algorithm.step)));
+    }
     glUniform1f(glGetUniformLocation(p, "u_early_termination"),
                 algorithm.early_termination ? float(*algorithm.early_termination) : 2.0f);
     glUniform1i(glGetUniformLocation(p, "u_previous"), kPreviousUnit);

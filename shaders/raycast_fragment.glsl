@@ -15,14 +15,16 @@ uniform vec3 u_brick_lower, u_brick_upper;  // this pass's brick
 uniform vec3 u_texture_scale, u_texture_offset;
 uniform float u_step;
 uniform int u_sampling_from_entry;          // 1: t_0 = t_entry; 0: t_0 = 0 (the eye)
+uniform float u_eye_phase;                  // orthographic: D - step floor(D / step), D = |target - eye|
 uniform float u_early_termination;          // > 1: off
 uniform int u_has_previous;
 uniform sampler2D u_previous;
 
 out vec4 o_color;
 
-// [t0, t1] of the ray in the box, t0 clamped to 0; false if missed or empty (as core/view.cpp).
-bool intersect_box(vec3 o, vec3 d, vec3 lower, vec3 upper, out float t0, out float t1) {
+// [t0, t1] of the ray in the box, t0 clamped to t_min (the eye plane); false if missed or empty
+// (as core/view.cpp).
+bool intersect_box(vec3 o, vec3 d, vec3 lower, vec3 upper, float t_min, out float t0, out float t1) {
     t0 = -3.0e38;
     t1 = 3.0e38;
     for (int a = 0; a < 3; ++a) {
@@ -35,7 +37,7 @@ bool intersect_box(vec3 o, vec3 d, vec3 lower, vec3 upper, out float t0, out flo
         t0 = max(t0, min(ta, tb));
         t1 = min(t1, max(ta, tb));
     }
-    t0 = max(t0, 0.0);
+    t0 = max(t0, t_min);
     return t1 > t0;
 }
 
@@ -47,18 +49,26 @@ void main() {
     float sy = float(u_tile_origin.y + (u_tile_height - 1 - f.y)) + u_pixel_center;
     vec3 q = u_target + (sx - 0.5 * u_image_size.x) * u_pixel_size * u_right +
              (0.5 * u_image_size.y - sy) * u_pixel_size * u_upward;
+    // Orthographic rays are parametrised from q, on the plane through the target, and t here is
+    // the distance from the eye plane minus D = |target - eye|: float positions then carry an
+    // error of the volume's size times 2^-24, not of D (a far eye would move samples by D 2^-24).
     vec3 origin, dir;
+    float t_min, t0_eye;
     if (u_perspective != 0) {
         origin = u_eye;
         dir = normalize(q - u_eye);
+        t_min = 0.0;
+        t0_eye = 0.0;
     } else {
         dir = u_direction;
-        origin = q - u_target_distance * u_direction;
+        origin = q;
+        t_min = -u_target_distance;
+        t0_eye = -u_eye_phase;  // a multiple of the step from the eye plane, near q
     }
     float t_entry, t_exit, b_entry, b_exit;
-    if (!intersect_box(origin, dir, u_box_lower, u_box_upper, t_entry, t_exit)) return;
-    if (!intersect_box(origin, dir, u_brick_lower, u_brick_upper, b_entry, b_exit)) return;
-    float t0 = u_sampling_from_entry != 0 ? t_entry : 0.0;
+    if (!intersect_box(origin, dir, u_box_lower, u_box_upper, t_min, t_entry, t_exit)) return;
+    if (!intersect_box(origin, dir, u_brick_lower, u_brick_upper, t_min, b_entry, b_exit)) return;
+    float t0 = u_sampling_from_entry != 0 ? t_entry : t0_eye;
     float lo = max(t_entry, b_entry), hi = min(t_exit, b_exit);
     // The first k with t_k >= lo (ceil, then corrected for rounding).
     int k = int(max(0.0, ceil((lo - t0) / u_step)));
