@@ -83,6 +83,36 @@ TEST(ThresholdMetric, NotReachedIsNaN) {
     EXPECT_EQ(metric.summary()["not_reached"], 4);
 }
 
+TEST(ThresholdMetric, ThresholdsExactlyZeroAndOne) {
+    // a >= 0 holds after every step, zero-alpha ones too: reached at the first step. a >= 1 holds
+    // only once the accumulated alpha is exactly 1: never on a slab of alpha 0.3 (float "over" stops
+    // one step of 2^-24 below 1: (1 - a) 0.3 is below half that step), and at the opaque step of a
+    // stream that reaches one (alpha exactly 1 makes the accumulation exactly 1).
+    ThresholdMetric zero(0, Condition::parse("a >= 0", "test"), ThresholdOn::accumulated, 2, 1);
+    const PixelStream empty = make_slab_stream(0, 0, 4, 1.0, 0.5, glm::vec4(1.0f, 1.0f, 1.0f, 0.0f));
+    for (const CompositeEvent &e : empty.events) zero.on_step(e);
+    ASSERT_TRUE(zero.reached(0, 0));
+    EXPECT_EQ(zero.cells().at(0, 0), 1.0f);
+    EXPECT_NEAR(zero.eye_distance().at(0, 0), 1.5, 1e-6);
+
+    ThresholdMetric one(1, Condition::parse("a >= 1", "test"), ThresholdOn::accumulated, 2, 1);
+    const PixelStream slab = make_slab_stream(0, 0, 400, 0.0, 0.25, glm::vec4(1.0f, 0.5f, 0.25f, 0.3f));
+    ASSERT_LT(slab.composite.a, 1.0f);
+    for (const CompositeEvent &e : slab.events) one.on_step(e);
+    EXPECT_FALSE(one.reached(0, 0));
+    const PixelStream opaque = make_pixel_stream(1, 0, 0.0,
+                                                 {StepSpec{{0, 0, 0}, 0.0, 0.5, glm::vec4(1.0f, 1.0f, 1.0f, 0.3f)},
+                                                  StepSpec{{1, 0, 0}, 0.5, 1.0, glm::vec4(1.0f, 1.0f, 1.0f, 1.0f)},
+                                                  StepSpec{{2, 0, 0}, 1.0, 1.5, glm::vec4(1.0f, 1.0f, 1.0f, 0.5f)}});
+    for (const CompositeEvent &e : opaque.events) one.on_step(e);
+    ASSERT_TRUE(one.reached(1, 0));
+    EXPECT_EQ(one.cells().at(1, 0), 2.0f);
+    EXPECT_NEAR(one.eye_distance().at(1, 0), 1.0, 1e-6);
+    for (const ThresholdMetric *m : {&zero, &one})
+        for (const Layer *layer : {&m->cells(), &m->eye_distance(), &m->volume_distance()})
+            for (float v : layer->values) EXPECT_TRUE(std::isnan(v) || std::isfinite(v));  // NaN: not reached
+}
+
 TEST(ThresholdMetric, OnSampleTestsTheStepsOwnRgba) {
     // Sample alphas 0.4, 0.4, 0.4, 0.6: the accumulated alpha is 0.4, 0.64, ... (reaches 0.5 at step
     // 2); the sample alpha first reaches 0.5 at step 4.
