@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "gl/edge_distance.h"
 #include "gl/render_gl.h"
 #include "gl/texture_slicing.h"
@@ -49,7 +50,8 @@ RenderSpec gl_spec(Preset preset, const Volume &volume, const TransferFunction &
 // GL against the software base with the rules verify uses (top_left for the rasterized presets),
 // within the bound of gl/expected_differences.txt: raycast 1e-4; slicing 1e-3 beyond 1/32 pixel
 // of every slice polygon edge; coherent projection 0.05; splatting 1e-3.
-void expect_within_bounds(const RenderSpec &spec, const Volume &volume, const std::string &what) {
+void expect_within_bounds(const RenderSpec &spec, const Volume &volume, const std::string &what,
+                          double float_bound = 0.0) {
     Frame gl = render_gl(spec, volume);
     for (const glm::vec4 &p : gl.image.pixels)
         for (int c = 0; c < 4; ++c)
@@ -69,9 +71,9 @@ void expect_within_bounds(const RenderSpec &spec, const Volume &volume, const st
             for (int c = 0; c < 4; ++c)
                 worst = std::max(worst, double(std::abs(gl.image.pixels[n][c] - software.image.pixels[n][c])));
     }
-    const double bound = preset == Preset::raycast               ? 1e-4
-                         : preset == Preset::coherent_projection ? 0.05
-                                                                 : 1e-3;
+    const double bound = std::max(float_bound, preset == Preset::raycast               ? 1e-4
+                                               : preset == Preset::coherent_projection ? 0.05
+                                                                                       : 1e-3);
     EXPECT_LE(worst, bound) << what;
 }
 
@@ -119,6 +121,54 @@ TEST(GlExtremes, EdgeOnViewsFarEyesAndOnePixel) {
         RenderSpec one = gl_spec(preset, volume, small_transfer_function(), kOblique, 1);
         expect_within_bounds(one, volume, std::string(to_string(preset)) + " 1 x 1");
     }
+}
+
+TEST(GlExtremes, StepsVolumesLargestImagesAndEarlyTermination) {
+    DVR_REQUIRE_SOME_GL_CONTEXT();
+    Volume volume = small_volume();
+    // Steps of 1e-3 (about 8e3 samples per ray) and of 100: both sides composite in float32, so
+    // their roundings may differ by up to n 2^-24 each, 2 n 2^-24 together (n the samples per ray).
+    for (Preset preset : {Preset::raycast, Preset::volume_texture})
+        for (double step : {1e-3, 100.0}) {
+            RenderSpec spec = gl_spec(preset, volume, small_transfer_function(), kOblique);
+            spec.algorithm.step = step;
+            const double n = 9.0 / step;  // the box diagonal is below 9
+            expect_within_bounds(spec, volume, std::string(to_string(preset)) + " step " + std::to_string(step),
+                                 2.0 * n * std::ldexp(1.0, -24));
+        }
+    // One cell (2 x 2 x 2), and the largest width and height a spec accepts.
+    Volume cell = small_volume();
+    cell.dims = {2, 2, 2};
+    cell.values = {0.1f, 0.9f, 0.4f, 0.7f, 0.3f, 0.8f, 0.5f, 0.2f};
+    cell.update_range();
+    for (Preset preset : kGlPresets) {
+        expect_within_bounds(gl_spec(preset, cell, small_transfer_function(), kOblique), cell,
+                             std::string(to_string(preset)) + " 2x2x2");
+        for (glm::ivec2 size : {glm::ivec2(16384, 1), glm::ivec2(1, 16384)}) {
+            RenderSpec spec = gl_spec(preset, volume, small_transfer_function(), kOblique);
+            spec.view.width = size.x;
+            spec.view.height = size.y;
+            // The box across the longer side, so the one row or column crosses it.
+            spec.view.extent *= double(size.y) / double(std::max(size.x, size.y));
+            spec.view.finalize();
+            expect_within_bounds(spec, volume, std::string(to_string(preset)) + " " + std::to_string(size.x) + " x " +
+                                                   std::to_string(size.y));
+        }
+    }
+    // Early termination at exactly 1: the ray caster stops only at alpha 1, the same bits as without
+    // it; slicing cannot stop a pixel (blending has no exit) and says so.
+    for (double opacity : {0.4, 1.0}) {
+        TransferFunction tf({{0.0, kRgb, opacity}, {1.0, kRgb, opacity}}, 1.0);
+        RenderSpec spec = gl_spec(Preset::raycast, volume, tf, kOblique);
+        Frame plain = render_gl(spec, volume);
+        spec.algorithm.early_termination = 1.0;
+        Frame stopped = render_gl(spec, volume);
+        for (size_t n = 0; n < plain.image.pixels.size(); ++n)
+            ASSERT_EQ(plain.image.pixels[n], stopped.image.pixels[n]) << "opacity " << opacity;
+    }
+    RenderSpec slicing = gl_spec(Preset::volume_texture, volume, small_transfer_function(), kOblique);
+    slicing.algorithm.early_termination = 1.0;
+    EXPECT_THROW(render_gl(slicing, volume), InputError);
 }
 
 }  // namespace
