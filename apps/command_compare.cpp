@@ -123,6 +123,7 @@ int compare(const CompareOptions &options) {
     if (options.fail_percent < 0.0 || options.fail_percent > 100.0) {
         throw_input_error("--failpercent", "{} is not a percentage in [0, 100]", options.fail_percent);
     }
+    const OutputDirectoryLock lock(options.output_dir, "report.json", "comparison");  // before any rendering
     const Side a = load_side(options.a, options.threads);
     const Side b = load_side(options.b, options.threads);
 

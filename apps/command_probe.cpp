@@ -171,7 +171,8 @@ int probe(const ProbeOptions &options) {
     const bool by_pixel = options.pixel.size() == 2, by_cell = options.cell.size() == 3;
     if (by_pixel == by_cell)
         throw_input_error("dvrcompare probe", "give exactly one of --pixel X,Y and --cell I,J,K");
-    check_output_directory(options.output_dir, "probe.json", "probe");  // before the rendering, not after
+    // Checked and locked before the rendering, not after: a second writer fails at once.
+    const OutputDirectoryLock lock(options.output_dir, "probe.json", "probe");
     RenderSpec spec = parse_spec_file(options.spec);
     // The probe is added to whatever the spec already asks for; its results are the last entries.
     const int pixel_index = static_cast<int>(spec.metrics.pixel_probe.size());

@@ -1,5 +1,6 @@
 // dvrcompare render SPEC -o DIR: one rendering into a render directory.
 #include "apps/commands.h"
+#include "compare/output_directory.h"
 #include "compare/render_job.h"
 
 #include "core/spec.h"
@@ -15,6 +16,8 @@ namespace dvr::cli {
 int render(const RenderOptions &options) {
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
+    // Checked and locked before the rendering: a second render into the same directory fails at once.
+    const OutputDirectoryLock lock(options.output_dir, "render.json", "render");
     RenderSpec spec = parse_spec_file(options.spec);
     const Volume volume = load_volume(spec.volume);
     const auto loaded = clock::now();

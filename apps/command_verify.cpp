@@ -179,7 +179,7 @@ std::string make_html(const json &report, const std::vector<std::string> &summar
 }  // namespace
 
 int verify(const VerifyOptions &options) {
-    check_output_directory(options.output_dir, "verify.json", "verify");
+    const OutputDirectoryLock lock(options.output_dir, "verify.json", "verify");  // before any rendering
     // Parsed first: a broken list is an error before any rendering.
     std::vector<gl::ExpectedDifference> expected_list = gl::expected_differences();
     if (!options.expected_differences.empty()) {

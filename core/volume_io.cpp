@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/file_stamp.h"
 #include "core/generators.h"
 
 namespace dvr {
@@ -563,11 +564,17 @@ Volume load_volume(const VolumeSpec &spec, LoadReport *report) {
     }
     if (spec.path.empty()) throw_input_error("volume", "neither path nor generator is given");
     const std::string name = lowercase(fs::path(spec.path).filename().string());
+    // Each file is stamped before and after it is read (core/file_stamp.h): a file that changes
+    // meanwhile is an error, not a volume made of two versions. A missing file is left to the
+    // loaders, whose messages say what was expected.
+    std::error_code ec;
+    const bool exists = fs::exists(spec.path, ec);
+    auto unchanged = [&](auto &&read) { return exists ? read_unchanged(spec.path, read) : read(); };
     if (ends_with(name, ".nrrd") || ends_with(name, ".nhdr"))
-        return load_nrrd(spec.path, spec.non_finite, report);
+        return unchanged([&] { return load_nrrd(spec.path, spec.non_finite, report); });
     if (ends_with(name, ".nii") || ends_with(name, ".nii.gz"))
-        return load_nifti(spec.path, spec.non_finite, report);
-    if (ends_with(name, ".raw")) return load_raw(spec, report);
+        return unchanged([&] { return load_nifti(spec.path, spec.non_finite, report); });
+    if (ends_with(name, ".raw")) return unchanged([&] { return load_raw(spec, report); });
     throw_input_error(spec.path,
                       "unknown volume file extension; expected .nrrd, .nhdr, .nii, .nii.gz or .raw");
 }

@@ -34,7 +34,7 @@ int entries_naming(const fs::path &dir, const std::string &name) {
     int n = 0;
     for (const auto &e : fs::directory_iterator(dir)) {
         const std::string f = e.path().filename().string();
-        if (f == name || f.rfind("." + name + ".", 0) == 0) ++n;
+        if (f == name || f.rfind(std::string(".").append(name).append("."), 0) == 0) ++n;
     }
     return n;
 }
