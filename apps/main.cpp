@@ -77,7 +77,8 @@ int main(int argc, char **argv) {
         return app.exit(e) == 0 ? 0 : 2;
     }
     dvr::set_cost_budget(budget);
-    dvr::install_cancellation_handlers();
+    // `info` never polls the flag: there Ctrl-C keeps its default action and ends the process.
+    if (!*info_cmd) dvr::install_cancellation_handlers();
     try {
         if (*render_cmd) return dvr::cli::render(render);
         if (*info_cmd) return dvr::cli::info(info);
