@@ -32,8 +32,8 @@ struct CostEstimate {
 CostEstimate estimate_cost(const RenderSpec &spec, const Volume &volume);
 
 struct CostBudget {
-    // Composite steps or fragments. 5e9 is 10 to 20 minutes of the software base on this project's
-    // 2-core machine (docs/reliability.md); the bundled examples ask for at most 2.7e7.
+    // Composite steps or fragments. 5e9 is about a quarter of an hour of the software base on this
+    // project's 2 shared cores (docs/reliability.md); the bundled examples ask for at most 2.7e7.
     double work = 5e9;
     double memory_bytes = 0.0;  // 0: what the machine has now (available_memory_bytes)
     bool force = false;         // render whatever the estimate

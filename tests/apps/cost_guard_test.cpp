@@ -55,7 +55,20 @@ TEST(CostGuardCommand, BudgetRefusesAndForceRenders) {
     EXPECT_EQ(r.status, 2) << r.output;
 }
 
+// AddressSanitizer reserves terabytes of address space for its shadow memory: a sanitized
+// dvrcompare cannot start under an address-space limit at all.
+#if defined(__SANITIZE_ADDRESS__)
+#define DVR_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DVR_ADDRESS_SANITIZER 1
+#endif
+#endif
+
 TEST(CostGuardCommand, MemoryOverWhatTheProcessMayAllocateIsRefused) {
+#ifdef DVR_ADDRESS_SANITIZER
+    GTEST_SKIP() << "an address-space limit and AddressSanitizer's shadow memory do not mix";
+#endif
     const fs::path dir = fs::path(DVR_BINARY_DIR) / "cost_guard_memory_test";
     fs::remove_all(dir);
     // 4096 x 4096 with 3 thresholds (9 layers): the guard estimates about 1.9 GiB (measured peak
