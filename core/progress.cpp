@@ -55,7 +55,9 @@ struct ProgressRegistry {
     std::condition_variable wake;
     std::vector<Progress *> active;
     std::thread drawer;
-    bool stop = false;
+    // Each drawing thread runs while the generation it started with is current; a new outermost
+    // Progress starts a new generation, so a thread being joined never sees its stop undone.
+    std::uint64_t generation = 0;
     bool drawn = false;  // something is on the line now
     ProgressDisplay display = display_from_environment();
 
@@ -81,8 +83,8 @@ struct ProgressRegistry {
             p->active_ = true;
             if (active.size() != 1 || !wants_drawing()) return;
             if (drawer.joinable()) finished = std::move(drawer);  // a drawer that has already stopped
-            stop = false;
-            drawer = std::thread([this] { draw_loop(); });
+            const std::uint64_t g = ++generation;
+            drawer = std::thread([this, g] { draw_loop(g); });
         }
         if (finished.joinable()) finished.join();
     }
@@ -95,18 +97,18 @@ struct ProgressRegistry {
             p->active_ = false;
             active.erase(std::find(active.begin(), active.end(), p));
             if (!active.empty()) return;
-            stop = true;
+            ++generation;
             to_join = std::move(drawer);
         }
         wake.notify_all();
         if (to_join.joinable()) to_join.join();
     }
 
-    void draw_loop() {
+    void draw_loop(std::uint64_t g) {
         std::unique_lock lock(mutex);
-        while (!stop) {
+        while (generation == g) {
             wake.wait_for(lock, std::chrono::duration<double>(display.refresh_seconds));
-            if (stop || active.empty()) break;
+            if (generation != g || active.empty()) break;
             const Progress &outer = *active.front();
             const auto now = std::chrono::steady_clock::now();
             const double elapsed = std::chrono::duration<double>(now - outer.start_).count();

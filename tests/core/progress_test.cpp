@@ -97,6 +97,33 @@ TEST(Progress, DrawsNothingWhenStderrIsNotATerminal) {
     EXPECT_EQ(err, "");
 }
 
+TEST(Progress, StartsAndFinishesFromManyThreadsWhileDrawing) {
+    // Outermost Progress objects come and go on several threads at once while the line is drawn
+    // (into a captured stderr): every drawing thread is joined, none is left running.
+    dvr::ProgressDisplay saved = dvr::progress_display();
+    dvr::ProgressDisplay busy;
+    busy.mode = dvr::ProgressDisplay::Mode::always;
+    busy.delay_seconds = 0.0;
+    busy.refresh_seconds = 0.001;
+    dvr::set_progress_display(busy);
+    testing::internal::CaptureStderr();
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 6; ++t)
+        threads.emplace_back([] {
+            for (int n = 0; n < 100; ++n) {
+                dvr::Progress progress("busy", 10);
+                dvr::Progress::Phase phase(progress, "phase");
+                progress.advance(5);
+                if (n % 10 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            }
+        });
+    for (std::thread &t : threads) t.join();
+    const std::string err = testing::internal::GetCapturedStderr();
+    dvr::set_progress_display(saved);
+    EXPECT_NE(err.find("busy"), std::string::npos);  // it did draw
+    EXPECT_EQ(err.substr(err.size() - 4), "\r\x1b[K");  // and cleared the line last
+}
+
 TEST(Cancellation, FlagIsSetReadAndCleared) {
     dvr::reset_cancellation();
     EXPECT_FALSE(dvr::cancellation_requested());
