@@ -176,14 +176,34 @@ glm::dvec3 local_point(const Ray &ray, double t, const CellBox &box) {
     return glm::clamp((p - lower) / size, glm::dvec3(0.0), glm::dvec3(1.0));
 }
 
+namespace {
+
+// local_point(ray, t, box) on a face: the face's own coordinate is exactly its side, the other two
+// computed as local_point does (the same operations, so the same bits), without the division
+// whose result would be overwritten.
+glm::dvec3 local_point_on_face(const Ray &ray, double t, int face, const CellBox &box) {
+    const int own = face_axis(face);
+    glm::dvec3 local;
+    for (int a = 0; a < 3; ++a) {
+        if (a == own) {
+            local[a] = face_side(face);
+            continue;
+        }
+        const double lower = box.planes[2 * a], size = box.planes[2 * a + 1] - lower;
+        const double p = ray.origin[a] + t * ray.direction[a];
+        local[a] = glm::clamp((p - lower) / size, 0.0, 1.0);
+    }
+    return local;
+}
+
+}  // namespace
+
 FrontBack front_back(const Ray &ray, int front_face, int back_face, const CellBox &box) {
     FrontBack fb;
     fb.t_front = face_t(ray, front_face, box);
     fb.t_back = face_t(ray, back_face, box);
-    fb.local_front = local_point(ray, fb.t_front, box);
-    fb.local_back = local_point(ray, fb.t_back, box);
-    fb.local_front[face_axis(front_face)] = face_side(front_face);
-    fb.local_back[face_axis(back_face)] = face_side(back_face);
+    fb.local_front = local_point_on_face(ray, fb.t_front, front_face, box);
+    fb.local_back = local_point_on_face(ray, fb.t_back, back_face, box);
     return fb;
 }
 

@@ -50,6 +50,13 @@ class Classifier {
         return {glm::vec<3, Real>(c), c.a};
     }
 
+    // classify(f) for f in the range TransferFunction::float_piece(lo, hi) was given `piece`
+    // for: the same bits without the search for the piece.
+    Sample<float> classify_in_piece(float f, int piece) const {
+        glm::vec4 c = tf_->evaluate_in_piece(f, piece);
+        return {glm::vec3(c), c.a};
+    }
+
   private:
     const TransferFunction *tf_;
     Interpolation interpolation_;

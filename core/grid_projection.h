@@ -9,6 +9,9 @@
 
 #include <glm/glm.hpp>
 
+#include <cstddef>
+#include <vector>
+
 namespace dvr {
 
 class GridProjection {
@@ -23,6 +26,9 @@ class GridProjection {
                 p[a] += volume.spacing[a];
                 ScreenPoint s = view.project(p);
                 axis_[a] = glm::dvec3(s.x, s.y, s.view_depth) - base_;
+                // double(n) * axis_[a] for every grid index: the products the map would form.
+                steps_[a].resize(static_cast<std::size_t>(volume.dims[a]) + 1);
+                for (int n = 0; n <= volume.dims[a]; ++n) steps_[a][n] = double(n) * axis_[a];
             }
         }
     }
@@ -30,17 +36,24 @@ class GridProjection {
     // Screen position (x, y) and view depth dot(p - eye, d) (z) of grid point (i, j, k). A cell
     // with a corner at depth <= 0 reaches behind the eye plane (orthographic views too).
     glm::dvec3 operator()(int i, int j, int k) const {
-        if (orthographic_) return base_ + ((double(i) * axis_[0] + double(j) * axis_[1]) + double(k) * axis_[2]);
+        if (orthographic_) {
+            if (in_table(0, i) && in_table(1, j) && in_table(2, k))
+                return base_ + ((steps_[0][i] + steps_[1][j]) + steps_[2][k]);
+            return base_ + ((double(i) * axis_[0] + double(j) * axis_[1]) + double(k) * axis_[2]);
+        }
         ScreenPoint s = view_->project(volume_->grid_point(i, j, k));
         return {s.x, s.y, s.view_depth};
     }
 
   private:
+    bool in_table(int a, int n) const { return n >= 0 && static_cast<std::size_t>(n) < steps_[a].size(); }
+
     const View *view_;
     const Volume *volume_;
     bool orthographic_ = true;
     glm::dvec3 base_{0.0};
     glm::dvec3 axis_[3]{};
+    std::vector<glm::dvec3> steps_[3];  // orthographic: steps_[a][n] = n * axis_[a]
 };
 
 }  // namespace dvr

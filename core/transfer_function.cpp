@@ -87,6 +87,20 @@ glm::vec4 TransferFunction::evaluate(float f) const {
     return values_f_[i] + slopes_f_[i] * (f - scalars_f_[i]);
 }
 
+int TransferFunction::float_piece(float lo, float hi) const {
+    const int n = static_cast<int>(scalars_f_.size());
+    if (n == 0 || !(lo <= hi)) return kNoPiece;
+    const float margin = std::ldexp(std::max(std::abs(lo), std::abs(hi)), -18);
+    const float a = lo - margin, b = hi + margin;
+    if (!std::isfinite(a) || !std::isfinite(b)) return kNoPiece;
+    // As evaluate(float): i = the last point with scalar <= a; every f in [a, b] finds the same i
+    // when b is below the next point.
+    int i = -1;
+    while (i + 1 < n && scalars_f_[i + 1] <= a) ++i;
+    if (i + 1 < n && !(b < scalars_f_[i + 1])) return kNoPiece;
+    return i;
+}
+
 double TransferFunction::extinction_of_opacity(double o) const {
     if (o >= 1.0) return std::numeric_limits<double>::infinity();
     return -std::log1p(-o) / unit_;

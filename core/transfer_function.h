@@ -30,6 +30,20 @@ class TransferFunction {
     glm::dvec4 evaluate(double f) const;
     glm::vec4 evaluate(float f) const;
 
+    // The piece of evaluate(float) that holds for every scalar in [lo, hi] widened by 2^-18 of
+    // max(|lo|, |hi|) (far more than the float rounding of a trilinear interpolation of values in
+    // [lo, hi], about 10 ulp), or kNoPiece when that range reaches a control point (or is NaN).
+    // -1 is the constant below the first point, size - 1 the constant from the last. A renderer
+    // finds it once per cell from the corner range and then skips the search per sample.
+    static constexpr int kNoPiece = std::numeric_limits<int>::min();
+    int float_piece(float lo, float hi) const;
+    // evaluate(f) for f in the range float_piece was given: the same arithmetic, the same bits.
+    glm::vec4 evaluate_in_piece(float f, int piece) const {
+        if (piece < 0) return values_f_.front();
+        if (piece + 1 >= static_cast<int>(scalars_f_.size())) return values_f_.back();
+        return values_f_[piece] + slopes_f_[piece] * (f - scalars_f_[piece]);
+    }
+
     // Extinction per world unit for a unit-slab opacity o: -ln(1 - o) / unit; +inf for o = 1.
     double extinction_of_opacity(double o) const;
     // The opacity of a segment of length L for a unit-slab opacity o: 1 - (1 - o)^(L / unit),

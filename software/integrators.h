@@ -24,6 +24,9 @@ struct Fragment {
     glm::ivec3 cell{0};
     const CellBox *box = nullptr;
     const CellCorners *corners = nullptr;
+    // Data interpolation: the transfer-function piece holding over the cell's corner range
+    // (TransferFunction::float_piece), or kNoPiece (then each sample searches for its piece).
+    int tf_piece = TransferFunction::kNoPiece;
 };
 
 // The step of one point sample standing for [t, t + spacing) along the ray, its opacity corrected
@@ -85,7 +88,9 @@ class RegularSampling {
             double t = t0 + kf * dt;
             if (!(t < fb.t_back)) break;
             glm::vec3 p(fb.local_front + ((t - fb.t_front) * inv_span) * dl);
-            Sample<float> s = classifier_.at(*f.corners, p);
+            Sample<float> s = f.tf_piece != TransferFunction::kNoPiece
+                                  ? classifier_.classify_in_piece(trilinear(f.corners->values, p), f.tf_piece)
+                                  : classifier_.at(*f.corners, p);
             if (!emit(point_sample_step(t, dt, s, float(length), unit_))) return;
         }
     }

@@ -218,11 +218,19 @@ class VolumeScanConversion {
         const int W = view_.width;
         const PixelRect clip{0, band * rows, W, std::min(view_.height, (band + 1) * rows)};
         std::vector<PixelState<Acc>> pixels(size_t(W) * (clip.y1 - clip.y0));
+        // Each pixel's ray, made once per band instead of once per fragment (the same bits).
+        thread_local std::vector<Ray> rays;
+        if constexpr (!std::is_same_v<Integrator, PolygonShading>) {
+            rays.resize(pixels.size());
+            for (int y = clip.y0; y < clip.y1; ++y)
+                for (int x = 0; x < W; ++x) rays[size_t(y - clip.y0) * W + x] = view_.pixel_ray(x, y);
+        }
         CellCorners corners;
         CellProjection projection;
         // Progress in batches of cells: one atomic add per batch, not per cell.
         constexpr std::int64_t kProgressBatch = 64;
         std::int64_t pending = 0;
+        const bool data_interpolation = classifier_.interpolation() == Interpolation::data;
 
         for (std::uint32_t linear : bins_[band]) {
             if (cancellation_requested()) return;  // render() throws Cancelled
@@ -234,6 +242,15 @@ class VolumeScanConversion {
             load_corners(c, corners.values);
             if (classifier_.interpolation() == Interpolation::color) classifier_.classify_corners(corners);
             CellBox box = cell_box(volume_, c);
+            int tf_piece = TransferFunction::kNoPiece;
+            if (data_interpolation) {
+                float lo = corners.values[0], hi = corners.values[0];
+                for (int n = 1; n < 8; ++n) {
+                    lo = std::min(lo, corners.values[n]);
+                    hi = std::max(hi, corners.values[n]);
+                }
+                tf_piece = classifier_.transfer_function().float_piece(lo, hi);
+            }
 
             bool near = false;
             std::array<glm::dvec2, kCellCorners> cs;
@@ -251,7 +268,7 @@ class VolumeScanConversion {
                 if constexpr (std::is_same_v<Integrator, PolygonShading>) continue;
                 if (!grid_.orthographic()) {
                     if constexpr (!std::is_same_v<Integrator, PolygonShading>)
-                        render_near_cell(c, box, corners, clip, pixels, stats);
+                        render_near_cell(c, box, corners, tf_piece, clip, rays, pixels, stats);
                     continue;
                 }
             }
@@ -280,7 +297,7 @@ class VolumeScanConversion {
             if constexpr (std::is_same_v<Integrator, PolygonShading>) {
                 polygon_scan_conversion(c, box, corners, projection, clip, pixels, stats);
             } else {
-                volume_scan_conversion(c, box, corners, projection, clip, pixels, stats);
+                volume_scan_conversion(c, box, corners, tf_piece, projection, clip, rays, pixels, stats);
             }
         }
         progress.advance(pending);
@@ -292,9 +309,10 @@ class VolumeScanConversion {
 
     // Procedure composite sub-volume: scan convert each projected polygon and integrate between the
     // front and back points at every covered pixel.
-    void volume_scan_conversion(const glm::ivec3 &c, const CellBox &box, const CellCorners &corners,
+    void volume_scan_conversion(const glm::ivec3 &c, const CellBox &box, const CellCorners &corners, int tf_piece,
                                 const CellProjection &projection, const PixelRect &clip,
-                                std::vector<PixelState<Acc>> &pixels, BandStats &stats) const {
+                                const std::vector<Ray> &rays, std::vector<PixelState<Acc>> &pixels,
+                                BandStats &stats) const {
         const int W = view_.width;
         thread_local std::vector<Span> spans;
         thread_local std::vector<glm::dvec2> polygon;
@@ -306,9 +324,10 @@ class VolumeScanConversion {
                 scan_.spans(polygon, clip, spans);
                 for (const Span &s : spans)
                     for (int x = s.x_begin; x < s.x_end; ++x) {
-                        PixelState<Acc> &px = pixels[size_t(s.y - clip.y0) * W + x];
+                        const size_t at = size_t(s.y - clip.y0) * W + x;
+                        PixelState<Acc> &px = pixels[at];
                         if (px.terminated) continue;
-                        Ray ray = view_.pixel_ray(x, s.y);
+                        const Ray &ray = rays[at];
                         FrontBack fb = front_back(ray, poly.front_face, poly.back_face, box);
                         if (!(fb.t_front >= 0.0)) {
                             // An orthographic cell cut by the eye plane: only t >= 0 counts.
@@ -316,7 +335,7 @@ class VolumeScanConversion {
                             fb.t_front = 0.0;
                             fb.local_front = local_point(ray, 0.0, box);
                         }
-                        composite_fragment(x, s.y, ray, fb, c, box, corners, px, stats);
+                        composite_fragment(x, s.y, ray, fb, c, box, corners, tf_piece, px, stats);
                     }
             }
         }
@@ -436,14 +455,16 @@ class VolumeScanConversion {
 
     // A cell reaching behind the eye plane (perspective): its projection is unbounded, so each
     // pixel's ray is clipped against the cell's box directly.
-    void render_near_cell(const glm::ivec3 &c, const CellBox &box, const CellCorners &corners, const PixelRect &clip,
+    void render_near_cell(const glm::ivec3 &c, const CellBox &box, const CellCorners &corners, int tf_piece,
+                          const PixelRect &clip, const std::vector<Ray> &rays,
                           std::vector<PixelState<Acc>> &pixels, BandStats &stats) const {
         Box b{box.lower(), box.upper()};
         for (int y = clip.y0; y < clip.y1; ++y)
             for (int x = clip.x0; x < clip.x1; ++x) {
-                PixelState<Acc> &px = pixels[size_t(y - clip.y0) * view_.width + x];
+                const size_t at = size_t(y - clip.y0) * view_.width + x;
+                PixelState<Acc> &px = pixels[at];
                 if (px.terminated) continue;
-                Ray ray = view_.pixel_ray(x, y);
+                const Ray &ray = rays[at];
                 // A ray on a face plane belongs to one of the two cells sharing it, as the fill
                 // rule gives it to one of two projected polygons sharing an edge.
                 if (!owns_ray_on_face_planes(view_, ray, box)) continue;
@@ -454,12 +475,12 @@ class VolumeScanConversion {
                 fb.t_back = iv->t_exit;
                 fb.local_front = local_point(ray, fb.t_front, box);
                 fb.local_back = local_point(ray, fb.t_back, box);
-                composite_fragment(x, y, ray, fb, c, box, corners, px, stats);
+                composite_fragment(x, y, ray, fb, c, box, corners, tf_piece, px, stats);
             }
     }
 
     void composite_fragment(int x, int y, const Ray &ray, const FrontBack &fb, const glm::ivec3 &c,
-                            const CellBox &box, const CellCorners &corners, PixelState<Acc> &px,
+                            const CellBox &box, const CellCorners &corners, int tf_piece, PixelState<Acc> &px,
                             BandStats &stats) const {
         ++stats.fragments;
         if (!px.has_entry) {
@@ -476,6 +497,7 @@ class VolumeScanConversion {
         f.cell = c;
         f.box = &box;
         f.corners = &corners;
+        f.tf_piece = tf_piece;
         if (need_cells_) {
             if (px.cells_entered == 0) {
                 px.last_cell = traversal_.cell_at(ray, px.t_entry);

@@ -34,6 +34,38 @@ struct Vertex {
 
 bool upper_first(const Edge &e) { return e.yt < e.yb || (e.yt == e.yb && e.xt <= e.xb); }
 
+// Polygons of at most this many vertices (the projected cell faces: at most 6) take the small path:
+// per row, the crossings of the edges active on it (row_begin <= row < row_end) sorted by
+// insertion. That is the set the active edge table holds, crossed by the same expression and
+// sorted the same, so the spans are the same; only the table's sort and upkeep go.
+constexpr size_t kSmallPolygon = 8;
+
+template <typename Crossing>
+void small_polygon_spans(const std::vector<Edge> &edges, const PixelRect &clip, Crossing &&crossing,
+                         std::vector<Span> &out) {
+    int first = clip.y1, last = clip.y0;
+    for (const Edge &e : edges) {
+        first = std::min(first, e.row_begin);
+        last = std::max(last, e.row_end);
+    }
+    for (int row = first; row < last; ++row) {
+        std::int64_t xs[kSmallPolygon];
+        int m = 0;
+        for (const Edge &e : edges) {
+            if (e.row_begin > row || e.row_end <= row) continue;
+            const std::int64_t x = crossing(e, row);
+            int at = m++;
+            for (; at > 0 && x < xs[at - 1]; --at) xs[at] = xs[at - 1];
+            xs[at] = x;
+        }
+        for (int k = 0; k + 1 < m; k += 2) {
+            std::int64_t b = std::max<std::int64_t>(xs[k], clip.x0);
+            std::int64_t e = std::min<std::int64_t>(xs[k + 1], clip.x1);
+            if (b < e) out.push_back({row, int(b), int(e)});
+        }
+    }
+}
+
 }  // namespace
 
 int polygon_row_crossings(const std::vector<glm::dvec2> &polygon, double y, RowCrossing (&out)[2]) {
@@ -110,15 +142,31 @@ void ScanConverter::spans(const std::vector<glm::dvec2> &polygon, const PixelRec
         }
         if (e.row_begin < e.row_end) table.push_back(e);
     }
+    // Crossings are clamped to one pixel beyond the clip: the order, hence the clipped spans, is
+    // unchanged, and a float crossing far off screen fits the integer.
+    const double lo = double(clip.x0) - 1.0, hi = double(clip.x1) + 1.0;
+    auto crossing = [&](const Edge &e, int row) -> std::int64_t {
+        if (e.fixed) {
+            const std::int64_t yc = std::int64_t(row) * kSubpixelScale + ic;
+            std::int64_t den = e.iyb - e.iyt;
+            std::int64_t num = (e.ixt - ic) * den + (yc - e.iyt) * (e.ixb - e.ixt);
+            std::int64_t x = ceil_div(num, kSubpixelScale * den);  // first pixel with centre >= x
+            return std::clamp<std::int64_t>(x, std::int64_t(lo), std::int64_t(hi));
+        }
+        const double yc = row + c;
+        double x = e.xt + (yc - e.yt) * (e.xb - e.xt) / (e.yb - e.yt);
+        return std::int64_t(std::clamp(std::ceil(x - c), lo, hi));
+    };
+    if (n <= kSmallPolygon) {
+        small_polygon_spans(table, clip, crossing, out);
+        return;
+    }
     std::sort(table.begin(), table.end(), [](const Edge &l, const Edge &r) { return l.row_begin < r.row_begin; });
     thread_local std::vector<const Edge *> active;
     thread_local std::vector<std::int64_t> xs;
     active.clear();
     size_t next = 0;
     int row = table.empty() ? clip.y1 : table.front().row_begin;
-    // Crossings are clamped to one pixel beyond the clip: the order, hence the clipped spans, is
-    // unchanged, and a float crossing far off screen fits the integer.
-    const double lo = double(clip.x0) - 1.0, hi = double(clip.x1) + 1.0;
     for (; row < clip.y1 && (next < table.size() || !active.empty()); ++row) {
         while (next < table.size() && table[next].row_begin <= row) active.push_back(&table[next++]);
         active.erase(std::remove_if(active.begin(), active.end(), [row](const Edge *e) { return e->row_end <= row; }),
@@ -128,19 +176,7 @@ void ScanConverter::spans(const std::vector<glm::dvec2> &polygon, const PixelRec
             continue;
         }
         xs.clear();
-        for (const Edge *e : active) {
-            if (e->fixed) {
-                const std::int64_t yc = std::int64_t(row) * kSubpixelScale + ic;
-                std::int64_t den = e->iyb - e->iyt;
-                std::int64_t num = (e->ixt - ic) * den + (yc - e->iyt) * (e->ixb - e->ixt);
-                std::int64_t x = ceil_div(num, kSubpixelScale * den);  // first pixel with centre >= x
-                xs.push_back(std::clamp<std::int64_t>(x, std::int64_t(lo), std::int64_t(hi)));
-            } else {
-                const double yc = row + c;
-                double x = e->xt + (yc - e->yt) * (e->xb - e->xt) / (e->yb - e->yt);
-                xs.push_back(std::int64_t(std::clamp(std::ceil(x - c), lo, hi)));
-            }
-        }
+        for (const Edge *e : active) xs.push_back(crossing(*e, row));
         std::sort(xs.begin(), xs.end());
         for (size_t k = 0; k + 1 < xs.size(); k += 2) {
             std::int64_t b = std::max<std::int64_t>(xs[k], clip.x0);

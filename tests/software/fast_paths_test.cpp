@@ -1,0 +1,120 @@
+// The base's restructured inner loops give the same bits as the plain ones they replaced:
+// the transfer-function piece found once per cell against the per-sample search, and the
+// scan converter's small-polygon path against its active edge table.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "core/cell_geometry.h"
+#include "core/transfer_function.h"
+#include "software/scan_converter.h"
+
+namespace dvr {
+namespace {
+
+bool same_bits(const glm::vec4 &a, const glm::vec4 &b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// A transfer function with a step (two points at 0.5), a flat piece and steep ramps.
+TransferFunction stepped_transfer_function() {
+    std::vector<ControlPoint> points = {{0.1, {1.0, 0.0, 0.0}, 0.0},   {0.3, {1.0, 0.5, 0.0}, 0.2},
+                                        {0.5, {0.2, 0.5, 0.9}, 0.2},   {0.5, {0.9, 0.9, 0.9}, 0.8},
+                                        {0.52, {0.1, 0.3, 0.2}, 0.05}, {0.9, {0.0, 1.0, 1.0}, 1.0}};
+    return TransferFunction(points, 1.0);
+}
+
+TEST(TransferFunctionPiece, OncePerCellGivesTheSameBitsAsTheSearchPerSample) {
+    const TransferFunction tf = stepped_transfer_function();
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> centre(-0.1f, 1.1f), spread(0.0f, 0.05f), unit(0.0f, 1.0f);
+    int with_piece = 0, samples = 0;
+    for (int cell = 0; cell < 20000; ++cell) {
+        float v[8];
+        const float c = centre(rng), s = cell % 4 == 0 ? 0.0f : spread(rng);
+        for (float &x : v) x = c + s * (2.0f * unit(rng) - 1.0f);
+        if (cell % 7 == 0) v[cell % 8] = 0.5f;  // a corner exactly on the step
+        float lo = v[0], hi = v[0];
+        for (float x : v) lo = std::min(lo, x), hi = std::max(hi, x);
+        const int piece = tf.float_piece(lo, hi);
+        if (piece == TransferFunction::kNoPiece) continue;
+        ++with_piece;
+        for (int k = 0; k < 16; ++k) {
+            // Corners and points just inside the faces, where trilinear rounding is largest.
+            glm::vec3 p(unit(rng), unit(rng), unit(rng));
+            if (k < 8) p = glm::vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+            const float f = trilinear(v, p);
+            ASSERT_TRUE(same_bits(tf.evaluate_in_piece(f, piece), tf.evaluate(f)))
+                << "cell " << cell << " f " << f << " piece " << piece;
+            ++samples;
+        }
+    }
+    // Most cells lie inside one piece: the fast path is taken, not just always refused.
+    EXPECT_GT(with_piece, 10000);
+    EXPECT_GT(samples, 160000);
+}
+
+TEST(TransferFunctionPiece, RangesReachingAControlPointHaveNone) {
+    const TransferFunction tf = stepped_transfer_function();
+    EXPECT_EQ(tf.float_piece(0.0f, 0.05f), -1);  // below the first point: its constant
+    EXPECT_EQ(tf.float_piece(0.95f, 2.0f), 5);   // from the last point: its constant
+    EXPECT_EQ(tf.float_piece(0.35f, 0.45f), 1);
+    EXPECT_EQ(tf.float_piece(0.505f, 0.51f), 3);  // after the step
+    EXPECT_EQ(tf.float_piece(0.45f, 0.5f), TransferFunction::kNoPiece);  // touches the step
+    EXPECT_EQ(tf.float_piece(0.2f, 0.4f), TransferFunction::kNoPiece);   // crosses 0.3
+    // Within the margin (2^-18 relative) of a point counts as reaching it.
+    EXPECT_EQ(tf.float_piece(0.35f, 0.5f * (1.0f - 1e-6f)), TransferFunction::kNoPiece);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_EQ(tf.float_piece(nan, 0.4f), TransferFunction::kNoPiece);
+    EXPECT_EQ(TransferFunction().float_piece(0.0f, 1.0f), TransferFunction::kNoPiece);
+}
+
+// A convex polygon of 3 to 6 vertices around a random centre, counter-clockwise or clockwise.
+std::vector<glm::dvec2> random_convex_polygon(std::mt19937 &rng) {
+    std::uniform_real_distribution<double> centre(-3.0, 20.0), radius(0.2, 6.0), jitter(0.0, 1.0);
+    const int n = 3 + int(rng() % 4);
+    const glm::dvec2 c(centre(rng), centre(rng));
+    const double r = radius(rng);
+    std::vector<double> angles;
+    for (int k = 0; k < n; ++k) angles.push_back((k + 0.8 * jitter(rng)) * 2.0 * 3.14159265358979 / n);
+    std::vector<glm::dvec2> polygon;
+    for (double a : angles) {
+        glm::dvec2 p = c + r * glm::dvec2(std::cos(a), std::sin(a));
+        if (rng() % 5 == 0) p = glm::round(p * 4.0) / 4.0;  // on pixel centres and sub-pixel lines
+        polygon.push_back(p);
+    }
+    if (rng() % 2) std::reverse(polygon.begin(), polygon.end());
+    return polygon;
+}
+
+TEST(ScanConverterSmallPolygons, SameSpansAsTheActiveEdgeTable) {
+    // Each vertex doubled: the same edges plus zero-length ones (skipped as horizontal), and more
+    // than 8 vertices, so the general active-edge-table path runs on the same polygon.
+    std::mt19937 rng(5);
+    for (FillRule rule : {FillRule::top_left, FillRule::exact}) {
+        const ScanConverter scan(rule, 0.5);
+        const PixelRect clip{0, 2, 16, 14};
+        int covered = 0;
+        for (int trial = 0; trial < 4000; ++trial) {
+            std::vector<glm::dvec2> polygon = random_convex_polygon(rng);
+            std::vector<glm::dvec2> doubled;
+            for (const glm::dvec2 &p : polygon) doubled.insert(doubled.end(), {p, p});
+            while (doubled.size() <= 8) doubled.push_back(polygon.back());
+            std::vector<Span> small, general;
+            scan.spans(polygon, clip, small);
+            scan.spans(doubled, clip, general);
+            ASSERT_EQ(small.size(), general.size()) << "trial " << trial;
+            for (size_t k = 0; k < small.size(); ++k) {
+                EXPECT_EQ(small[k].y, general[k].y);
+                EXPECT_EQ(small[k].x_begin, general[k].x_begin);
+                EXPECT_EQ(small[k].x_end, general[k].x_end);
+                covered += small[k].x_end - small[k].x_begin;
+            }
+        }
+        EXPECT_GT(covered, 10000);  // the polygons cover pixels: the comparison is not vacuous
+    }
+}
+
+}  // namespace
+}  // namespace dvr
