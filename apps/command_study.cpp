@@ -1,79 +1,87 @@
-// dvrcompare study SPEC --steps 1,0.5,0.25 -o DIR: the speed/accuracy trade of one algorithm. Renders
-// the spec's `reference` (the same volume, transfer function and view; adaptive, float64) once, then
-// the spec at each step, and tabulates render time against the error (RMSE and max on the 0-1
-// scale, per channel) with the measured order of convergence between successive steps.
+// dvrcompare study STUDY.json -o DIR: the speed/accuracy trade of a scene across Table 1 (compare/study.h):
+// every variant's points timed and scored against the reference, the Pareto front, convergence orders.
+// The shorthand `study SPEC --steps 1,0.5,0.25` sweeps the step of the spec's own algorithm.
 #include "apps/commands.h"
-#include "compare/image_metrics.h"
 #include "compare/output_directory.h"
-#include "compare/render_job.h"
-#include "compare/report.h"
+#include "compare/study.h"
+#include "compare/study_report.h"
 #include "core/error.h"
-#include "core/volume_io.h"
+#include "core/progress.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <memory>
 
 namespace dvr::cli {
 
+namespace {
+
+std::string order_text(const StudyVariantResult &v) {
+    if (!v.sweeps_step) return "";
+    std::string s = v.fit.defined ? fmt::format("order {:.2f}", v.fit.order) : "no order";
+    if (v.expected.applies) s += fmt::format(" (expected {:.0f})", v.expected.order);
+    return s;
+}
+
+}  // namespace
+
 int study(const StudyOptions &options) {
-    if (options.steps.empty()) throw_input_error("--steps", "expected at least one step");
-    for (double s : options.steps)
-        if (!(s > 0.0)) throw_input_error("--steps", "{} is not a positive step (world units)", s);
-    if (!(options.tolerance > 0.0)) throw_input_error("--tolerance", "{} is not positive", options.tolerance);
     namespace fs = std::filesystem;
+    if (options.threads && *options.threads < 0) throw_input_error("--threads", "{} is negative", *options.threads);
+    StudyFile file;
+    if (!options.steps.empty()) {
+        const double tolerance = options.tolerance.value_or(1e-6);
+        if (!(tolerance > 0.0) || !(tolerance < 1.0)) throw_input_error("--tolerance", "{} is not in (0, 1)", tolerance);
+        const int repetitions = options.repetitions.value_or(3);
+        if (repetitions < 1) throw_input_error("--repetitions", "{} is not at least 1", repetitions);
+        file = step_study(options.file, options.steps, tolerance, repetitions, options.threads.value_or(0));
+    } else {
+        if (options.tolerance)
+            throw_input_error("--tolerance", "applies to the --steps shorthand only; a study file sets reference.tolerance");
+        if (options.repetitions)
+            throw_input_error("--repetitions", "applies to the --steps shorthand only; a study file sets repetitions");
+        file = parse_study_file(options.file);
+        if (options.threads) file.threads = *options.threads;
+    }
+    if (!options.peers.empty()) {
+        if (!std::filesystem::is_regular_file(options.peers))
+            throw_input_error("--peers", "\"{}\" is not a file", options.peers);
+        file.peers_file = fs::absolute(options.peers).string();
+    }
     check_output_directory(options.output_dir, "study.json", "study");
 
-    RenderSpec spec = parse_spec_file(options.spec);
-    Volume volume = load_volume(spec.volume);
+    // A bar with the point being rendered and the time left, on a terminal only (core/progress.h).
+    Progress progress("study");
+    std::unique_ptr<Progress::Phase> phase;
+    StudyRunOptions run;
+    run.progress = [&](const std::string &what, int done, int total) {
+        if (progress.total() == 0) progress.set_total(total);
+        phase.reset();
+        phase = std::make_unique<Progress::Phase>(progress, fmt::format("{}/{} {}", done + 1, total, what));
+        if (done > static_cast<int>(progress.done())) progress.advance(done - progress.done());
+    };
+    StudyResult result = run_study(file, run);
+    phase.reset();
+    progress.finish();
+    write_study_directory(options.output_dir, result);
 
-    RenderSpec reference = spec;
-    reference.algorithm = preset_defaults(Preset::reference);
-    reference.algorithm.tolerance = options.tolerance;
-    reference.volume.data_model = DataModel::cell;
-    reference.backend = BackendSpec{};
-    reference.metrics = MetricsSpec{};
-    RenderResult ref = render_spec(reference, volume, options.threads);
-
-    nlohmann::json rows = nlohmann::json::array();
-    fmt::print("{}: {} against reference (tolerance {:g}, {:.3f} s)\n", options.spec,
-               to_string(spec.algorithm.preset), options.tolerance, ref.frame.stats.seconds);
-    fmt::print("{:>10} {:>10} {:>12} {:>12} {:>10}\n", "step", "seconds", "rmse (rgba)", "max |diff|", "order");
-    double previous_error = NAN, previous_step = NAN;
-    for (double step : options.steps) {
-        RenderSpec s = spec;
-        s.algorithm.step = step;
-        s.metrics = MetricsSpec{};
-        RenderResult r = render_spec(s, volume, options.threads);
-        ImageMetrics m = compare_images(r.frame.image, ref.frame.image);
-        double rmse = 0.0, max_diff = 0.0;
-        for (const ChannelMetrics &c : m.channels) {
-            rmse = std::max(rmse, c.rmse);
-            max_diff = std::max(max_diff, c.max_abs_difference);
-        }
-        double order = std::isnan(previous_error) || rmse <= 0.0
-                           ? NAN
-                           : std::log(previous_error / rmse) / std::log(previous_step / step);
-        fmt::print("{:>10g} {:>10.3f} {:>12.3e} {:>12.3e} {:>10}\n", step, r.frame.stats.seconds, rmse, max_diff,
-                   std::isnan(order) ? std::string("") : fmt::format("{:.2f}", order));
-        rows.push_back({{"step", step},
-                        {"seconds", r.frame.stats.seconds},
-                        {"steps", r.frame.stats.steps},
-                        {"rmse_max_channel", rmse},
-                        {"max_abs_difference", max_diff},
-                        {"order", std::isnan(order) ? nlohmann::json(nullptr) : nlohmann::json(order)},
-                        {"metrics", m.to_json()}});
-        previous_error = rmse;
-        previous_step = step;
-    }
-    nlohmann::json study = {{"spec", fs::absolute(options.spec).string()},
-                            {"resolved", to_json(spec)},
-                            {"reference", {{"tolerance", options.tolerance}, {"seconds", ref.frame.stats.seconds}}},
-                            {"rows", rows}};
-    fs::create_directories(options.output_dir);
-    write_text_file_atomic((fs::path(options.output_dir) / "study.json").string(), study.dump(2) + "\n");
-    fmt::print("wrote {}\n", (fs::absolute(options.output_dir) / "study.json").string());
+    fmt::print("{}: reference tolerance {:g} ({:.3f} s), its estimated error {:.3g}\n", file.source_file,
+               result.reference.tolerance, result.reference.seconds, result.reference.estimated_error.rmse);
+    fmt::print("{:<44} {:>9} {:>9} {:>9} {:>11} {:>11} {:>6}\n", "point", "median s", "min s", "max s", "rmse",
+               "max |diff|", "front");
+    for (const StudyPointResult &p : result.points)
+        fmt::print("{:<44} {:>9.4f} {:>9.4f} {:>9.4f} {:>11.3e} {:>11.3e} {:>6}\n", p.label, p.render.median,
+                   p.render.minimum, p.render.maximum, p.error.rmse, p.error.max_abs, p.pareto ? "yes" : "");
+    for (const StudyPeerResult &p : result.peers)
+        fmt::print("{:<44} {:>9.4f} {:>9.4f} {:>9.4f} {:>11.3e} {:>11.3e} {:>6}\n", p.name, p.render.median,
+                   p.render.minimum, p.render.maximum, p.error.rmse, p.error.max_abs, p.pareto ? "yes" : "");
+    for (const StudyVariantResult &v : result.variants)
+        if (v.sweeps_step) fmt::print("{}: {}\n", v.name, order_text(v));
+    for (const std::string &w : result.warnings) std::fprintf(stderr, "dvrcompare: warning: %s\n", w.c_str());
+    fmt::print("wrote {}\n", (fs::absolute(options.output_dir) / "study.html").string());
     return 0;
 }
 

@@ -2,6 +2,7 @@
 // exit code; InputError propagates to main, which prints its one line and exits 2.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,12 +47,26 @@ struct VerifyOptions {
 int verify(const VerifyOptions &options);
 
 struct StudyOptions {
-    std::string spec;
+    std::string file;  // a study file, or with --steps a spec file
     std::string output_dir;
-    std::vector<double> steps;
-    double tolerance = 1e-4;  // the reference's error bound per channel
-    int threads = 0;
+    std::vector<double> steps;  // the shorthand: the spec's algorithm at these steps
+    std::optional<double> tolerance;    // shorthand only: the reference's bound (default 1e-6)
+    std::optional<int> repetitions;     // shorthand only: timed renders per point (default 3)
+    std::optional<int> threads;         // overrides the study file's threads
+    std::string peers;                  // a points file of other renderers (overrides the study file's)
 };
 int study(const StudyOptions &options);
+
+struct TuneOptions {
+    std::string spec;
+    std::string output_dir;
+    std::optional<double> max_rmse;     // bound on the study's RMSE (0-1 scale)
+    std::optional<double> max_abs;      // bound on the largest |difference| (0-1 scale)
+    std::vector<std::string> algorithms;  // presets to try (default: the spec's)
+    double tolerance = 1e-6;            // the reference's bound
+    int repetitions = 3;
+    int threads = 0;
+};
+int tune(const TuneOptions &options);
 
 }  // namespace dvr::cli

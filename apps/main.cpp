@@ -55,12 +55,33 @@ int main(int argc, char **argv) {
                            "check against instead of the compiled-in one");
 
     dvr::cli::StudyOptions study;
-    auto *study_cmd = app.add_subcommand("study", "Speed against accuracy: the spec at several steps against the reference");
-    study_cmd->add_option("spec", study.spec, "Spec file (JSON)")->required();
+    auto *study_cmd = app.add_subcommand(
+        "study", "Speed against accuracy across Table 1: a study file's variants against the reference, the "
+                 "Pareto front, convergence orders (writes study.json, study.csv, pareto.svg, order_N.svg, study.html)");
+    study_cmd->add_option("file", study.file, "Study file (JSON), or a spec file with --steps")->required();
     study_cmd->add_option("-o,--output", study.output_dir, "Output directory")->required();
-    study_cmd->add_option("--steps", study.steps, "Steps (world units), e.g. 1,0.5,0.25")->delimiter(',')->required();
-    study_cmd->add_option("--tolerance", study.tolerance, "Error bound of the reference per channel");
-    study_cmd->add_option("-j,--threads", study.threads, "Threads (0: all cores)");
+    study_cmd->add_option("--steps", study.steps, "Shorthand: the spec's algorithm at these steps (world units), e.g. 1,0.5,0.25")
+        ->delimiter(',');
+    study_cmd->add_option("--tolerance", study.tolerance, "With --steps: the reference's error bound per channel (default 1e-6)");
+    study_cmd->add_option("--repetitions", study.repetitions, "With --steps: timed renders per point (default 3)");
+    study_cmd->add_option("-j,--threads", study.threads, "Threads (0: all cores; default: the study file's, else 0)");
+    study_cmd->add_option("--peers", study.peers,
+                          "Points file of other renderers {\"peers\": [{name, seconds, image}]} scored and drawn beside "
+                          "the study's points (scripts/vtk/vtk_peers.sh writes one for VTK)");
+
+    dvr::cli::TuneOptions tune;
+    auto *tune_cmd = app.add_subcommand(
+        "tune", "The cheapest setting within an error bound: searches the knobs of the spec's algorithm (or of "
+                "--algorithms) and writes the fastest spec whose error against the reference stays within the bound");
+    tune_cmd->add_option("spec", tune.spec, "Spec file (JSON)")->required();
+    tune_cmd->add_option("-o,--output", tune.output_dir, "Output directory (spec.json, tune.json)")->required();
+    tune_cmd->add_option("--max-rmse", tune.max_rmse, "Bound on rmse_rgba against the reference (0-1 scale)");
+    tune_cmd->add_option("--max-abs", tune.max_abs, "Bound on the largest |difference| of any channel (0-1 scale)");
+    tune_cmd->add_option("--algorithms", tune.algorithms, "Presets to try, e.g. raycast,volume_texture (default: the spec's)")
+        ->delimiter(',');
+    tune_cmd->add_option("--tolerance", tune.tolerance, "The reference's error bound per channel (default 1e-6)");
+    tune_cmd->add_option("--repetitions", tune.repetitions, "Timed renders of each candidate (default 3)");
+    tune_cmd->add_option("-j,--threads", tune.threads, "Threads (0: all cores)");
 
     // The cost guard's options, on every command that renders (core/cost_estimate.h).
     dvr::CostBudget budget;
@@ -86,6 +107,7 @@ int main(int argc, char **argv) {
         if (*probe_cmd) return dvr::cli::probe(probe);
         if (*verify_cmd) return dvr::cli::verify(verify);
         if (*study_cmd) return dvr::cli::study(study);
+        if (*tune_cmd) return dvr::cli::tune(tune);
     } catch (const dvr::Cancelled &) {
         const int signal_number = dvr::cancellation_signal();
         std::fprintf(stderr, "dvrcompare: interrupted (%s); no output written\n",

@@ -629,6 +629,8 @@ RenderSpec parse_document(const SpecDocument &document, const std::string &base_
 
 }  // namespace
 
+const std::vector<std::vector<std::string>> &spec_path_keys() { return kPathKeys; }
+
 RenderSpec parse_spec_file(const std::string &path) {
     SpecDocument document = load_spec_document(path, kPathKeys);
     return parse_document(document, fs::path(path).parent_path().string());

@@ -172,6 +172,10 @@ RenderSpec parse_spec(const nlohmann::json &document, const std::string &where,
 // grid and image.
 void resolve_with_volume(RenderSpec &spec, const Volume &volume);
 
+// The key paths of a spec document that hold file paths (relative to the file that holds them), for
+// resolve_spec_document: {{"volume", "path"}}.
+const std::vector<std::vector<std::string>> &spec_path_keys();
+
 // The resolved spec as JSON: every key present, paths absolute.
 nlohmann::json to_json(const RenderSpec &spec);
 

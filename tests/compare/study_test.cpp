@@ -1,0 +1,314 @@
+// The speed/accuracy study and the tuner: the Pareto front on synthetic points, the order fit on
+// synthetic series of known order, the boundary test behind the expected order, the study file's
+// messages, a study's determinism, and the tuner's choice on a generator volume.
+#include "compare/convergence_order.h"
+#include "compare/pareto.h"
+#include "compare/study.h"
+#include "compare/study_file.h"
+#include "compare/study_report.h"
+#include "compare/tune.h"
+#include "core/error.h"
+#include "core/generators.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace dvr {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// ---- Pareto front ----------------------------------------------------------------------------
+
+TradeoffPoint at(double seconds, double error, double spread = 0.0) {
+    return {seconds, seconds - spread, seconds + spread, error};
+}
+
+TEST(ParetoFront, OnePointIsOnTheFront) {
+    EXPECT_EQ(pareto_front({at(1.0, 0.1)}), std::vector<bool>({true}));
+}
+
+TEST(ParetoFront, IdenticalPointsAreTiesBothOnTheFront) {
+    EXPECT_EQ(pareto_front({at(1.0, 0.1, 0.1), at(1.0, 0.1, 0.1)}), std::vector<bool>({true, true}));
+}
+
+TEST(ParetoFront, EqualTimesGoToTheSmallerError) {
+    // Same median and spread: the times cannot tell them apart, so the error decides.
+    EXPECT_EQ(pareto_front({at(1.0, 0.2, 0.1), at(1.0, 0.1, 0.1)}), std::vector<bool>({false, true}));
+}
+
+TEST(ParetoFront, FasterBeyondTheSpreadAndLessAccurateStaysOnTheFront) {
+    EXPECT_EQ(pareto_front({at(1.0, 0.2, 0.1), at(2.0, 0.1, 0.1)}), std::vector<bool>({true, true}));
+}
+
+TEST(ParetoFront, OverlappingSpreadsAreNotRankedByTheirMedians) {
+    // 1.0 +- 0.3 and 1.4 +- 0.3 overlap: equally fast, so the more accurate one dominates although
+    // its median is slower; without the spread both would be on the front.
+    EXPECT_EQ(pareto_front({at(1.0, 0.2, 0.3), at(1.4, 0.1, 0.3)}), std::vector<bool>({false, true}));
+    EXPECT_EQ(pareto_front({at(1.0, 0.2), at(1.4, 0.1)}), std::vector<bool>({true, true}));
+}
+
+TEST(ParetoFront, SlowerAndWorseIsDominated) {
+    EXPECT_EQ(pareto_front({at(1.0, 0.1), at(2.0, 0.2), at(0.5, 0.3)}), std::vector<bool>({true, false, true}));
+}
+
+// ---- order fit ---------------------------------------------------------------------------------
+
+TEST(ConvergenceOrder, FitsTheOrderOfAnExactPowerLaw) {
+    for (double p : {1.0, 2.0}) {
+        std::vector<double> steps = {0.8, 0.4, 0.2, 0.1}, errors;
+        for (double h : steps) errors.push_back(0.3 * std::pow(h, p));
+        OrderFit fit = fit_convergence_order(steps, errors, 0.0);
+        ASSERT_TRUE(fit.defined);
+        // Exact data: the least-squares slope is p up to the rounding of four logarithms.
+        EXPECT_NEAR(fit.order, p, 1e-12);
+        EXPECT_NEAR(fit.constant, 0.3, 1e-12);
+        EXPECT_EQ(fit.count, 4u);
+    }
+}
+
+TEST(ConvergenceOrder, LeavesOutAPreAsymptoticCoarseStep) {
+    // Second order on the fine steps; the coarsest step's error is 5 times below the line (a coarse
+    // step can hide the error as well as magnify it), so it is outside the asymptotic range.
+    std::vector<double> steps = {1.6, 0.8, 0.4, 0.2, 0.1}, errors;
+    for (double h : steps) errors.push_back(0.05 * h * h);
+    errors[0] /= 5.0;
+    OrderFit fit = fit_convergence_order(steps, errors, 0.0);
+    ASSERT_TRUE(fit.defined);
+    EXPECT_EQ(fit.count, 4u);
+    EXPECT_NEAR(fit.order, 2.0, 1e-12);
+    EXPECT_NE(fit.note.find("outside the asymptotic range"), std::string::npos);
+}
+
+TEST(ConvergenceOrder, ScatterAboutTheLineIsFitted) {
+    // +-20 % alternating about a first-order line: the fit over all six stays within 0.15 of 1.
+    std::vector<double> steps = {0.8, 0.4, 0.2, 0.1, 0.05, 0.025}, errors;
+    for (std::size_t i = 0; i < steps.size(); ++i) errors.push_back(0.02 * steps[i] * (i % 2 ? 1.2 : 0.8));
+    OrderFit fit = fit_convergence_order(steps, errors, 0.0);
+    ASSERT_TRUE(fit.defined);
+    EXPECT_EQ(fit.count, 6u);
+    EXPECT_NEAR(fit.order, 1.0, 0.15);
+}
+
+TEST(ConvergenceOrder, ErrorsAtTheReferenceFloorAreLeftOut) {
+    OrderFit fit = fit_convergence_order({0.4, 0.2, 0.1}, {4e-3, 2e-3, 1e-9}, 1e-8);
+    ASSERT_TRUE(fit.defined);
+    EXPECT_EQ(fit.count, 2u);
+    EXPECT_NEAR(fit.order, 1.0, 1e-12);
+    EXPECT_NE(fit.note.find("floor"), std::string::npos);
+    EXPECT_FALSE(fit_convergence_order({0.4}, {1e-3}, 0.0).defined);
+}
+
+TEST(ConvergenceOrder, TheBoundaryDecidesTheExpectedOrder) {
+    VolumeSpec ramp;
+    ramp.generator = "ramp";
+    ramp.size = glm::ivec3(8);
+    ramp.value = 1.0;
+    Volume v = generate_volume(ramp);
+    // Opacity only above 0.5: the faces at x = 0 are transparent but the face at x = 1 is not.
+    TransferFunction high({{0.0, {1, 1, 1}, 0.0}, {0.5, {1, 1, 1}, 0.0}, {1.0, {1, 1, 1}, 0.5}}, 1.0);
+    EXPECT_FALSE(transparent_at_boundary(v, high));
+    VolumeSpec blob;
+    blob.generator = "marschner_lobb";
+    blob.size = glm::ivec3(17);
+    Volume ml = generate_volume(blob);
+    TransferFunction none({{0.0, {1, 1, 1}, 0.0}, {1.0, {1, 1, 1}, 0.0}}, 1.0);
+    EXPECT_TRUE(transparent_at_boundary(ml, none));
+    EXPECT_EQ(expected_step_order(Preset::raycast, true).order, 2.0);
+    EXPECT_EQ(expected_step_order(Preset::raycast, false).order, 1.0);
+    EXPECT_FALSE(expected_step_order(Preset::coherent_projection, false).applies);
+}
+
+// ---- study files ---------------------------------------------------------------------------------
+
+const char *kScene = R"({
+  "volume": { "generator": "marschner_lobb", "size": [13, 13, 13] },
+  "transfer_function": { "points": [[0, 0.2, 0.3, 0.9, 0.0], [0.5, 0.9, 0.6, 0.2, 0.3], [1, 1, 1, 1, 0.6]],
+                         "opacity_unit_length": 4 },
+  "view": { "eye": [30, 20, 40], "target": [6, 6, 6], "width": 16, "height": 16 },
+  "algorithm": { "preset": "raycast", "step": 0.5 }
+})";
+
+json study_document(json variants) {
+    return {{"scene", json::parse(kScene)}, {"repetitions", 1}, {"warmup", 0}, {"threads", 1},
+            {"reference", {{"tolerance", 1e-5}}}, {"variants", variants}};
+}
+
+std::string message_of(const json &document) {
+    try {
+        StudyFile s = parse_study(document, "s.json", ".");
+        (void)run_study(s);
+    } catch (const InputError &e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(StudyFile, BadFilesGetOneLineNamingTheKey) {
+    json d = study_document(json::array({{{"preset", "raycast"}, {"grid", {{"step", {0.5, 0.25}}}}}}));
+    d["repetitons"] = 3;
+    EXPECT_NE(message_of(d).find("repetitons"), std::string::npos) << message_of(d);
+    EXPECT_NE(message_of(d).find("repetitions"), std::string::npos) << "suggests the accepted key";
+
+    EXPECT_NE(message_of(study_document(json::array())).find("variants"), std::string::npos);
+
+    json wrong_type = study_document(json::array({{{"preset", "raycast"}}}));
+    wrong_type["repetitions"] = "three";
+    EXPECT_NE(message_of(wrong_type).find("repetitions"), std::string::npos) << message_of(wrong_type);
+
+    json bad_value = study_document(json::array({{{"preset", "raycast"}, {"grid", {{"step", {0.5, "fine"}}}}}}));
+    EXPECT_NE(message_of(bad_value).find("algorithm.step"), std::string::npos) << message_of(bad_value);
+
+    json unknown_grid_key = study_document(json::array({{{"preset", "raycast"}, {"grid", {{"stepp", {0.5}}}}}}));
+    EXPECT_NE(message_of(unknown_grid_key).find("variants[0].grid.stepp"), std::string::npos)
+        << message_of(unknown_grid_key);
+
+    json unknown_preset = study_document(json::array({{{"preset", "raycats"}}}));
+    EXPECT_NE(message_of(unknown_preset).find("raycats"), std::string::npos);
+}
+
+TEST(StudyFile, AVariantTheBackendCannotRenderIsRefusedBeforeRendering) {
+    json d = study_document(json::array({{{"preset", "raycast"}}, {{"preset", "shear_warp"}, {"backend", "gl"}}}));
+    const std::string m = message_of(d);
+    EXPECT_NE(m.find("variants[1]"), std::string::npos) << m;
+    EXPECT_NE(m.find("backend"), std::string::npos) << m;
+}
+
+TEST(StudyFile, ASweptKeyThatDoesNotChangeTheRenderingIsRefused) {
+    // Coherent projection samples at cell faces: its step is not used.
+    json d = study_document(json::array({{{"preset", "coherent_projection"}, {"grid", {{"step", {1.0, 0.5}}}}}}));
+    const std::string m = message_of(d);
+    EXPECT_NE(m.find("variants[0].grid.step"), std::string::npos) << m;
+    EXPECT_NE(m.find("does not change"), std::string::npos) << m;
+}
+
+TEST(StudyFile, GridsExpandRowMajorWithTheLastKeyFastest) {
+    json d = study_document(json::array(
+        {{{"preset", "raycast"}, {"grid", {{"interpolation", {"data", "color"}}, {"step", {0.5, 0.25, 0.125}}}}}}));
+    StudyFile s = parse_study(d, "s.json", ".");
+    std::vector<StudyPoint> points = expand_study(s);
+    ASSERT_EQ(points.size(), 6u);
+    EXPECT_EQ(points[1].spec.algorithm.step, 0.25);
+    EXPECT_EQ(points[1].spec.algorithm.interpolation, Interpolation::data);
+    EXPECT_EQ(points[3].spec.algorithm.interpolation, Interpolation::color);
+    EXPECT_EQ(points[3].label, "raycast interpolation=color step=0.5");
+}
+
+json strip_times(json j) {
+    if (j.is_object()) {
+        json out = json::object();
+        for (auto &item : j.items())
+            if (item.key().find("seconds") == std::string::npos && item.key() != "pareto" && item.key() != "backend_info")
+                out[item.key()] = strip_times(item.value());
+        return out;
+    }
+    if (j.is_array()) {
+        json out = json::array();
+        for (auto &v : j) out.push_back(strip_times(v));
+        return out;
+    }
+    return j;
+}
+
+TEST(Study, IsDeterministicInEverythingButItsTimes) {
+    json d = study_document(json::array({{{"preset", "raycast"}, {"grid", {{"step", {0.8, 0.4, 0.2}}}}},
+                                         {{"preset", "splatting"}, {"grid", {{"footprint_table_size", {16, 256}}}}}}));
+    d["metrics"] = {{"threshold", json::array({{{"condition", "a >= 0.2"}}})}};
+    StudyFile s = parse_study(d, "s.json", ".");
+    StudyResult a = run_study(s);
+    s.threads = 2;
+    for (StudyVariant &v : s.variants) v.threads = 2;
+    StudyResult b = run_study(s);
+    json ja = strip_times(a.to_json()), jb = strip_times(b.to_json());
+    // The thread count is recorded; everything else must agree bit for bit.
+    for (json *j : {&ja, &jb})
+        for (auto &p : (*j)["points"]) p.erase("threads");
+    EXPECT_EQ(ja.dump(), jb.dump());
+    // The threshold layer is compared against the reference's.
+    ASSERT_FALSE(a.points.empty());
+    ASSERT_EQ(a.points[0].layers.size(), 3u);
+    EXPECT_EQ(a.points[0].layers[0].name, "threshold0_cells");
+    // Errors fall with the step, and the order fit is recorded for the step sweep alone.
+    EXPECT_GT(a.points[0].error.rmse, a.points[2].error.rmse);
+    EXPECT_TRUE(a.variants[0].sweeps_step);
+    EXPECT_FALSE(a.variants[1].sweeps_step);
+    // The reference's own error is estimated, and far below the points' errors.
+    EXPECT_GT(a.reference.estimated_error.rmse, 0.0);
+    EXPECT_TRUE(a.reference.converged);
+}
+
+TEST(Study, WritesTheDirectoryWithAParetoColumnAndEscapedNames) {
+    json d = study_document(json::array({{{"preset", "raycast"}, {"name", "<script>x</script>"},
+                                          {"grid", {{"step", {0.8, 0.4}}}}}}));
+    StudyFile s = parse_study(d, "s.json", ".");
+    StudyResult r = run_study(s);
+    const fs::path dir = fs::temp_directory_path() / "dvr_study_report_test";
+    fs::remove_all(dir);
+    write_study_directory(dir.string(), r);
+    for (const char *f : {"study.json", "study.csv", "pareto.svg", "order_0.svg", "study.html"})
+        EXPECT_TRUE(fs::exists(dir / f)) << f;
+    std::ifstream csv(dir / "study.csv");
+    std::string header;
+    std::getline(csv, header);
+    EXPECT_NE(header.find(",pareto"), std::string::npos);
+    std::ifstream html(dir / "study.html");
+    std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(page.find("<script>"), std::string::npos);
+    EXPECT_NE(page.find("&lt;script&gt;"), std::string::npos);
+    fs::remove_all(dir);
+}
+
+// ---- tune ------------------------------------------------------------------------------------------
+
+TEST(Tune, ChoosesTheCoarsestStepThatMeetsTheBound) {
+    const fs::path dir = fs::temp_directory_path() / "dvr_tune_test";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "scene.json") << kScene;
+    TuneRequest request;
+    request.spec_path = (dir / "scene.json").string();
+    request.max_rmse = 2e-3;
+    request.tolerance = 1e-5;
+    request.repetitions = 1;
+    request.threads = 1;
+    TuneResult r = run_tune(request);
+    ASSERT_TRUE(r.found);
+    EXPECT_LE(r.winner.error.rmse, 2e-3);
+    EXPECT_TRUE(r.verified_meets);
+    // The next coarser step on the search grid was rendered and does not meet the bound.
+    bool coarser_fails = false;
+    for (const TuneCandidate &c : r.candidates)
+        if (c.grid_index == r.winner.grid_index + 1) coarser_fails = !c.meets;
+    EXPECT_TRUE(coarser_fails);
+    // The written spec renders to the same bits as the winner did (the verification used it).
+    EXPECT_EQ(r.verified_error.rmse, r.winner.error.rmse);
+    fs::remove_all(dir);
+}
+
+TEST(Tune, BadRequestsNameTheOption) {
+    TuneRequest request;
+    request.spec_path = "/nonexistent/spec.json";
+    request.max_rmse = 2.0;
+    try {
+        check_tune_request(request);
+        FAIL();
+    } catch (const InputError &e) {
+        EXPECT_NE(std::string(e.what()).find("--max-rmse"), std::string::npos) << e.what();
+    }
+    request.max_rmse = 0.01;
+    request.algorithms = {"reference"};
+    try {
+        check_tune_request(request);
+        FAIL();
+    } catch (const InputError &e) {
+        EXPECT_NE(std::string(e.what()).find("--algorithms"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace dvr
