@@ -85,7 +85,7 @@ int main(int argc, char **argv) {
 
     // The cost guard's options, on every command that renders (core/cost_estimate.h).
     dvr::CostBudget budget;
-    for (CLI::App *cmd : {render_cmd, compare_cmd, probe_cmd, verify_cmd, study_cmd}) {
+    for (CLI::App *cmd : {render_cmd, compare_cmd, probe_cmd, verify_cmd, study_cmd, tune_cmd}) {
         cmd->add_option("--budget", budget.work,
                         "Refuse a spec estimated to need more composite steps or fragments than this (default 5e9)")
             ->check(CLI::PositiveNumber);
