@@ -33,11 +33,12 @@ inline CommandResult run_dvrcompare(const std::string &arguments) {
 }
 
 // Starts dvrcompare in the background (the shell execs it, so the pid is dvrcompare's own), its
-// stdout and stderr going to the files named. Returns the pid, or -1.
+// stdout and stderr going to the files named, with `environment` ("NAME=VALUE ...") added. Returns
+// the pid, or -1.
 inline pid_t spawn_dvrcompare(const std::string &arguments, const std::string &stdout_path,
-                              const std::string &stderr_path) {
-    const std::string command = std::string("exec '") + DVRCOMPARE_EXE + "' " + arguments + " > '" + stdout_path +
-                                "' 2> '" + stderr_path + "'";
+                              const std::string &stderr_path, const std::string &environment = "") {
+    const std::string command = std::string("exec ") + (environment.empty() ? "" : "env " + environment + " ") + "'" +
+                                DVRCOMPARE_EXE + "' " + arguments + " > '" + stdout_path + "' 2> '" + stderr_path + "'";
     const pid_t pid = fork();
     if (pid == 0) {
         execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char *>(nullptr));
@@ -52,6 +53,23 @@ struct Finished {
     int signal = 0;       // the signal that ended it, if one did
     double seconds = 0.0;
 };
+
+// Waits up to `timeout_seconds` until the file at `path` holds `text`; false if it never does.
+inline bool wait_for_text(const std::string &path, const std::string &text, double timeout_seconds) {
+    const auto start = std::chrono::steady_clock::now();
+    while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < timeout_seconds) {
+        std::string content;
+        if (FILE *f = std::fopen(path.c_str(), "rb")) {
+            char buffer[4096];
+            std::size_t got;
+            while ((got = std::fread(buffer, 1, sizeof buffer, f)) > 0) content.append(buffer, got);
+            std::fclose(f);
+        }
+        if (content.find(text) != std::string::npos) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return false;
+}
 
 // Waits up to `timeout_seconds` for `pid`; kills it with SIGKILL after that.
 inline Finished wait_for(pid_t pid, double timeout_seconds) {

@@ -78,12 +78,28 @@ std::string args(const fs::path &spec, const fs::path &out) {
 TEST(Faults, TwoRendersIntoOneDirectoryOneWinsWholeTheOtherFails) {
     const fs::path dir = fs::path(DVR_BINARY_DIR) / "faults_two_renders";
     fs::remove_all(dir);
-    const fs::path slow = molecule_spec(dir / "specs", "slow.json", 640, 40);
+    const fs::path first = molecule_spec(dir / "specs", "first.json", 320, 24);
     const fs::path fast = molecule_spec(dir / "specs", "fast.json", 48);
     const fs::path out = dir / "out";
-    const pid_t a = dvr::test::spawn_dvrcompare(args(slow, out), (dir / "a.log").string(), (dir / "a.err").string());
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    // The first render is frozen (SIGSTOP) while it holds the directory's lock, so the second one
+    // certainly runs while the first is under way, on a machine of any speed.
+    pid_t a = -1;
+    for (int attempt = 0; attempt < 20 && a < 0; ++attempt) {
+        const pid_t p = dvr::test::spawn_dvrcompare(args(first, out), (dir / "a.log").string(), (dir / "a.err").string());
+        const auto start = std::chrono::steady_clock::now();
+        while (!fs::exists(dir / ".out.lock") && std::chrono::steady_clock::now() - start < std::chrono::seconds(20))
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+        kill(p, SIGSTOP);
+        if (fs::exists(dir / ".out.lock")) {
+            a = p;
+        } else {  // it finished before the lock was seen: try again
+            kill(p, SIGCONT);
+            dvr::test::wait_for(p, 60.0);
+        }
+    }
+    ASSERT_GT(a, 0) << "never caught the first render holding its lock";
     dvr::test::CommandResult b = dvr::test::run_dvrcompare(args(fast, out));
+    kill(a, SIGCONT);
     dvr::test::Finished fa = dvr::test::wait_for(a, 120.0);
     ASSERT_TRUE(fa.exited);
     EXPECT_EQ(fa.status, 0) << read_text(dir / "a.err");
@@ -92,7 +108,7 @@ TEST(Faults, TwoRendersIntoOneDirectoryOneWinsWholeTheOtherFails) {
                                            "not replacing it\n"),
               std::string::npos)
         << b.output;
-    EXPECT_EQ(whole_render_width(out), 640);
+    EXPECT_EQ(whole_render_width(out), 320);
     EXPECT_EQ(others(dir, {"specs", "out", "a.log", "a.err"}), std::vector<std::string>{});
 
     // Started at the same instant, again and again: whichever order they take, the directory is

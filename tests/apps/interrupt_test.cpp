@@ -21,11 +21,11 @@ std::string read_text(const fs::path &path) {
     return s.str();
 }
 
-// A render of several seconds (the MRI head, step 0.1: about 2e7 samples).
+// A render of many seconds (the MRI head, step 0.05: about 4.5e7 samples); the tests stop it early.
 fs::path slow_spec(const fs::path &dir) {
     fs::create_directories(dir);
     std::ofstream(dir / "slow.json") << R"({ "base": ")" << DVR_SOURCE_DIR
-                                     << R"(/examples/specs/mri_head_raycast.json", "algorithm": { "step": 0.1 } })";
+                                     << R"(/examples/specs/mri_head_raycast.json", "algorithm": { "step": 0.05 } })";
     return dir / "slow.json";
 }
 
@@ -43,11 +43,13 @@ void interrupt_render(int signal_number, int expected_status, const char *signal
     const fs::path dir = fs::path(DVR_BINARY_DIR) / (std::string("interrupt_test_") + signal_name);
     fs::remove_all(dir);
     const fs::path spec = slow_spec(dir);
+    // The progress line, drawn into the file from the start, says when the render is compositing:
+    // the signal then lands mid-render on a machine of any speed.
     const pid_t pid = dvr::test::spawn_dvrcompare("render '" + spec.string() + "' -o '" + (dir / "out").string() + "'",
-                                                  (dir / "stdout").string(), (dir / "stderr").string());
+                                                  (dir / "stdout").string(), (dir / "stderr").string(),
+                                                  "DVRCOMPARE_PROGRESS=always DVRCOMPARE_PROGRESS_DELAY=0");
     ASSERT_GT(pid, 0);
-    // Long enough to be compositing (the volume loads in about 0.3 s), far shorter than the render.
-    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    ASSERT_TRUE(dvr::test::wait_for_text((dir / "stderr").string(), "compositing", 60.0));
     const auto signalled = std::chrono::steady_clock::now();
     ASSERT_EQ(kill(pid, signal_number), 0);
     dvr::test::Finished f = dvr::test::wait_for(pid, 60.0);
@@ -57,8 +59,11 @@ void interrupt_render(int signal_number, int expected_status, const char *signal
     // "Promptly": bands poll the flag per cell, so the stop takes well under a second; 5 s leaves
     // room for a loaded machine.
     EXPECT_LT(stop_seconds, 5.0);
+    // After the progress line is cleared: the one line.
     const std::string err = read_text(dir / "stderr");
-    EXPECT_EQ(err, std::string("dvrcompare: interrupted (") + signal_name + "); no output written\n");
+    const std::string line = std::string("\r\x1b[Kdvrcompare: interrupted (") + signal_name + "); no output written\n";
+    ASSERT_GE(err.size(), line.size()) << err;
+    EXPECT_EQ(err.substr(err.size() - line.size()), line) << err;
     EXPECT_FALSE(fs::exists(dir / "out"));
     EXPECT_EQ(entries_naming(dir, "out"), 0) << "a temporary or lock was left";
 }
@@ -75,8 +80,9 @@ TEST(Interrupt, AnInterruptedRenderKeepsThePreviousOutput) {
     fs::create_directories(dir / "out");
     std::ofstream(dir / "out" / "render.json") << "{}\n";
     const pid_t pid = dvr::test::spawn_dvrcompare("render '" + spec.string() + "' -o '" + (dir / "out").string() + "'",
-                                                  (dir / "stdout").string(), (dir / "stderr").string());
-    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+                                                  (dir / "stdout").string(), (dir / "stderr").string(),
+                                                  "DVRCOMPARE_PROGRESS=always DVRCOMPARE_PROGRESS_DELAY=0");
+    ASSERT_TRUE(dvr::test::wait_for_text((dir / "stderr").string(), "compositing", 60.0));
     kill(pid, SIGINT);
     dvr::test::Finished f = dvr::test::wait_for(pid, 60.0);
     EXPECT_TRUE(f.exited && f.status == 130) << read_text(dir / "stderr");
@@ -88,8 +94,10 @@ TEST(Progress, DrawnOnATerminalAndNotIntoAFile) {
     const fs::path dir = fs::path(DVR_BINARY_DIR) / "progress_test";
     fs::remove_all(dir);
     fs::create_directories(dir);
-    // About 2 s, most of it compositing: long enough for a few of the line's refreshes (0.25 s).
-    std::ofstream(dir / "spec.json") << R"({ "base": ")" << DVR_SOURCE_DIR << R"(/examples/specs/mri_head_raycast.json" })";
+    // Step 0.1: about 4 s here, most of it compositing, and still several of the line's refreshes
+    // (0.25 s) on a machine eight times faster.
+    std::ofstream(dir / "spec.json") << R"({ "base": ")" << DVR_SOURCE_DIR
+                                     << R"(/examples/specs/mri_head_raycast.json", "algorithm": { "step": 0.1 } })";
     if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "script(1) is not installed";
     // script(1) runs the command on a pseudo-terminal; DVRCOMPARE_PROGRESS_DELAY=0 draws at once.
     const std::string render = std::string("DVRCOMPARE_PROGRESS_DELAY=0 '") + DVRCOMPARE_EXE + "' render '" +
