@@ -1,6 +1,7 @@
 #include "software/project.h"
 
 #include "core/cancellation.h"
+#include "core/brick_grid.h"
 #include "core/cell_geometry.h"
 #include "core/classification.h"
 #include "core/error.h"
@@ -168,6 +169,13 @@ class VolumeScanConversion {
         const int nk = int(ok.size());
         std::vector<std::vector<std::vector<std::uint32_t>>> chunk_bins(nk);
         std::atomic<std::int64_t> visited{0}, skipped{0};
+        // The transparency test once per brick of 8^3 cells; the cells of a brick it cannot skip
+        // are tested one by one as before (the same cells skipped, the same bins).
+        BrickGrid bricks(volume_);
+        tbb::parallel_for(tbb::blocked_range<int>(0, bricks.slabs()), [&](const tbb::blocked_range<int> &r) {
+            for (int bk = r.begin(); bk < r.end(); ++bk)
+                bricks.compute_slab(bk, classifier_.transfer_function(), classifier_.interpolation());
+        });
         tbb::parallel_for(tbb::blocked_range<int>(0, nk), [&](const tbb::blocked_range<int> &r) {
             std::int64_t v_local = 0, s_local = 0;
             for (int kk = r.begin(); kk < r.end(); ++kk) {
@@ -177,6 +185,10 @@ class VolumeScanConversion {
                 for (int j : oj)
                     for (int i : oi) {
                         glm::ivec3 c(i, j, ok[kk]);
+                        if (bricks.transparent_cell(i, j, c.z)) {
+                            ++s_local;
+                            continue;
+                        }
                         float v[8];
                         load_corners(c, v);
                         if (transparent(v)) {
