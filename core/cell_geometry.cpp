@@ -122,6 +122,9 @@ CellProjection decompose_cell(const std::array<glm::dvec2, kCellCorners> &corner
         if (faces[f] == FaceClass::back) back.push_back(f);
     }
     cp.front_face_count = static_cast<int>(front.size());
+    // A box shows at most three faces to any eye, and hides as many as it shows when it has area.
+    DVR_DCHECK_LE(cp.front_face_count, 3);
+    DVR_DCHECK_LE(back.size(), std::size_t(3));
 
     auto weld_point = [&](const LabelledPoint &q, const std::array<int, 4> &preferred) -> int {
         if (q.label >= 0) return q.label;
@@ -164,6 +167,8 @@ CellProjection decompose_cell(const std::array<glm::dvec2, kCellCorners> &corner
             std::vector<glm::dvec2> pts;
             for (int id : poly.vertices) pts.push_back(cp.vertex(id));
             if (std::abs(signed_area(pts)) <= min_area) continue;
+            // Every ray through the polygon enters through a front face and leaves through a back one.
+            DVR_DCHECK(faces[poly.front_face] == FaceClass::front && faces[poly.back_face] == FaceClass::back);
             cp.polygons.push_back(std::move(poly));
         }
     }
@@ -204,6 +209,7 @@ FrontBack front_back(const Ray &ray, int front_face, int back_face, const CellBo
     fb.t_back = face_t(ray, back_face, box);
     fb.local_front = local_point_on_face(ray, fb.t_front, front_face, box);
     fb.local_back = local_point_on_face(ray, fb.t_back, back_face, box);
+    DVR_DCHECK_NE(front_face, back_face);
     return fb;
 }
 

@@ -6,6 +6,7 @@
 // exactly, within a cell and, through the corners, between neighbouring cells.
 #pragma once
 
+#include "core/check.h"
 #include "core/view.h"
 #include "core/volume.h"
 
@@ -95,9 +96,13 @@ std::array<FaceClass, kCellFaces> classify_faces(const View &view, const CellBox
 // Cell-local coordinates of the ray point at t.
 glm::dvec3 local_point(const Ray &ray, double t, const CellBox &box);
 
-// Trilinear interpolation of the 8 corner values at cell-local coordinates.
+// Trilinear interpolation of the 8 corner values at cell-local coordinates (each in [0, 1]: the
+// weights are then in [0, 1] and the result lies between the corner values).
 template <typename Real, typename Vec>
 inline Real trilinear(const Real (&v)[8], const Vec &p) {
+    DVR_DCHECK_IN_RANGE(p.x, 0, 1);
+    DVR_DCHECK_IN_RANGE(p.y, 0, 1);
+    DVR_DCHECK_IN_RANGE(p.z, 0, 1);
     Real x = Real(p.x), y = Real(p.y), z = Real(p.z);
     Real c00 = v[0] + (v[1] - v[0]) * x, c10 = v[2] + (v[3] - v[2]) * x;
     Real c01 = v[4] + (v[5] - v[4]) * x, c11 = v[6] + (v[7] - v[6]) * x;

@@ -4,6 +4,7 @@
 // design needs.
 #pragma once
 
+#include "core/check.h"
 #include "software/composite_event.h"
 
 #include <glm/glm.hpp>
@@ -37,9 +38,14 @@ struct Compositor {
     // Composites one step; returns false when the pixel has terminated (early termination).
     template <typename Acc>
     bool composite(PixelState<Acc> &px, int x, int y, const glm::ivec3 &cell, const Step &step) const {
+        // A step's opacity is a probability, and "over" keeps the accumulated one in [0, 1] and
+        // never lowers it (front-to-back order is what makes the early-termination test valid).
+        DVR_DCHECK_IN_RANGE(step.color.a, 0.0, 1.0);
         glm::vec<4, Acc> before = px.accumulated;
         glm::vec<4, Acc> color(step.color);
         px.accumulated = before + (Acc(1) - before.a) * color;
+        DVR_DCHECK_GE(px.accumulated.a, before.a);
+        DVR_DCHECK_LE(px.accumulated.a, Acc(1));
         if (observer) {
             CompositeEvent e;
             e.x = x;
