@@ -16,11 +16,34 @@ endif()
 option(DVR_BUILD_TESTS "Build the test suite" ON)
 option(DVR_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(DVR_WITH_GL "Build the OpenGL hardware path (OSMesa, EGL)" ON)
+option(DVR_BUILD_FUZZERS "Build the libFuzzer programs of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(DvrDependencies)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# No FMA contraction: the same spec gives the same bits for any thread count and with GCC or clang
+# (docs/reliability.md). GCC's ISO mode does not contract; clang contracts within an expression by
+# default, and on targets with FMA in the baseline (aarch64) both would change the rounding.
+add_compile_options(-ffp-contract=off)
+
+# Build type Sanitize: AddressSanitizer and UndefinedBehaviorSanitizer, with the debug checks of
+# core/check.h (DVR_DCHECK) and assert() on; scripts/sanitize.sh builds and tests with it.
+set(_dvr_sanitize "-O2 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined")
+set(CMAKE_C_FLAGS_SANITIZE "${_dvr_sanitize} -DDVR_ENABLE_DCHECKS" CACHE STRING "C flags of the Sanitize build type")
+set(CMAKE_CXX_FLAGS_SANITIZE "${_dvr_sanitize} -DDVR_ENABLE_DCHECKS" CACHE STRING "C++ flags of the Sanitize build type")
+foreach(_kind EXE SHARED MODULE)
+  set(CMAKE_${_kind}_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined" CACHE STRING "Linker flags of the Sanitize build type")
+endforeach()
+
+if(DVR_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DVR_BUILD_FUZZERS needs clang (libFuzzer); e.g. -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage feedback for libFuzzer in every library, and the sanitizers that turn bugs into crashes.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(core)
 add_subdirectory(io)
@@ -32,6 +55,9 @@ endif()
 add_subdirectory(compare)
 add_subdirectory(apps)
 
+if(DVR_BUILD_TESTS OR DVR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 if(DVR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
