@@ -67,19 +67,31 @@ std::string nesting_path(const std::vector<NestingFrame> &frames, const std::str
 }  // namespace
 
 json parse_json_text(const std::string &text, const std::string &where) {
+    // A spec nests a few levels; this bound keeps every recursive walk of the document (copying,
+    // merging bases, reading keys) far from the stack's end (found by fuzzing: 100 000 nested
+    // arrays overflowed the stack).
+    constexpr std::size_t kMaxNesting = 256;
     std::vector<NestingFrame> frames;
     auto callback = [&](int, json::parse_event_t event, json &parsed) -> bool {
         auto element_started = [&] {
             if (!frames.empty() && frames.back().array) ++frames.back().elements;
         };
+        auto check_depth = [&] {
+            if (frames.size() > kMaxNesting)
+                throw_input_error(where, "{}: nested deeper than {} levels of objects and arrays",
+                                  frames.size() > 1 && !frames[0].array ? frames[0].last_key : "(top level)",
+                                  kMaxNesting);
+        };
         switch (event) {
             case json::parse_event_t::object_start:
                 element_started();
                 frames.push_back(NestingFrame{});
+                check_depth();
                 break;
             case json::parse_event_t::array_start:
                 element_started();
                 frames.push_back(NestingFrame{true, {}, {}, 0});
+                check_depth();
                 break;
             case json::parse_event_t::object_end:
             case json::parse_event_t::array_end:
@@ -127,6 +139,12 @@ namespace {
 using PathKeys = std::vector<std::vector<std::string>>;
 
 std::string read_text_file(const std::string &path, const std::string &where) {
+    // Only regular files: a device or a FIFO named as a spec or a base ("/dev/zero", "/dev/stdin")
+    // would be read until memory runs out, or block for ever; a directory reads as empty text.
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (ec || !fs::exists(status)) throw_input_error(where, "cannot open \"{}\": file not found", path);
+    if (!fs::is_regular_file(status)) throw_input_error(where, "\"{}\" is not a regular file", path);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw_input_error(where, "cannot open \"{}\"", path);
     std::ostringstream buffer;

@@ -283,6 +283,20 @@ NrrdPtr nrrd_read(const std::string &path, bool header_only, std::size_t data_by
     return nrrd;
 }
 
+// The first line must be a NRRD magic, NRRD0001 ... NRRD0005, alone. nrrdLoad also reads PNM, VTK,
+// PNG and plain-text tables by their content, and teem leaks memory on some first lines that are
+// none of these (found by fuzzing, see docs/reliability.md): what is not NRRD never reaches it.
+void require_nrrd_magic(const std::string &path) {
+    char line[10] = {};
+    std::ifstream in(path, std::ios::binary);
+    in.read(line, sizeof(line));
+    const std::streamsize got = in.gcount();
+    const bool magic = got >= 9 && std::memcmp(line, "NRRD000", 7) == 0 && line[7] >= '1' && line[7] <= '5';
+    const bool alone = got >= 9 && (line[8] == '\n' || (got == 10 && line[8] == '\r' && line[9] == '\n'));
+    if (!magic || !alone)
+        throw_input_error(path, "not a NRRD file: its first line is not NRRD0001 ... NRRD0005");
+}
+
 // Spacing of one axis: `spacings`, else the norm of its `space directions` vector, else 1.
 double nrrd_axis_spacing(const std::string &path, const Nrrd &nrrd, unsigned axis) {
     const NrrdAxisInfo &info = nrrd.axis[axis];
@@ -303,6 +317,7 @@ double nrrd_axis_spacing(const std::string &path, const Nrrd &nrrd, unsigned axi
 
 Volume load_nrrd(const std::string &path, NonFinitePolicy policy, LoadReport *report) {
     require_regular_file(path);
+    require_nrrd_magic(path);
     // First the header alone, so the grid is checked before teem allocates the data.
     std::size_t data_bytes = 0;
     {
@@ -384,12 +399,14 @@ GzStream read_gz_stream(const std::string &path, std::size_t limit) {
         return stream;
     }
     gzbuffer(gz, 1 << 17);
-    stream.bytes.resize(limit);
-    // Moderate chunks: a read that fails (bad CRC) returns -1 and its bytes go uncounted.
+    // Moderate chunks: a read that fails (bad CRC) returns -1 and its bytes go uncounted. The buffer
+    // grows with what was read, not to `limit` at once: a header may claim gigabytes in a file of a
+    // few hundred bytes (found by fuzzing: 180 M voxels allocated and zeroed before the short read).
     constexpr std::size_t kChunk = std::size_t{1} << 16;
     bool eof = false;
     while (stream.total < limit) {
         const unsigned want = static_cast<unsigned>(std::min(kChunk, limit - stream.total));
+        stream.bytes.resize(stream.total + want);
         const int got = gzread(gz, stream.bytes.data() + stream.total, want);
         if (got <= 0) {
             eof = true;

@@ -27,3 +27,5 @@ if(_app_tests)
   add_dependencies(apps_tests dvrcompare)
   target_compile_definitions(apps_tests PRIVATE DVRCOMPARE_EXE="$<TARGET_FILE:dvrcompare>")
 endif()
+# Inputs kept from fuzzing (tests/fuzz/<target>/), replayed through the fuzz targets.
+dvr_add_test_binary(fuzz_tests fuzz dvr_fuzz_targets dvr_core)

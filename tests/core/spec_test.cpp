@@ -357,6 +357,18 @@ TEST(SpecBase, MissingOrBadBaseNamesTheIncludingFile) {
     EXPECT_CONTAINS(input_error([&] { parse_spec_file(dir.file("absent.json")); }), "cannot open");
 }
 
+// A device or a directory as a spec or a base is refused before reading: /dev/zero would be read
+// until memory runs out, a FIFO such as /dev/stdin would block, a directory reads as empty text.
+TEST(SpecBase, OnlyRegularFilesAreRead) {
+    SpecDir dir;
+    std::string top = dir.write("zero.json", R"({"base": "/dev/zero"})");
+    std::string m = input_error([&] { parse_spec_file(top); });
+    EXPECT_CONTAINS(m, top + ": base: \"/dev/zero\" is not a regular file");
+    dir.write("dir.json", R"({"base": "."})");
+    EXPECT_CONTAINS(input_error([&] { parse_spec_file(dir.file("dir.json")); }), "is not a regular file");
+    EXPECT_CONTAINS(input_error([&] { parse_spec_file("/dev/null"); }), "\"/dev/null\" is not a regular file");
+}
+
 TEST(SpecBase, AnErrorInABaseKeyNamesTheBaseFile) {
     SpecDir dir;
     json base = minimal_spec();
@@ -392,6 +404,16 @@ TEST(SpecJson, KeysGivenTwiceAreErrors) {
     EXPECT_CONTAINS(input_error([&] { parse_spec_file(f); }), "metrics.threshold[1].on: key given twice");
     // The same key in two different objects is fine.
     EXPECT_NO_THROW(parse_json_text(R"({"a": {"x": 1}, "b": {"x": 2}, "c": [{"x": 1}, {"x": 2}]})", "t"));
+}
+
+// Deep nesting is refused while parsing: 100 000 nested arrays used to overflow the stack in the
+// recursive walks of the document (found by fuzzing). 256 levels are accepted, 257 are not.
+TEST(SpecJson, NestingIsBounded) {
+    auto nested = [](int depth) { return R"({"view": )" + std::string(depth - 1, '[') + std::string(depth - 1, ']') + "}"; };
+    EXPECT_NO_THROW(parse_json_text(nested(256), "t"));
+    EXPECT_CONTAINS(input_error([&] { parse_json_text(nested(257), "deep.json"); }),
+                    "deep.json: view: nested deeper than 256 levels");
+    EXPECT_CONTAINS(input_error([&] { parse_json_text(nested(100000), "deep.json"); }), "nested deeper");
 }
 
 TEST(SpecJson, NumbersTooLargeForADoubleAreErrors) {

@@ -332,6 +332,15 @@ TEST(VolumeIoNrrd, BadInput) {
     expect_input_error(load(dir.file("overflow.nrrd")), {"overflow.nrrd", "size_t"});
     write_nrrd(dir, "huge.nrrd", nrrd_header("uint8", "100000 100000 100000", false, false), {}, false);
     expect_input_error(load(dir.file("huge.nrrd")), {"huge.nrrd", "physical memory"});
+    // Not NRRD: teem would read these as PNM or as a plain-text table (whose reader leaked on this
+    // input, found by fuzzing); the loader takes only files with a NRRD magic.
+    for (const char *text : {"NRRD00XXXXXXXXXnanXXXXX\n\n", "NRRD0001XXXXXXXnanXXXXX\n\n", "P5\n2 2\n255\n1234",
+                             "1 2 3\n4 5 6\n", "NRRD0009\n", "NRRD0004", ""}) {
+        Bytes file;
+        test::append(file, std::string(text));
+        test::write_bytes(dir.file("other.nrrd"), file);
+        expect_input_error(load(dir.file("other.nrrd")), {"other.nrrd", "not a NRRD file"});
+    }
     // A header cut short.
     {
         Bytes file;

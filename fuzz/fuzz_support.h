@@ -1,0 +1,19 @@
+// What the fuzz targets share: a private scratch directory per process, into which each input is
+// written as a file (the loaders read files, and their errors name them).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace dvr::fuzz {
+
+// A directory made once per process under $TMPDIR (or /tmp) and removed at exit.
+const std::string &scratch_directory();
+
+// Writes `size` bytes to scratch_directory()/name and returns the path.
+std::string write_scratch_file(const std::string &name, const std::uint8_t *data, std::size_t size);
+
+}  // namespace dvr::fuzz
