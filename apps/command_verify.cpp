@@ -156,7 +156,7 @@ std::string make_html(const json &report, const std::vector<std::string> &summar
     if (report["triangulation"].contains("policies")) {
         h += "<h2>(c) Triangulation</h2>\n<table><tr><th>software policy</th><th>RMSE against GL</th></tr>\n";
         for (const auto &p : report["triangulation"]["policies"])
-            h += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", p["policy"].get<std::string>(),
+            h += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", xml_escape(p["policy"].get<std::string>()),
                              figure(p["rmse"].get<double>()));
         h += "</table>\n";
     }

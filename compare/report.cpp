@@ -150,7 +150,7 @@ std::string stats_table(const Frame &a, const Frame &b, const std::string &name_
     const nlohmann::json ja = a.stats.to_json(), jb = b.stats.to_json();
     for (auto it = ja.begin(); it != ja.end(); ++it) {
         t += fmt::format("<tr><th>{}</th><td>{}</td><td>{}</td></tr>\n", xml_escape(it.key()),
-                         it.value().dump(), jb.contains(it.key()) ? jb[it.key()].dump() : "");
+                         xml_escape(it.value().dump()), jb.contains(it.key()) ? xml_escape(jb[it.key()].dump()) : "");
     }
     t += "</table>\n";
     return t;
