@@ -9,6 +9,7 @@ packages=(
   libteem-dev libnifti2-dev zlib1g-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang-14 libclang-rt-14-dev python3  # the fuzzers and the sanitizer build (docs/reliability.md)
 )
 missing=()
 for p in "${packages[@]}"; do
