@@ -2,6 +2,7 @@
 
 #include <nifti1_io.h>
 #include <teem/nrrd.h>
+#include <fcntl.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -206,6 +207,68 @@ bool ends_with(const std::string &s, const std::string &suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+// ---- gzip streams ------------------------------------------------------------------------------
+
+struct GzStream {
+    std::vector<unsigned char> bytes;  // the first `limit` bytes of the stream
+    std::size_t total = 0;             // bytes in the whole stream (up to where reading stopped)
+    std::string error;                 // zlib's message, empty when the stream read cleanly to its end
+};
+
+// Reads a (possibly gzip-compressed) stream that starts `offset` bytes into the file to its end: the
+// first `limit` bytes are kept, the rest only counted. zlib checks the CRC and length of every gzip
+// member; a truncated stream is an error.
+GzStream read_gz_stream(const std::string &path, std::size_t limit, std::size_t offset = 0) {
+    GzStream stream;
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0 || ::lseek(fd, static_cast<off_t>(offset), SEEK_SET) < 0) {
+        if (fd >= 0) ::close(fd);
+        stream.error = "cannot open";
+        return stream;
+    }
+    gzFile gz = gzdopen(fd, "rb");  // owns fd from here
+    if (!gz) {
+        ::close(fd);
+        stream.error = "cannot open";
+        return stream;
+    }
+    gzbuffer(gz, 1 << 17);
+    // Moderate chunks: a read that fails (bad CRC) returns -1 and its bytes go uncounted. The buffer
+    // grows with what was read, not to `limit` at once: a header may claim gigabytes in a file of a
+    // few hundred bytes (found by fuzzing: 180 M voxels allocated and zeroed before the short read).
+    constexpr std::size_t kChunk = std::size_t{1} << 16;
+    bool eof = false;
+    while (stream.total < limit) {
+        const unsigned want = static_cast<unsigned>(std::min(kChunk, limit - stream.total));
+        stream.bytes.resize(stream.total + want);
+        const int got = gzread(gz, stream.bytes.data() + stream.total, want);
+        if (got <= 0) {
+            eof = true;
+            break;
+        }
+        stream.total += static_cast<std::size_t>(got);
+    }
+    if (!eof) {
+        std::vector<unsigned char> scratch(1 << 16);
+        for (;;) {
+            const int got = gzread(gz, scratch.data(), static_cast<unsigned>(scratch.size()));
+            if (got <= 0) break;
+            stream.total += static_cast<std::size_t>(got);
+        }
+    }
+    int errnum = Z_OK;
+    const char *message = gzerror(gz, &errnum);
+    if (errnum != Z_OK) {
+        stream.error = (message && *message) ? message : fmt::format("zlib error {}", errnum);
+        // zlib prefixes its message with the path, which the caller names already.
+        const std::string prefix = path + ": ";
+        if (stream.error.compare(0, prefix.size(), prefix) == 0) stream.error.erase(0, prefix.size());
+    }
+    gzclose_r(gz);
+    stream.bytes.resize(std::min(stream.total, limit));
+    return stream;
+}
+
 // ---- NRRD (teem) --------------------------------------------------------------------------------
 
 // teem's error text for NRRD: several lines, the last non-empty one names the cause.
@@ -269,7 +332,14 @@ std::mutex &teem_mutex() {
     return mutex;
 }
 
-NrrdPtr nrrd_read(const std::string &path, bool header_only, std::size_t data_bytes = 0) {
+// How the header says the data is stored, for the data that is read here rather than by teem.
+struct NrrdStorage {
+    bool gzip_attached = false;  // gzip encoding, data in the same file right after the header
+    int endian = 0;              // airEndianLittle, airEndianBig, or 0 (unknown: 1-byte types)
+};
+
+NrrdPtr nrrd_read(const std::string &path, bool header_only, std::size_t data_bytes = 0,
+                  NrrdStorage *storage = nullptr) {
     const std::lock_guard<std::mutex> lock(teem_mutex());
     nrrdStateVerboseIO = 0;
     NrrdPtr nrrd(nrrdNew());
@@ -280,7 +350,36 @@ NrrdPtr nrrd_read(const std::string &path, bool header_only, std::size_t data_by
         if (header_only) throw_input_error(path, "{}", cause);
         throw_input_error(path, "{} (the header describes {} bytes of data)", cause, data_bytes);
     }
+    if (storage) {
+        storage->gzip_attached = nio->encoding == nrrdEncodingGzip && nio->dataFNArr->len == 0 &&
+                                 nio->lineSkip == 0 && nio->byteSkip == 0;
+        storage->endian = nio->endian;
+    }
     return nrrd;
+}
+
+// Where attached data starts: after the first empty line (the header's end, "\n" or "\r\n").
+std::size_t nrrd_attached_data_offset(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    std::size_t offset = 0;
+    for (std::string line; std::getline(in, line);) {
+        offset += line.size() + 1;
+        if (line.empty() || line == "\r") return offset;
+    }
+    throw_input_error(path, "the header has no end (no empty line before the data)");
+}
+
+// gzip-encoded attached data, read with zlib here: teem's gzip reader leaks its stream when the data
+// is corrupt (found by fuzzing, see docs/reliability.md). Returns the bytes in the header's byte order.
+std::vector<unsigned char> read_nrrd_gzip_data(const std::string &path, std::size_t data_bytes) {
+    const GzStream stream = read_gz_stream(path, data_bytes, nrrd_attached_data_offset(path));
+    if (!stream.error.empty())
+        throw_input_error(path, "corrupt or truncated gzip data: {} (expected {} bytes of data, {} read)",
+                          stream.error, data_bytes, stream.total);
+    if (stream.total < data_bytes)
+        throw_input_error(path, "the gzip data holds {} bytes; the header describes {} (expected {})",
+                          stream.total, data_bytes, data_bytes);
+    return stream.bytes;
 }
 
 // The first line must be a NRRD magic, NRRD0001 ... NRRD0005, alone. nrrdLoad also reads PNM, VTK,
@@ -320,8 +419,9 @@ Volume load_nrrd(const std::string &path, NonFinitePolicy policy, LoadReport *re
     require_nrrd_magic(path);
     // First the header alone, so the grid is checked before teem allocates the data.
     std::size_t data_bytes = 0;
+    NrrdStorage storage;
     {
-        NrrdPtr header = nrrd_read(path, true);
+        NrrdPtr header = nrrd_read(path, true, 0, &storage);
         if (header->dim != 3)
             throw_input_error(path, "the data is {}-dimensional; a volume must be 3-dimensional",
                               header->dim);
@@ -335,7 +435,10 @@ Volume load_nrrd(const std::string &path, NonFinitePolicy policy, LoadReport *re
                        static_cast<long long>(std::min<std::size_t>(header->axis[2].size, LLONG_MAX)));
         data_bytes = points * nrrdTypeSize[header->type];
     }
-    NrrdPtr nrrd = nrrd_read(path, false, data_bytes);
+    std::vector<unsigned char> gzip_data;
+    if (storage.gzip_attached) gzip_data = read_nrrd_gzip_data(path, data_bytes);
+    // With gzip data read above, teem reads the header only (the grid, spacing and origin).
+    NrrdPtr nrrd = nrrd_read(path, storage.gzip_attached, data_bytes);
     Volume volume;
     volume.source = path;
     volume.dims = glm::ivec3(static_cast<int>(nrrd->axis[0].size), static_cast<int>(nrrd->axis[1].size),
@@ -344,9 +447,17 @@ Volume load_nrrd(const std::string &path, NonFinitePolicy policy, LoadReport *re
     if (nrrd->spaceDim > 0 && std::isfinite(nrrd->spaceOrigin[0])) {
         for (unsigned c = 0; c < std::min(3u, nrrd->spaceDim); ++c) volume.origin[c] = nrrd->spaceOrigin[c];
     }
-    // teem has already converted the data to the host's byte order.
-    convert_values(path, volume, nrrd_type_name(nrrd->type), static_cast<const unsigned char *>(nrrd->data),
-                   false);
+    if (storage.gzip_attached) {
+        if (nrrdTypeSize[nrrd->type] > 1 && storage.endian != airEndianLittle && storage.endian != airEndianBig)
+            throw_input_error(path, "the header gives no endian for {}-byte values (expected \"endian: little\" or \"big\")",
+                              nrrdTypeSize[nrrd->type]);
+        const bool swap = nrrdTypeSize[nrrd->type] > 1 && storage.endian != airMyEndian();
+        convert_values(path, volume, nrrd_type_name(nrrd->type), gzip_data.data(), swap);
+    } else {
+        // teem has already converted the data to the host's byte order.
+        convert_values(path, volume, nrrd_type_name(nrrd->type), static_cast<const unsigned char *>(nrrd->data),
+                       false);
+    }
     nrrd.reset();
     finish_values(path, volume, policy, report);
     return volume;
@@ -383,57 +494,6 @@ const char *nifti_type_name(int datatype) {
     }
 }
 
-struct GzStream {
-    std::vector<unsigned char> bytes;  // the first `limit` bytes of the stream
-    std::size_t total = 0;             // bytes in the whole stream (up to where reading stopped)
-    std::string error;                 // zlib's message, empty when the stream read cleanly to its end
-};
-
-// Reads a (possibly gzip-compressed) stream to its end: the first `limit` bytes are kept, the rest only
-// counted. zlib checks the CRC and length of every gzip member; a truncated stream is an error.
-GzStream read_gz_stream(const std::string &path, std::size_t limit) {
-    GzStream stream;
-    gzFile gz = gzopen(path.c_str(), "rb");
-    if (!gz) {
-        stream.error = "cannot open";
-        return stream;
-    }
-    gzbuffer(gz, 1 << 17);
-    // Moderate chunks: a read that fails (bad CRC) returns -1 and its bytes go uncounted. The buffer
-    // grows with what was read, not to `limit` at once: a header may claim gigabytes in a file of a
-    // few hundred bytes (found by fuzzing: 180 M voxels allocated and zeroed before the short read).
-    constexpr std::size_t kChunk = std::size_t{1} << 16;
-    bool eof = false;
-    while (stream.total < limit) {
-        const unsigned want = static_cast<unsigned>(std::min(kChunk, limit - stream.total));
-        stream.bytes.resize(stream.total + want);
-        const int got = gzread(gz, stream.bytes.data() + stream.total, want);
-        if (got <= 0) {
-            eof = true;
-            break;
-        }
-        stream.total += static_cast<std::size_t>(got);
-    }
-    if (!eof) {
-        std::vector<unsigned char> scratch(1 << 16);
-        for (;;) {
-            const int got = gzread(gz, scratch.data(), static_cast<unsigned>(scratch.size()));
-            if (got <= 0) break;
-            stream.total += static_cast<std::size_t>(got);
-        }
-    }
-    int errnum = Z_OK;
-    const char *message = gzerror(gz, &errnum);
-    if (errnum != Z_OK) {
-        stream.error = (message && *message) ? message : fmt::format("zlib error {}", errnum);
-        // zlib prefixes its message with the path, which the caller names already.
-        const std::string prefix = path + ": ";
-        if (stream.error.compare(0, prefix.size(), prefix) == 0) stream.error.erase(0, prefix.size());
-    }
-    gzclose_r(gz);
-    stream.bytes.resize(std::min(stream.total, limit));
-    return stream;
-}
 
 struct NiftiDeleter {
     void operator()(nifti_image *nim) const { nifti_image_free(nim); }
