@@ -96,13 +96,18 @@ std::array<FaceClass, kCellFaces> classify_faces(const View &view, const CellBox
 // Cell-local coordinates of the ray point at t.
 glm::dvec3 local_point(const Ray &ray, double t, const CellBox &box);
 
+// Slack of the check below: sample points interpolated between a segment's front and back points
+// (and rounded to float) may leave [0, 1] by a few ulps of float (1.2e-7 at 1); a point in the wrong
+// cell is off by a whole cell.
+constexpr double kLocalCoordinateSlack = 1e-5;
+
 // Trilinear interpolation of the 8 corner values at cell-local coordinates (each in [0, 1]: the
 // weights are then in [0, 1] and the result lies between the corner values).
 template <typename Real, typename Vec>
 inline Real trilinear(const Real (&v)[8], const Vec &p) {
-    DVR_DCHECK_IN_RANGE(p.x, 0, 1);
-    DVR_DCHECK_IN_RANGE(p.y, 0, 1);
-    DVR_DCHECK_IN_RANGE(p.z, 0, 1);
+    DVR_DCHECK_IN_RANGE(p.x, -kLocalCoordinateSlack, 1 + kLocalCoordinateSlack);
+    DVR_DCHECK_IN_RANGE(p.y, -kLocalCoordinateSlack, 1 + kLocalCoordinateSlack);
+    DVR_DCHECK_IN_RANGE(p.z, -kLocalCoordinateSlack, 1 + kLocalCoordinateSlack);
     Real x = Real(p.x), y = Real(p.y), z = Real(p.z);
     Real c00 = v[0] + (v[1] - v[0]) * x, c10 = v[2] + (v[3] - v[2]) * x;
     Real c01 = v[4] + (v[5] - v[4]) * x, c11 = v[6] + (v[7] - v[6]) * x;
