@@ -72,7 +72,9 @@ TEST(SplatKernel, PartitionOfUnityWithinTheStatedRipple) {
 }
 
 TEST(SplatKernel, ExactFootprintMatchesQuadrature) {
-    for (auto [radius, sigma] : {std::pair{2.0, 0.7}, std::pair{3.0, 1.0}}) {
+    for (const std::pair<double, double> &kernel_size : {std::pair{2.0, 0.7}, std::pair{3.0, 1.0}}) {
+        // Plain variables, not a structured binding: clang 14 cannot capture those in a lambda.
+        const double radius = kernel_size.first, sigma = kernel_size.second;
         SplatKernel kernel(radius, sigma);
         for (double rho : {0.0, 0.1, 0.5, 0.9, 1.3, 1.7, 1.95, 1.999, 2.0, 2.5}) {
             double a = rho < radius ? std::sqrt(radius * radius - rho * rho) : 0.0;
@@ -113,7 +115,9 @@ TEST(SplatKernel, FootprintIntegratesToOneOverThePlane) {
 }
 
 TEST(FootprintTable, WithinItsStatedBound) {
-    for (auto [radius, sigma] : {std::pair{2.0, 0.7}, std::pair{3.0, 1.0}}) {
+    for (const std::pair<double, double> &kernel_size : {std::pair{2.0, 0.7}, std::pair{3.0, 1.0}}) {
+        // Plain variables, not a structured binding: clang 14 cannot capture those in a lambda.
+        const double radius = kernel_size.first, sigma = kernel_size.second;
         SplatKernel kernel(radius, sigma);
         for (int size : {8, 16, 64, 256, 1024, 4096}) {
             FootprintTable table(kernel, size);
