@@ -30,24 +30,7 @@ dvr::Volume small_volume(const dvr::RenderSpec &spec) {
 }  // namespace
 
 int dvr::fuzz::fuzz_spec(const std::uint8_t *data, std::size_t size) {
-    const std::string input(reinterpret_cast<const char *>(data), size);
-    const std::string separator = "\n//--\n";
-    std::string top;
-    std::size_t begin = 0;
-    for (int file = 0; file < 4; ++file) {
-        std::size_t end = file == 3 ? std::string::npos : input.find(separator, begin);
-        std::string piece = input.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
-        std::string path = dvr::fuzz::write_scratch_file("spec" + std::to_string(file) + ".json",
-                                                         reinterpret_cast<const std::uint8_t *>(piece.data()),
-                                                         piece.size());
-        if (file == 0) top = path;
-        if (end == std::string::npos) {
-            for (int rest = file + 1; rest < 4; ++rest)
-                std::filesystem::remove(dvr::fuzz::scratch_directory() + "/spec" + std::to_string(rest) + ".json");
-            break;
-        }
-        begin = end + separator.size();
-    }
+    const std::string top = dvr::fuzz::write_scratch_chain("spec", data, size);
     try {
         dvr::RenderSpec spec = dvr::parse_spec_file(top);
         dvr::Volume volume = small_volume(spec);

@@ -39,6 +39,9 @@ cmake --build "$build" -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
 
 rm -rf $build/seeds
 python3 fuzz/make_seeds.py $build/seeds
+# The sanitizer suppressions of scripts/sanitize.sh (each with its reason): third-party leaks only.
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/tests/sanitizers/ubsan.supp"
 status=0
 for t in "${targets[@]}"; do
   mkdir -p "$build/corpus/$t" "$build/artifacts/$t" "$build/seeds/$t"
