@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 
 namespace dvr {
@@ -18,6 +19,10 @@ namespace {
 
 const std::vector<std::string> kTopKeys = {"base",    "scene",   "reference", "warmup", "repetitions",
                                            "threads", "metrics", "variants",  "peers"};
+// More grid points than any study needs (each is a timed render, repeated): the bound that keeps a
+// mistyped grid from expanding for hours.
+constexpr std::size_t kMaxStudyPoints = 10000;
+
 const std::vector<std::string> kVariantKeys = {"name", "preset", "algorithm", "backend", "threads", "grid"};
 const std::vector<std::string> kBackendKeys = {"backend", "context", "framebuffer", "gallium_driver"};
 
@@ -96,6 +101,18 @@ StudyVariant parse_variant(const KeyReader &v) {
                                           describe_value(axis.values[i]));
             variant.grid.push_back(std::move(axis));
         }
+        // Each grid point is a parsed spec and a timed render: a grid of a few long axes would
+        // otherwise expand for hours or overflow the count.
+        std::size_t points = 1;
+        std::string sizes;
+        for (const StudyAxis &axis : variant.grid) {
+            sizes += (sizes.empty() ? "" : " x ") + std::to_string(axis.values.size());
+            if (__builtin_mul_overflow(points, axis.values.size(), &points)) points = SIZE_MAX;
+        }
+        if (points > kMaxStudyPoints)
+            throw_input_error(v.location("grid"), "{} points ({}); a study has at most {}",
+                              points == SIZE_MAX ? std::string("too many") : std::to_string(points), sizes,
+                              kMaxStudyPoints);
     }
     std::string name = v.string("name", "");
     if (name.empty()) {
@@ -195,6 +212,17 @@ StudyFile parse_study(const json &document, const std::string &where, const std:
 }
 
 std::vector<StudyPoint> expand_study(const StudyFile &study) {
+    std::size_t total = 0;
+    for (const StudyVariant &variant : study.variants) {
+        std::size_t combinations = 1;
+        for (const StudyAxis &axis : variant.grid)
+            if (__builtin_mul_overflow(combinations, axis.values.size(), &combinations)) combinations = SIZE_MAX;
+        total = combinations > SIZE_MAX - total ? SIZE_MAX : total + combinations;
+    }
+    if (total > kMaxStudyPoints)
+        throw_input_error(study.source_file.empty() ? std::string("study") : study.source_file + ": variants",
+                          "{} points in all; a study has at most {}",
+                          total == SIZE_MAX ? std::string("too many") : std::to_string(total), kMaxStudyPoints);
     std::vector<StudyPoint> points;
     for (std::size_t vi = 0; vi < study.variants.size(); ++vi) {
         const StudyVariant &variant = study.variants[vi];

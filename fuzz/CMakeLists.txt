@@ -1,12 +1,12 @@
 # The fuzz targets (fuzz_targets.h). dvr_fuzz_targets is built with the test suite, which replays the
 # inputs kept under tests/fuzz/; with DVR_BUILD_FUZZERS (clang only) each target also becomes a
 # libFuzzer program, fuzz_<name> (scripts/fuzz.sh builds and runs them; docs/reliability.md).
-set(DVR_FUZZ_TARGETS nrrd nifti raw condition spec)
+set(DVR_FUZZ_TARGETS nrrd nifti raw condition spec study)
 add_library(dvr_fuzz_targets STATIC fuzz_support.cpp)
 foreach(_target ${DVR_FUZZ_TARGETS})
   target_sources(dvr_fuzz_targets PRIVATE fuzz_${_target}.cpp)
 endforeach()
-target_link_libraries(dvr_fuzz_targets PUBLIC dvr_core)
+target_link_libraries(dvr_fuzz_targets PUBLIC dvr_compare dvr_core)
 
 if(DVR_BUILD_FUZZERS)
   foreach(_target ${DVR_FUZZ_TARGETS})

@@ -13,5 +13,6 @@ int fuzz_nifti(const std::uint8_t *data, std::size_t size);      // core/volume_
 int fuzz_raw(const std::uint8_t *data, std::size_t size);        // core/volume_io: load_raw
 int fuzz_condition(const std::uint8_t *data, std::size_t size);  // core/condition: Condition::parse
 int fuzz_spec(const std::uint8_t *data, std::size_t size);       // core/spec: parse_spec_file, base chains
+int fuzz_study(const std::uint8_t *data, std::size_t size);      // compare/study_file: parse_study_file
 
 }  // namespace dvr::fuzz

@@ -106,6 +106,24 @@ def spec_seeds():
         b'"metrics": {"pixel_probe": [[1, 1]], "data_probe": [[2, 2, 2]]}, "view": {"width": 8, "height": 8}}')
 
 
+def study_seeds():
+    # each example study with its scene spec (and that spec's base chain) as study1.json, ...
+    specs = {p.name: p.read_text() for p in (ROOT / "examples" / "specs").glob("*.json")}
+    for path in sorted((ROOT / "examples" / "studies").glob("*.json")):
+        text = path.read_text()
+        m = re.search(r'"scene"\s*:\s*"(?:\.\./specs/)?([^"]+)"', text)
+        chain = [text]
+        name = m.group(1) if m else None
+        while name in specs and len(chain) < 4:
+            chain.append(specs[name])
+            b = re.search(r'"base"\s*:\s*"([^"]+)"', chain[-1])
+            name = b.group(1) if b else None
+        chain[0] = re.sub(r'"scene"\s*:\s*"[^"]+"', '"scene": "study1.json"', chain[0])
+        for n in range(1, len(chain) - 1):
+            chain[n] = re.sub(r'"base"\s*:\s*"[^"]+"', '"base": "study%d.json"' % (n + 1), chain[n])
+        put("study", path.name, "\n//--\n".join(chain).encode())
+
+
 def condition_seeds():
     for n, text in enumerate(["a >= 0.1", "r >= 0.2 && a >= 0.1", "(r > 0.5 || g < 0.25) && b == 1",
                               "a != 0 || (r <= 1e-3 && (g >= 0.5 || b > 0.75))", "(((a > 0)))"]):
@@ -119,4 +137,5 @@ nrrd_seeds()
 nifti_seeds()
 raw_seeds()
 spec_seeds()
+study_seeds()
 condition_seeds()

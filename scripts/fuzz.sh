@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets of fuzz/ with clang 14 (ASan + UBSan, debug checks on) into
 # build-fuzz/ and runs each for SECONDS (default 60), starting from seeds made from data/ and
 # examples/specs plus the corpus earlier runs kept in <build>/corpus/<target>/.
-#   scripts/fuzz.sh [--ci] [--build DIR] [SECONDS] [TARGET...]   targets: nrrd nifti raw condition spec
+#   scripts/fuzz.sh [--ci] [--build DIR] [SECONDS] [TARGET...]   targets: nrrd nifti raw condition spec study
 # --ci: 30 seconds per target unless SECONDS is given. --build DIR: use the fuzz programs of a build
 # configured with -DDVR_BUILD_FUZZERS=ON (scripts/sanitize.sh makes build-sanitize so) instead of
 # configuring build-fuzz/. A crash, hang (> 10 s on one input), leak or
@@ -26,7 +26,7 @@ if [[ "${1:-}" =~ ^[0-9]+$ ]]; then
   shift
 fi
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(nrrd nifti raw condition spec); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(nrrd nifti raw condition spec study); fi
 
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache); fi

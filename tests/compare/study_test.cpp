@@ -187,6 +187,24 @@ TEST(StudyFile, ASweptKeyThatDoesNotChangeTheRenderingIsRefused) {
     EXPECT_NE(m.find("does not change"), std::string::npos) << m;
 }
 
+// A grid is refused before it expands when it has more points than a study can time: a few long
+// axes would otherwise parse specs for hours (and their product can overflow).
+TEST(StudyFile, GridsOfTooManyPointsAreRefused) {
+    auto steps = [](int n) {
+        json values = json::array();
+        for (int i = 0; i < n; ++i) values.push_back(0.5 + 1e-3 * i);
+        return values;
+    };
+    json one = study_document(json::array({{{"preset", "raycast"}, {"grid", {{"step", steps(10001)}}}}}));
+    EXPECT_NE(message_of(one).find("s.json: variants[0].grid: 10001 points (10001); a study has at most 10000"),
+              std::string::npos)
+        << message_of(one);
+    json two = study_document(json::array({{{"preset", "raycast"}, {"grid", {{"step", steps(6000)}}}},
+                                           {{"preset", "raycast"}, {"grid", {{"step", steps(6000)}}}}}));
+    EXPECT_NE(message_of(two).find("12000 points in all; a study has at most 10000"), std::string::npos)
+        << message_of(two);
+}
+
 TEST(StudyFile, GridsExpandRowMajorWithTheLastKeyFastest) {
     json d = study_document(json::array(
         {{{"preset", "raycast"}, {"grid", {{"interpolation", {"data", "color"}}, {"step", {0.5, 0.25, 0.125}}}}}}));

@@ -25,7 +25,8 @@ const std::map<std::string, Target> &targets() {
                                                        {"nifti", dvr::fuzz::fuzz_nifti},
                                                        {"raw", dvr::fuzz::fuzz_raw},
                                                        {"condition", dvr::fuzz::fuzz_condition},
-                                                       {"spec", dvr::fuzz::fuzz_spec}};
+                                                       {"spec", dvr::fuzz::fuzz_spec},
+                                                       {"study", dvr::fuzz::fuzz_study}};
     return map;
 }
 
