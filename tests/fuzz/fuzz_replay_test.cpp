@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,9 @@ std::vector<KeptInput> kept_inputs() {
     std::sort(out.begin(), out.end(), [](const KeptInput &a, const KeptInput &b) { return a.file < b.file; });
     return out;
 }
+
+// What gtest prints for a parameter (in test lists and failures): the kept file, not its bytes.
+void PrintTo(const KeptInput &input, std::ostream *os) { *os << input.target << "/" << input.file.filename().string(); }
 
 class FuzzReplay : public ::testing::TestWithParam<KeptInput> {};
 
