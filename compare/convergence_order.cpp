@@ -115,7 +115,6 @@ ExpectedOrder expected_step_order(Preset preset, bool boundary_transparent) {
     switch (preset) {
         case Preset::raycast:
         case Preset::volume_texture:
-        case Preset::shear_warp:
             e.applies = true;
             if (boundary_transparent) {
                 e.order = 2.0;
@@ -126,6 +125,10 @@ ExpectedOrder expected_step_order(Preset preset, bool boundary_transparent) {
                 e.reason = "left Riemann sum; the volume's surface is not transparent, so the first-order term "
                            "(half the difference of the integrand's end values) remains";
             }
+            break;
+        case Preset::shear_warp:
+            e.reason = "shear_warp samples on the volume's slices: its convergence parameter is the grid spacing, "
+                       "not the step";
             break;
         default:
             e.reason = fmt::format("{} does not sample at a step: the step is not its convergence parameter",

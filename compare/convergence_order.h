@@ -2,7 +2,7 @@
 // squares on log(error) against log(step) over the asymptotic range (the finest steps, as far towards
 // the coarse end as the fit of the finer ones predicts them), leaving out errors at the reference's own
 // floor. Beside it, the order the theory expects for the scene: a left Riemann sum (regular samples,
-// texture slices, object slices) is first order in general, and second order when the integrand
+// texture slices) is first order in general, and second order when the integrand
 // vanishes at both ends of every ray (Euler-Maclaurin: the first-order term is half the difference
 // of the end values), which holds when rays enter and leave the volume through transparent space.
 #pragma once

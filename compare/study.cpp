@@ -167,9 +167,9 @@ std::vector<StudyPeerResult> read_peers(const std::string &path, const Image &re
             throw_input_error(where, "name and image must be strings and seconds a number");
         StudyPeerResult peer;
         peer.name = e["name"].get<std::string>();
-        fs::path image = e["image"].get<std::string>();
-        if (image.is_relative()) image = directory / image;
-        peer.image_path = image.string();
+        fs::path image_file = e["image"].get<std::string>();
+        if (image_file.is_relative()) image_file = directory / image_file;
+        peer.image_path = image_file.string();
         const double seconds = e["seconds"].get<double>();
         if (!(seconds > 0.0)) throw_input_error(where + ".seconds", "{} is not positive", seconds);
         peer.render.median = seconds;
@@ -208,9 +208,7 @@ std::vector<StudyPeerResult> read_peers(const std::string &path, const Image &re
             bottom_up = rows == "bottom_up";
         }
         Image stored = read_foreign_image(peer.image_path);
-        struct {
-            Image image;
-        } foreign{Image(stored.width, stored.height)};
+        Image image(stored.width, stored.height);
         for (int y = 0; y < stored.height; ++y)
             for (int x = 0; x < stored.width; ++x) {
                 glm::dvec4 c(stored.at(x, bottom_up ? stored.height - 1 - y : y));
@@ -218,13 +216,13 @@ std::vector<StudyPeerResult> read_peers(const std::string &path, const Image &re
                 if (srgb)
                     for (int k = 0; k < 3; ++k) c[k] = c[k] <= 0.04045 ? c[k] / 12.92 : std::pow((c[k] + 0.055) / 1.055, 2.4);
                 for (int k = 0; k < 3; ++k) c[k] = premultiplied ? c[k] - (1.0 - c.a) * background[k] : c[k] * c.a;
-                foreign.image.at(x, y) = glm::vec4(c);
+                image.at(x, y) = glm::vec4(c);
             }
-        if (foreign.image.width != reference.width || foreign.image.height != reference.height)
+        if (image.width != reference.width || image.height != reference.height)
             throw_input_error(where + ".image", "{} is {} x {}; the study's images are {} x {}", peer.image_path,
-                              foreign.image.width, foreign.image.height, reference.width, reference.height);
-        peer.error = summarize_error(foreign.image, reference, alpha);
-        peer.image = std::move(foreign.image);
+                              image.width, image.height, reference.width, reference.height);
+        peer.error = summarize_error(image, reference, alpha);
+        peer.image = std::move(image);
         peers.push_back(std::move(peer));
     }
     return peers;

@@ -294,7 +294,6 @@ StudyFile step_study(const std::string &spec_path, const std::vector<double> &st
     switch (spec.algorithm.preset) {
         case Preset::raycast:
         case Preset::volume_texture:
-        case Preset::shear_warp:
             break;
         default:
             throw_input_error("--steps", "{}: preset {} has no step to vary (it does not sample at a step); sweep "

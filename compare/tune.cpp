@@ -27,7 +27,7 @@ constexpr int kStepsPerOctave = 4;
 constexpr int kMinIndex = -6 * kStepsPerOctave;
 constexpr int kMaxIndex = 3 * kStepsPerOctave;
 
-bool step_preset(Preset p) { return p == Preset::raycast || p == Preset::volume_texture || p == Preset::shear_warp; }
+bool step_preset(Preset p) { return p == Preset::raycast || p == Preset::volume_texture; }
 
 class Tuner {
   public:

@@ -1,7 +1,7 @@
 // The cheapest setting within an error bound ("model only what a scene requires"): for each preset
 // asked for, the knobs that trade its speed for accuracy are searched against the reference, and the
 // fastest candidate whose error stays within the bound wins; it is rendered again from its written
-// spec to verify. The knobs: the step (raycast, volume_texture, shear_warp) on a log grid of ratio
+// spec to verify. The knobs: the step (raycast, volume_texture) on a log grid of ratio
 // 2^(1/4), by expansion and bisection guided by the measured order; the cell-face rule
 // (raycast_cellface); the footprint and its table size (splatting); the polygonalization
 // (coherent_projection). Errors are those of the study (compare/study.h): rmse_rgba and max |diff|.

@@ -17,7 +17,8 @@ for scene in stent imide mri; do
   spec=$(/usr/bin/python3 -c "import json,os,sys; s=json.load(open('$study'))['scene']; print(os.path.normpath(os.path.join(os.path.dirname('$study'), s)))")
   peers=()
   if [ "$have_vtk" = 1 ]; then
-    scripts/vtk/vtk_peers.sh "$spec" "$out/${scene}_vtk" 5 "$build"
+    # VTK's renders are kept between runs of this script; remove out/study_docs to make them again.
+    [ -f "$out/${scene}_vtk/peers.json" ] || scripts/vtk/vtk_peers.sh "$spec" "$out/${scene}_vtk" 5 "$build"
     peers=(--peers "$out/${scene}_vtk/peers.json")
   fi
   "$build/apps/dvrcompare" study "$study" "${peers[@]}" -o "$out/$scene" | tee "$out/$scene.txt"

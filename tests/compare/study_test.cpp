@@ -9,6 +9,7 @@
 #include "compare/tune.h"
 #include "core/error.h"
 #include "core/generators.h"
+#include "io/png_file.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -278,6 +279,39 @@ TEST(Study, WritesTheDirectoryWithAParetoColumnAndEscapedNames) {
     std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
     EXPECT_EQ(page.find("<script>"), std::string::npos);
     EXPECT_NE(page.find("&lt;script&gt;"), std::string::npos);
+    fs::remove_all(dir);
+}
+
+TEST(Study, PeersAreScoredAgainstTheSameReferenceAndJoinTheFront) {
+    json d = study_document(json::array({{{"preset", "raycast"}, {"grid", {{"step", {0.8, 0.4}}}}}}));
+    StudyFile s = parse_study(d, "s.json", ".");
+    StudyResult first = run_study(s);
+    const fs::path dir = fs::temp_directory_path() / "dvr_study_peers_test";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    // Another renderer's image: the reference itself as an 8-bit PNG without alpha, "rendered" in 1 ms.
+    write_png((dir / "same.png").string(), first.reference.image);
+    std::ofstream(dir / "peers.json") << R"({ "peers": [ { "name": "8-bit copy", "seconds": 0.001,
+        "image": "same.png", "image_conventions": { "alpha": false } } ] })";
+    s.peers_file = (dir / "peers.json").string();
+    StudyResult r = run_study(s);
+    ASSERT_EQ(r.peers.size(), 1u);
+    EXPECT_EQ(r.peers[0].error.channels, "rgb");
+    // 8-bit rounding of values in [0, 1]: at most half a step, plus float rounding.
+    EXPECT_LE(r.peers[0].error.max_abs, 0.5 / 255 + 1e-6);
+    EXPECT_TRUE(r.peers[0].pareto);  // the fastest and the most accurate
+    for (const StudyPointResult &p : r.points) EXPECT_FALSE(p.pareto);
+
+    std::ofstream(dir / "small.json") << R"({ "peers": [ { "name": "x", "seconds": 1, "image": "tiny.png" } ] })";
+    write_png((dir / "tiny.png").string(), Image(3, 3));
+    s.peers_file = (dir / "small.json").string();
+    try {
+        (void)run_study(s);
+        FAIL();
+    } catch (const InputError &e) {
+        EXPECT_NE(std::string(e.what()).find("peers[0].image"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("3 x 3"), std::string::npos) << e.what();
+    }
     fs::remove_all(dir);
 }
 
