@@ -122,9 +122,9 @@ CellProjection decompose_cell(const std::array<glm::dvec2, kCellCorners> &corner
         if (faces[f] == FaceClass::back) back.push_back(f);
     }
     cp.front_face_count = static_cast<int>(front.size());
-    // A box shows at most three faces to any eye, and hides as many as it shows when it has area.
+    // A box shows at most three faces to any eye (at most one per axis); it can have up to six back
+    // faces (a perspective eye between a pair of face planes sees both from behind).
     DVR_DCHECK_LE(cp.front_face_count, 3);
-    DVR_DCHECK_LE(back.size(), std::size_t(3));
 
     auto weld_point = [&](const LabelledPoint &q, const std::array<int, 4> &preferred) -> int {
         if (q.label >= 0) return q.label;
