@@ -7,6 +7,7 @@ find_package(fmt CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(pugixml CONFIG REQUIRED)  # the .vti loader
 find_package(Threads REQUIRED)
 
 # OpenEXR and libpng write (and read) the project's own images; OpenImageIO only reads images of

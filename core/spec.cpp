@@ -381,7 +381,7 @@ VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset,
                           *generator);
     if (!path && !generator)
         throw_input_error(r.location(),
-                          "needs path (a .nrrd, .nii, .nii.gz or .raw file) or generator (one of {})",
+                          "needs path (a .nrrd, .nhdr, .nii, .nii.gz, .vti, .mha, .mhd or .raw file) or generator (one of {})",
                           join(kGenerators));
 
     v.data_model = read_enum(r, "data_model", preset_data_model(preset.preset));
@@ -395,9 +395,13 @@ VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset,
         v.path = p.lexically_normal().string();
         std::string name = lowercase(p.filename().string());
         bool raw = ends_with(name, ".raw");
-        if (!raw && !ends_with(name, ".nrrd") && !ends_with(name, ".nii") && !ends_with(name, ".nii.gz"))
+        bool known = raw;
+        for (const char *extension : {".nrrd", ".nhdr", ".nii", ".nii.gz", ".vti", ".mha", ".mhd"})
+            known = known || ends_with(name, extension);
+        if (!known)
             throw_input_error(r.location("path"),
-                              "\"{}\" has an unknown extension; expected .nrrd, .nii, .nii.gz or .raw",
+                              "\"{}\" has an unknown extension; expected .nrrd, .nhdr, .nii, .nii.gz, .vti, .mha, "
+                              ".mhd or .raw",
                               *path);
         for (const GeneratorKey &g : kGeneratorKeys)
             if (r.has(g.key))

@@ -24,12 +24,13 @@
 #include "core/error.h"
 #include "core/file_stamp.h"
 #include "core/generators.h"
+#include "core/volume_loading.h"
 
 namespace dvr {
 
-namespace {
-
 namespace fs = std::filesystem;
+
+namespace volume_loading {
 
 // ---- shared checks ------------------------------------------------------------------------------
 
@@ -96,11 +97,6 @@ T load_scalar(const unsigned char *p, bool swap) {
     return value;
 }
 
-struct Scaling {
-    bool apply = false;
-    double slope = 1.0;
-    double intercept = 0.0;
-};
 
 // Converts count values of type T to float. Returns the index of the first finite source value that
 // does not fit in float32 (after scaling), or SIZE_MAX if every one fits.
@@ -135,7 +131,7 @@ std::string grid_point_text(const Volume &volume, std::size_t n) {
 
 // Fills volume.values (volume.dims set) from bytes of the named type.
 void convert_values(const std::string &where, Volume &volume, const std::string &type,
-                    const unsigned char *src, bool swap, Scaling scaling = {}) {
+                    const unsigned char *src, bool swap, Scaling scaling) {
     const std::size_t count = volume.point_count();
     volume.values.resize(count);
     float *dst = volume.values.data();
@@ -268,6 +264,55 @@ GzStream read_gz_stream(const std::string &path, std::size_t limit, std::size_t 
     stream.bytes.resize(std::min(stream.total, limit));
     return stream;
 }
+
+
+std::vector<unsigned char> inflate_exactly(const std::string &where, const std::string &what,
+                                           const unsigned char *data, std::size_t size, std::size_t expected) {
+    std::vector<unsigned char> out(expected);
+    z_stream stream{};
+    // 15 + 32: a zlib or a gzip header, detected from the stream.
+    if (inflateInit2(&stream, 15 + 32) != Z_OK) throw_input_error(where, "{}: zlib cannot start", what);
+    std::size_t in_done = 0, out_done = 0;
+    int status = Z_OK;
+    unsigned char spare = 0;  // receives a byte beyond `expected`, if the stream holds more
+    while (status == Z_OK) {
+        const std::size_t in_chunk = std::min<std::size_t>(size - in_done, UINT_MAX);
+        stream.next_in = const_cast<unsigned char *>(data + in_done);
+        stream.avail_in = static_cast<unsigned>(in_chunk);
+        const bool beyond = out_done == expected;
+        const std::size_t out_chunk = beyond ? 1 : std::min<std::size_t>(expected - out_done, UINT_MAX);
+        stream.next_out = beyond ? &spare : out.data() + out_done;
+        stream.avail_out = static_cast<unsigned>(out_chunk);
+        status = inflate(&stream, Z_NO_FLUSH);
+        in_done += in_chunk - stream.avail_in;
+        const std::size_t produced = out_chunk - stream.avail_out;
+        if (beyond && produced > 0) {
+            inflateEnd(&stream);
+            throw_input_error(where, "{}: decompresses to more than the {} bytes expected", what, expected);
+        }
+        if (!beyond) out_done += produced;
+        // Output space is always left, so Z_BUF_ERROR means the input ended before the stream did.
+        if (status == Z_BUF_ERROR) break;
+    }
+    const std::string message = stream.msg ? stream.msg : "";
+    inflateEnd(&stream);
+    if (status != Z_STREAM_END) {
+        if (status == Z_OK || status == Z_BUF_ERROR)
+            throw_input_error(where, "{}: truncated zlib stream ({} of {} bytes decompressed)", what, out_done,
+                              expected);
+        throw_input_error(where, "{}: corrupt zlib stream: {} ({} of {} bytes decompressed)", what,
+                          message.empty() ? fmt::format("zlib error {}", status) : message, out_done, expected);
+    }
+    if (out_done != expected)
+        throw_input_error(where, "{}: decompresses to {} bytes; {} were expected", what, out_done, expected);
+    return out;
+}
+
+}  // namespace volume_loading
+
+using namespace volume_loading;
+
+namespace {
 
 // ---- NRRD (teem) --------------------------------------------------------------------------------
 
@@ -651,9 +696,12 @@ Volume load_volume(const VolumeSpec &spec, LoadReport *report) {
         return unchanged([&] { return load_nrrd(spec.path, spec.non_finite, report); });
     if (ends_with(name, ".nii") || ends_with(name, ".nii.gz"))
         return unchanged([&] { return load_nifti(spec.path, spec.non_finite, report); });
+    if (ends_with(name, ".vti")) return unchanged([&] { return load_vti(spec.path, spec.non_finite, report); });
+    if (ends_with(name, ".mha") || ends_with(name, ".mhd"))
+        return unchanged([&] { return load_metaimage(spec.path, spec.non_finite, report); });
     if (ends_with(name, ".raw")) return unchanged([&] { return load_raw(spec, report); });
     throw_input_error(spec.path,
-                      "unknown volume file extension; expected .nrrd, .nhdr, .nii, .nii.gz or .raw");
+                      "unknown volume file extension; expected .nrrd, .nhdr, .nii, .nii.gz, .vti, .mha, .mhd or .raw");
 }
 
 }  // namespace dvr
