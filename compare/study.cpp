@@ -144,7 +144,7 @@ void check_swept_keys(const StudyVariant &variant, const std::vector<const Study
     }
 }
 
-std::vector<StudyPeerResult> read_peers(const std::string &path, const Image &reference) {
+std::vector<StudyPeerResult> read_peers(const std::string &path, const Image &reference, bool error_alpha) {
     std::ifstream in(path);
     if (!in) throw_input_error(path, "cannot be read");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -221,7 +221,7 @@ std::vector<StudyPeerResult> read_peers(const std::string &path, const Image &re
         if (image.width != reference.width || image.height != reference.height)
             throw_input_error(where + ".image", "{} is {} x {}; the study's images are {} x {}", peer.image_path,
                               image.width, image.height, reference.width, reference.height);
-        peer.error = summarize_error(image, reference, alpha);
+        peer.error = summarize_error(image, reference, alpha && error_alpha);
         peer.image = std::move(image);
         peers.push_back(std::move(peer));
     }
@@ -266,7 +266,7 @@ ErrorSummary summarize_error(const Image &image, const Image &reference, bool us
 }
 
 json ErrorSummary::to_json() const {
-    return {{"name", kStudyErrorName}, {"channels", channels}, {"rmse", rmse}, {"rmse_255", rmse_255},
+    return {{"name", study_error_name(channels == "rgba")}, {"channels", channels}, {"rmse", rmse}, {"rmse_255", rmse_255},
             {"max_abs", max_abs}, {"psnr_db", finite_or_null(psnr_db)}, {"ssim", ssim},
             {"per_channel", metrics.to_json()}};
 }
@@ -294,6 +294,7 @@ void mark_pareto_front(StudyResult &result) {
 StudyResult run_study(const StudyFile &study, const StudyRunOptions &options) {
     StudyResult result;
     result.study_file = study.source_file;
+    result.error_alpha = study.error_alpha;
     result.scene = study.scene_where;
     const std::vector<StudyPoint> points = expand_study(study);
 
@@ -354,7 +355,7 @@ StudyResult run_study(const StudyFile &study, const StudyRunOptions &options) {
     RenderResult check = render_spec(check_spec, volume, study.threads);
     ++done;
     result.reference.check_seconds = check.frame.stats.seconds;
-    result.reference.estimated_error = summarize_error(reference.frame.image, check.frame.image);
+    result.reference.estimated_error = summarize_error(reference.frame.image, check.frame.image, study.error_alpha);
     const Frame &ref = reference.frame;
 
     std::vector<std::size_t> first_of_variant(study.variants.size() + 1, 0);
@@ -383,7 +384,7 @@ StudyResult run_study(const StudyFile &study, const StudyRunOptions &options) {
         r.context_seconds = timed.context_seconds;
         r.backend_info = timed.last.backend_info;
         r.stats = timed.last.stats;
-        r.error = summarize_error(timed.last.image, ref.image);
+        r.error = summarize_error(timed.last.image, ref.image, study.error_alpha);
         r.layers = layer_errors(timed.last, ref);
         r.image = std::move(timed.last.image);
         result.points.push_back(std::move(r));
@@ -397,7 +398,7 @@ StudyResult run_study(const StudyFile &study, const StudyRunOptions &options) {
             check_swept_keys(study.variants[p.variant], of_variant);
         }
     }
-    if (!study.peers_file.empty()) result.peers = read_peers(study.peers_file, ref.image);
+    if (!study.peers_file.empty()) result.peers = read_peers(study.peers_file, ref.image, study.error_alpha);
     mark_pareto_front(result);
 
     // The reference must be converged well below the smallest error measured (a tenth of it).
@@ -449,9 +450,11 @@ json StudyResult::to_json() const {
     j["study_file"] = study_file;
     j["scene"] = scene;
     j["scene_resolved"] = scene_resolved;
-    j["error"] = {{"name", kStudyErrorName},
-                  {"meaning", "RMSE over the premultiplied r, g, b, a on the 0-1 scale against the reference "
-                              "(r, g, b only for a peer image without alpha)"}};
+    j["error"] = {{"name", study_error_name(error_alpha)},
+                  {"meaning", error_alpha ? "RMSE over the premultiplied r, g, b, a on the 0-1 scale against the "
+                                            "reference (r, g, b only for a peer image without alpha)"
+                                          : "RMSE over the premultiplied r, g, b (the colour over black) on the 0-1 "
+                                            "scale against the reference"}};
     j["load_seconds"] = load_seconds;
     j["boundary_transparent"] = boundary_transparent;
     j["reference"] = {{"tolerance", reference.tolerance},

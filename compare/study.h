@@ -19,9 +19,12 @@
 
 namespace dvr {
 
-// The error the study ranks points by: RMSE over the premultiplied r, g, b, a on the 0-1 scale
-// (the square root of the mean of the four channels' MSE); RGB only for a peer image that has no alpha.
+// The error the study ranks points by: RMSE over the premultiplied r, g, b, a on the 0-1 scale (the
+// square root of the mean of the four channels' MSE), or over r, g, b alone when the study file says
+// "error_channels": "rgb" (the colour over black, what another renderer's 8-bit framebuffer holds);
+// a peer image without a meaningful alpha is always compared on r, g, b.
 inline constexpr const char *kStudyErrorName = "rmse_rgba";
+inline const char *study_error_name(bool alpha) { return alpha ? "rmse_rgba" : "rmse_rgb"; }
 
 struct TimingSummary {
     double median = 0.0, minimum = 0.0, maximum = 0.0;
@@ -32,7 +35,7 @@ TimingSummary summarize_times(std::vector<double> samples);
 
 // The figures of one image against the reference.
 struct ErrorSummary {
-    double rmse = 0.0;      // kStudyErrorName
+    double rmse = 0.0;      // study_error_name(channels == "rgba")
     double rmse_255 = 0.0;  // rmse * 255
     double max_abs = 0.0;   // largest |difference| of any channel
     double psnr_db = 0.0;   // of the rmse, peak 1 (+inf when identical: null in JSON)
@@ -104,6 +107,7 @@ struct StudyReferenceResult {
 
 struct StudyResult {
     std::string study_file;
+    bool error_alpha = true;        // the error is over r, g, b, a (else r, g, b)
     std::string scene;
     nlohmann::json scene_resolved;  // the reference's resolved spec minus the algorithm
     double load_seconds = 0.0;      // reading the volume, once

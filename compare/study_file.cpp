@@ -18,7 +18,7 @@ using nlohmann::json;
 namespace {
 
 const std::vector<std::string> kTopKeys = {"base",    "scene",   "reference", "warmup", "repetitions",
-                                           "threads", "metrics", "variants",  "peers"};
+                                           "threads", "metrics", "variants",  "peers", "error_channels"};
 // More grid points than any study needs (each is a timed render, repeated): the bound that keeps a
 // mistyped grid from expanding for hours.
 constexpr std::size_t kMaxStudyPoints = 10000;
@@ -169,6 +169,11 @@ StudyFile parse_resolved(const SpecDocument &document, const std::string &direct
     study.warmup = read_count(top, "warmup", study.warmup, 0, 100);
     study.repetitions = read_count(top, "repetitions", study.repetitions, 1, 1000);
     study.threads = read_count(top, "threads", study.threads, 0, 4096);
+
+    const std::string channels = top.string("error_channels", "rgba");
+    if (channels != "rgba" && channels != "rgb")
+        throw_input_error(top.location("error_channels"), "\"{}\" is not one of rgba, rgb", channels);
+    study.error_alpha = channels == "rgba";
 
     study.metrics = json::object();
     if (const json *metrics = top.find("metrics")) {

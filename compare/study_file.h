@@ -47,6 +47,7 @@ struct StudyFile {
     int repetitions = 3;         // timed renders per point
     int threads = 0;             // 0: all cores
     nlohmann::json metrics;      // the data-level metrics to compare (spec `metrics` syntax, thresholds)
+    bool error_alpha = true;     // "error_channels": "rgba" (true) or "rgb"
     std::vector<StudyVariant> variants;
     std::string peers_file;      // optional points file of other renderers (absolute)
 };

@@ -247,7 +247,7 @@ std::string pareto_svg(const StudyResult &r) {
     for (double &y : ys) y = drawable(y, floor);
     LogAxes a = make_axes(xs, ys);
     std::string s = axes_svg(a, "median render time (s); bars: min..max of the timed renders",
-                             fmt::format("{} against the reference (0-1 scale)", kStudyErrorName),
+                             fmt::format("{} against the reference (0-1 scale)", study_error_name(r.error_alpha)),
                              "error against time: the Pareto front");
     // The front as a staircase from the fastest front point.
     std::vector<const PlotPoint *> front;
@@ -313,7 +313,7 @@ std::string order_svg(const StudyResult &r, std::size_t variant) {
     if (v.fit.defined) title += fmt::format(" (fitted order {:.2f}", v.fit.order);
     if (v.fit.defined && v.expected.applies) title += fmt::format(", expected {:.0f})", v.expected.order);
     else if (v.fit.defined) title += ")";
-    std::string s = axes_svg(a, "step (world units)", fmt::format("{} against the reference", kStudyErrorName), title);
+    std::string s = axes_svg(a, "step (world units)", fmt::format("{} against the reference", study_error_name(r.error_alpha)), title);
     if (v.fit.defined) {
         // The fitted line over the steps of the fit's range.
         std::vector<double> sorted = steps;
@@ -339,10 +339,11 @@ std::string study_html(const StudyResult &r) {
     std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
     h += fmt::format("<title>dvrcompare study: {}</title>\n<style>{}</style>\n</head>\n<body>\n", xml_escape(r.scene), kStyle);
     h += fmt::format("<h1>Speed against accuracy: {}</h1>\n", xml_escape(fs::path(r.study_file).filename().string()));
-    h += fmt::format("<p>Scene <code>{}</code>. Error: {} (RMSE over the premultiplied r, g, b, a on the 0-1 scale) "
+    h += fmt::format("<p>Scene <code>{}</code>. Error: {} (RMSE over the premultiplied {} on the 0-1 scale) "
                      "against the reference preset at tolerance {:g} (rendered in {:.3g} s). Volume loaded once in "
                      "{:.3g} s; times below are render times only.</p>\n",
-                     xml_escape(r.scene), kStudyErrorName, r.reference.tolerance, r.reference.seconds, r.load_seconds);
+                     xml_escape(r.scene), study_error_name(r.error_alpha), r.error_alpha ? "r, g, b, a" : "r, g, b",
+                     r.reference.tolerance, r.reference.seconds, r.load_seconds);
     h += fmt::format("<p>Reference check: rendered again at tolerance {:g}, it differs by RMSE {} (max {}): {}.</p>\n",
                      r.reference.check_tolerance, number(r.reference.estimated_error.rmse),
                      number(r.reference.estimated_error.max_abs), xml_escape(r.reference.note));

@@ -13,7 +13,7 @@ Mappers: `fixed_point` (vtkFixedPointVolumeRayCastMapper, CPU, all cores) and `g
 (vtkOpenGLGPUVolumeRayCastMapper; on this machine Mesa's llvmpipe). Each is timed render-only: one
 warm-up frame (which uploads textures and compiles shaders), then N frames of the same view, and the
 median, minimum and maximum are reported. The last frame is written as an 8-bit RGBA PNG (row 0 at the
-top, colour premultiplied by alpha as VTK's framebuffer holds it) and a JSON line/file with the times.
+top, colour premultiplied by alpha as VTK's framebuffer holds it; only the colour is meant to be compared) and a JSON line/file with the times.
 
 Usage (under xvfb-run, which VTK's X11 render window needs):
   vtk_render.py RESOLVED_SPEC MAPPER OUT_PREFIX [--repetitions N]
@@ -246,8 +246,11 @@ def main():
         "renderer": renderer_line[0].split(":", 1)[-1].strip() if renderer_line else "unknown",
         "vtk_version": vtk.vtkVersion.GetVTKVersion(),
         "step": step,
-        "image_conventions": {"premultiplied": True, "background": [0, 0, 0, 0], "transfer": "linear",
-                              "row_order": "top_down"},
+        # VTK's framebuffer alpha is what its blending left there, not the volume's accumulated opacity
+        # (checked against dvrcompare: the colour agrees to 0.3/255 on the GPU mapper, the alpha does
+        # not): compare the colour alone.
+        "image_conventions": {"premultiplied": True, "background": [0, 0, 0], "transfer": "linear",
+                              "row_order": "top_down", "alpha": False},
     }
     with open(args.out_prefix + ".json", "w") as f:
         json.dump(result, f, indent=2)

@@ -289,9 +289,10 @@ TEST(Study, PeersAreScoredAgainstTheSameReferenceAndJoinTheFront) {
     const fs::path dir = fs::temp_directory_path() / "dvr_study_peers_test";
     fs::remove_all(dir);
     fs::create_directories(dir);
-    // Another renderer's image: the reference itself as an 8-bit PNG without alpha, "rendered" in 1 ms.
+    // Another renderer's image: the reference itself as an 8-bit PNG without alpha, "rendered" in 1 ns
+    // (faster than any render of the study, however small).
     write_png((dir / "same.png").string(), first.reference.image);
-    std::ofstream(dir / "peers.json") << R"({ "peers": [ { "name": "8-bit copy", "seconds": 0.001,
+    std::ofstream(dir / "peers.json") << R"({ "peers": [ { "name": "8-bit copy", "seconds": 1e-9,
         "image": "same.png", "image_conventions": { "alpha": false } } ] })";
     s.peers_file = (dir / "peers.json").string();
     StudyResult r = run_study(s);
@@ -300,6 +301,12 @@ TEST(Study, PeersAreScoredAgainstTheSameReferenceAndJoinTheFront) {
     // 8-bit rounding of values in [0, 1]: at most half a step, plus float rounding.
     EXPECT_LE(r.peers[0].error.max_abs, 0.5 / 255 + 1e-6);
     EXPECT_TRUE(r.peers[0].pareto);  // the fastest and the most accurate
+    // An rgb study scores its own points on r, g, b too.
+    StudyFile rgb = s;
+    rgb.error_alpha = false;
+    StudyResult r_rgb = run_study(rgb);
+    EXPECT_EQ(r_rgb.points[0].error.channels, "rgb");
+    EXPECT_EQ(r_rgb.to_json()["error"]["name"], "rmse_rgb");
     for (const StudyPointResult &p : r.points) EXPECT_FALSE(p.pareto);
 
     std::ofstream(dir / "small.json") << R"({ "peers": [ { "name": "x", "seconds": 1, "image": "tiny.png" } ] })";
