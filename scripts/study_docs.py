@@ -36,17 +36,31 @@ def gl_renderer(study):
     return None
 
 
+def rgb255(error):
+    """RMSE over r, g, b on the 0-255 scale, from the per-channel MSE the study records."""
+    channels = error["per_channel"]["channels"]
+    mse = sum(channels[c]["mse"] for c in ("r", "g", "b")) / 3
+    return 255 * mse ** 0.5
+
+
+def valid_peers(study):
+    """Peers scored on their colour alone. A VTK image with its framebuffer alpha (written by an earlier
+    vtk_render.py) was read as straight alpha and premultiplied again: its error says nothing."""
+    return [p for p in study["peers"] if p["info"].get("image_conventions", {}).get("alpha") is False]
+
+
 def rows(study):
     out = []
     for p in study["points"]:
         t = p["render_seconds"]
         out.append(dict(label=p["label"], kind=p["backend"], median=t["median"], lo=t["min"], hi=t["max"],
-                        rmse255=p["error"]["rmse_255"], max_abs=p["error"]["max_abs"], front=p["pareto"],
-                        layers=p.get("layers", [])))
-    for p in study["peers"]:
+                        rmse255=p["error"]["rmse_255"], rgb255=rgb255(p["error"]), max_abs=p["error"]["max_abs"],
+                        front=p["pareto"], layers=p.get("layers", [])))
+    for p in valid_peers(study):
         t = p["render_seconds"]
         out.append(dict(label=p["name"], kind="other", median=t["median"], lo=t["min"], hi=t["max"],
-                        rmse255=p["error"]["rmse_255"], max_abs=p["error"]["max_abs"], front=p["pareto"], layers=[]))
+                        rmse255=p["error"]["rmse_255"], rgb255=rgb255(p["error"]), max_abs=p["error"]["max_abs"],
+                        front=p["pareto"], layers=[]))
     return out
 
 
@@ -57,10 +71,15 @@ print("This page is written by `scripts/study_docs.sh` from the studies of `exam
       "algorithm-independent parameter (volume, transfer function, view, image size) held constant, against one "
       "reference, with VTK 9.1's two ray cast mappers on the same plots.\n")
 print("## How it is measured\n")
-print("- **Error**: `rmse_rgba`, the RMSE over the premultiplied r, g, b and a on the 0-1 scale against the "
-      "`reference` preset (adaptive RK4 in float64), quoted here on the 0-255 scale (RMSE/255 = 255 x rmse). "
-      "VTK's images are 8-bit framebuffers read back as RGBA, premultiplied over a transparent black background; "
-      "their error includes the 8-bit rounding (about 0.29/255 alone for a uniform rounding error).")
+print("- **Error**: the RMSE against the `reference` preset (adaptive RK4 in float64) over the premultiplied "
+      "r, g, b and a (`rmse_rgba`) or, where the study file says `\"error_channels\": \"rgb\"`, over r, g, b "
+      "(`rmse_rgb`, the colour over black), quoted here on the 0-255 scale (255 x the 0-1 figure). VTK's images "
+      "are 8-bit framebuffers over black; their alpha is not the volume's opacity, so they are compared on r, g, b, "
+      "and their error includes the 8-bit rounding (about 0.29/255 alone for a uniform rounding error).")
+print("- **Table 1's interpolation**: the texture, shear-warp, projection and splatting presets classify the "
+      "grid points before interpolating (colour interpolation), the reference and ray casting after (data "
+      "interpolation); where the two orders differ, that modelling difference dominates their error and no step "
+      "removes it (their orders read about 0). That is a finding about the algorithms, not about their sampling.")
 print("- **The reference's own error** is estimated by rendering it again at a tenth of its tolerance; the study "
       "warns when it is not below a tenth of the smallest error measured.")
 print("- **Time**: a warm-up render, then the median, minimum and maximum of the timed renders, render time only "
@@ -103,12 +122,22 @@ for scene, title in SCENES:
           f"{ref['check_tolerance']:g} it differs by RMSE {255 * ref['estimated_error']['rmse']:.2g}/255 "
           f"({'converged well below every point' if ref['converged'] else 'NOT converged below the points: ' + ref['note']}). "
           f"Rays {'enter and leave through transparent space' if s['boundary_transparent'] else 'do not all enter and leave through transparent space'}.\n")
-    print(f"![error against time, {scene}](images/study/{scene}_pareto.svg)\n")
-    print("| point | backend | median s | min .. max s | RMSE/255 | max abs | front |")
-    print("|---|---|---|---|---|---|---|")
+    name = s["error"]["name"]
+    print(f"The study's error is `{name}`; the table also gives the RMSE over r, g, b alone (the colour over "
+          "black), from the same per-channel figures.")
+    left_out = len(s["peers"]) - len(valid_peers(s))
+    if left_out:
+        print(f" This run's {left_out} VTK image(s) kept VTK's framebuffer alpha, which made the images read as "
+              "straight alpha and premultiplied a second time; they are left out here, and so is this run's plot "
+              "(which draws them). Run `scripts/study_docs.sh` again for VTK's rows on this scene.")
+    print()
+    if not left_out:
+        print(f"![error against time, {scene}](images/study/{scene}_pareto.svg)\n")
+    print(f"| point | backend | median s | min .. max s | {name}/255 | r, g, b RMSE/255 | max abs | front |")
+    print("|---|---|---|---|---|---|---|---|")
     for r in sorted(rows(s), key=lambda r: r["median"]):
         print(f"| {r['label']} | {r['kind']} | {fmt_s(r['median'])} | {fmt_s(r['lo'])} .. {fmt_s(r['hi'])} | "
-              f"{r['rmse255']:.3g} | {r['max_abs']:.3g} | {'yes' if r['front'] else ''} |")
+              f"{r['rmse255']:.3g} | {r['rgb255']:.3g} | {r['max_abs']:.3g} | {'yes' if r['front'] else ''} |")
     print()
     fits = [v for v in s["variants"] if v["order_fit"]]
     if fits:
@@ -120,8 +149,8 @@ for scene, title in SCENES:
             exp = f"{v['expected_order']:.0f}" if v["expected_order"] is not None else "n/a"
             print(f"| {v['name']} | {order} | {f['points_in_range']} | {exp} | {v['finding'] or f['note'] or ''} |")
         print()
-    print("Which setting wins at which error budget (the fastest point within it; points whose spread overlaps "
-          "the winner's are as fast and named too):\n")
+    print(f"Which setting wins at which error budget (by `{name}`; the fastest point within it; points whose "
+          "spread overlaps the winner's are as fast and named too):\n")
     print("| RMSE/255 budget | fastest within it | also as fast |")
     print("|---|---|---|")
     allr = rows(s)
@@ -147,3 +176,17 @@ for scene, title in SCENES:
             print(f"| {r['label']} | {mean if mean is None else f'{mean:.3g}'} | {l['max_abs_difference']:.3g} | "
                   f"{l['pixels_only_point']} / {l['pixels_only_reference']} |")
         print()
+
+scale = os.path.join(root, "scale.txt")
+if os.path.exists(scale):
+    print("## Cost at scale\n")
+    print("`build/bench/scale_bench 512`: the raycast preset on Marschner-Lobb volumes of N^3 grid points in one "
+          "world box (step half a cell, so a ray takes about 2 samples a cell at every N), 512 x 512, then N = 128 "
+          "at image sizes 128^2 to 4096^2; the best of up to two renders, peak resident memory of the process "
+          "during the render. The fitted exponents are least squares on log-log axes.\n")
+    print("```")
+    print(open(scale).read().rstrip())
+    print("```\n")
+    print("Time grows faster than the fragments (exponent above 1) and the fragment rate falls with N: per-fragment "
+          "cost is not constant on large volumes, and the peak at N = 512 is several times the volume. Both are "
+          "open; the figures come from the run above, with the machine's load stated at the top of this page.")

@@ -4,7 +4,7 @@
 # installed) and writes docs/study.md and its plots (docs/images/study/) from the studies' study.json.
 # The figures in docs/study.md are written here and nowhere else. Times depend on the machine and its
 # load; the page states the conditions of the run that made it.
-# Usage: scripts/study_docs.sh [BUILD_DIR]   (about 15 minutes on 2 cores)
+# Usage: scripts/study_docs.sh [BUILD_DIR]   (about an hour on 2 shared cores; needs the benchmarks built)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -25,5 +25,7 @@ for scene in stent imide mri; do
   cp "$out/$scene/pareto.svg" "docs/images/study/${scene}_pareto.svg"
   for f in "$out/$scene"/order_*.svg; do cp "$f" "docs/images/study/${scene}_$(basename "$f")"; done
 done
+# Cost at scale: render time and peak memory against N^3 volumes and image sizes, with fitted exponents.
+"$build/bench/scale_bench" 512 > "$out/scale.txt"
 python3 scripts/study_docs.py "$out" > docs/study.md
 echo "wrote docs/study.md"

@@ -12,8 +12,9 @@ Both mappers interpolate the data trilinearly and classify after (dvrcompare's `
 Mappers: `fixed_point` (vtkFixedPointVolumeRayCastMapper, CPU, all cores) and `gpu`
 (vtkOpenGLGPUVolumeRayCastMapper; on this machine Mesa's llvmpipe). Each is timed render-only: one
 warm-up frame (which uploads textures and compiles shaders), then N frames of the same view, and the
-median, minimum and maximum are reported. The last frame is written as an 8-bit RGBA PNG (row 0 at the
-top, colour premultiplied by alpha as VTK's framebuffer holds it; only the colour is meant to be compared) and a JSON line/file with the times.
+median, minimum and maximum are reported. The last frame is written as an 8-bit RGB PNG (row 0 at the
+top, the colour premultiplied over black as VTK's framebuffer holds it; VTK's framebuffer alpha is not the
+volume's opacity and is not written) and a JSON line/file with the times.
 
 Usage (under xvfb-run, which VTK's X11 render window needs):
   vtk_render.py RESOLVED_SPEC MAPPER OUT_PREFIX [--repetitions N]
@@ -226,7 +227,9 @@ def main():
 
     grab = vtk.vtkWindowToImageFilter()
     grab.SetInput(window)
-    grab.SetInputBufferTypeToRGBA()
+    # Colour only: the framebuffer's colour is premultiplied over black already, and a PNG with an
+    # alpha channel would be read as straight alpha (and premultiplied a second time).
+    grab.SetInputBufferTypeToRGB()
     grab.ReadFrontBufferOff()
     grab.Update()
     writer = vtk.vtkPNGWriter()
