@@ -98,9 +98,11 @@ for scene, _ in SCENES:
         first = json.load(open(path))
         break
 print("## Conditions of this run\n")
+load_file = os.path.join(root, "load_at_start.txt")
+load = open(load_file).read().split() if os.path.exists(load_file) else [f"{os.getloadavg()[0]:.2f}"]
 print(f"- Date: {time.strftime('%Y-%m-%d', time.gmtime())}; machine: {os.cpu_count()} cores, {cpu_model()}; "
-      f"load average when the page was written: {os.getloadavg()[0]:.1f} (times on a loaded machine are slower "
-      "and spread wider; the ratios within one run are what to compare).")
+      f"load average when the studies started: {load[0]} (times on a loaded machine are slower and spread wider; "
+      "the ratios within one run are what to compare).")
 if first is not None:
     r = gl_renderer(first)
     if r:

@@ -10,6 +10,7 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 out=out/study_docs
 mkdir -p "$out" docs/images/study
+cut -d' ' -f1-3 /proc/loadavg > "$out/load_at_start.txt"  # the conditions the page states
 have_vtk=0
 if /usr/bin/python3 -c "import vtk" 2>/dev/null && command -v xvfb-run >/dev/null; then have_vtk=1; fi
 for scene in stent imide mri; do
