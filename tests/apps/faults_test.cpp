@@ -6,6 +6,9 @@
 #include "io/exr_file.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+#include <sys/file.h>
+#include <fcntl.h>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -85,14 +88,26 @@ TEST(Faults, TwoRendersIntoOneDirectoryOneWinsWholeTheOtherFails) {
     // certainly runs while the first is under way, on a machine of any speed.
     pid_t a = -1;
     for (int attempt = 0; attempt < 20 && a < 0; ++attempt) {
+        fs::remove(dir / ".out.lock");  // an earlier attempt's (no render runs now)
         const pid_t p = dvr::test::spawn_dvrcompare(args(first, out), (dir / "a.log").string(), (dir / "a.err").string());
         const auto start = std::chrono::steady_clock::now();
         while (!fs::exists(dir / ".out.lock") && std::chrono::steady_clock::now() - start < std::chrono::seconds(20))
             std::this_thread::sleep_for(std::chrono::microseconds(200));
         kill(p, SIGSTOP);
+        // The lock file may outlive its holder: the frozen render holds the lock only if the test
+        // cannot take it now (it may have finished between the check above and SIGSTOP).
+        bool held = false;
         if (fs::exists(dir / ".out.lock")) {
+            const int fd = open((dir / ".out.lock").c_str(), O_RDONLY);
+            if (fd >= 0) {
+                held = flock(fd, LOCK_EX | LOCK_NB) != 0;
+                if (!held) flock(fd, LOCK_UN);
+                close(fd);
+            }
+        }
+        if (held) {
             a = p;
-        } else {  // it finished before the lock was seen: try again
+        } else {  // it finished (or released the lock) before it was frozen: try again
             kill(p, SIGCONT);
             dvr::test::wait_for(p, 60.0);
         }
