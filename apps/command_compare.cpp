@@ -120,15 +120,33 @@ void print_summary(const Side &a, const Side &b, const FrameComparison &c) {
 }  // namespace
 
 int compare(const CompareOptions &options) {
+    std::optional<double> magnify;  // none: auto
+    if (options.magnify != "auto") {
+        std::size_t used = 0;
+        try {
+            magnify = std::stod(options.magnify, &used);
+        } catch (const std::exception &) {
+            used = 0;
+        }
+        if (options.magnify.empty() || used != options.magnify.size() || !(*magnify > 0.0) || !std::isfinite(*magnify))
+            throw_input_error("--magnify", "\"{}\" is not a positive number or auto", options.magnify);
+    }
     if (options.fail_percent < 0.0 || options.fail_percent > 100.0) {
         throw_input_error("--failpercent", "{} is not a percentage in [0, 100]", options.fail_percent);
     }
+    if (options.threads < 0) throw_input_error("--threads", "{} is not >= 0 (0: all cores)", options.threads);
     const OutputDirectoryLock lock(options.output_dir, "report.json", "comparison");  // before any rendering
     const Side a = load_side(options.a, options.threads);
     const Side b = load_side(options.b, options.threads);
+    const Image &ia = a.frame.image, &ib = b.frame.image;
+    if (ia.width != ib.width || ia.height != ib.height)
+        throw_input_error(options.b, "its image is {}x{} but A's ({}) is {}x{}: compare needs two images of one "
+                                     "size (view.width and view.height)",
+                          ib.width, ib.height, options.a, ia.width, ia.height);
 
     ReportOptions report_options;
     report_options.title = fmt::format("dvrcompare: {} versus {}", a.name, b.name);
+    report_options.magnify = magnify ? *magnify : auto_magnify(ia, ib);
     // The report always counts the default tolerances; --fail and --warn add theirs.
     std::vector<double> &tolerances = report_options.image.tolerances;
     const auto tolerance_index = [&](double t) {

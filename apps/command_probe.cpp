@@ -6,7 +6,9 @@
 // or not at all.
 #include <fmt/format.h>
 
+#include <cctype>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -150,6 +152,8 @@ void write_cell_probe(const fs::path &dir, const RenderResult &result, const Cel
     nlohmann::json json = {{"spec", result.spec.source_file},
                            {"preset", to_string(result.spec.algorithm.preset)},
                            {"cell_probe", probe.to_json()}};
+    const nlohmann::json &entry = result.frame.probes.at("cell_probe").back();
+    if (entry.contains("warning")) json["warning"] = entry["warning"];
     write_text(dir / "probe.json", json.dump(2) + "\n");
     write_text(dir / "probe.csv", cell_probe_csv(probe));
     for (const char *kind : {"absolute", "additive"}) {
@@ -161,37 +165,83 @@ void write_cell_probe(const fs::path &dir, const RenderResult &result, const Cel
     }
 }
 
+// "X,Y" or "I,J,K": `count` integers separated by commas; anything else names the option.
+std::vector<int> parse_index_list(const std::string &text, std::size_t count, const char *option,
+                                  const char *form, const char *example) {
+    std::vector<int> values;
+    std::size_t start = 0;
+    bool ok = true;
+    while (ok && start <= text.size()) {
+        std::size_t comma = text.find(',', start);
+        std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        std::size_t used = 0;
+        try {
+            long long v = std::stoll(part, &used);
+            ok = used == part.size() && !part.empty() && std::isdigit(static_cast<unsigned char>(part.back())) &&
+                 v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max();
+            values.push_back(static_cast<int>(v));
+        } catch (const std::exception &) {
+            ok = false;
+        }
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    if (!ok || values.size() != count)
+        throw_input_error(option, "\"{}\" is not {} ({} integers separated by commas, e.g. {})", text, form,
+                          count, example);
+    return values;
+}
+
 }  // namespace
 
 int probe(const ProbeOptions &options) {
     const std::string channels = "rgba";
+    const bool by_pixel = !options.pixel.empty(), by_cell = !options.cell.empty();
+    if (by_pixel == by_cell)
+        throw_input_error("dvrcompare probe", "give exactly one of --pixel X,Y and --cell I,J,K");
+    if (by_cell && options.channel_given)
+        throw_input_error("--channel", "applies only to --pixel (the pixel-probe pictures); a cell probe "
+                                       "records every channel");
     if (options.channel.size() != 1 || channels.find(options.channel[0]) == std::string::npos)
         throw_input_error("--channel", "\"{}\" is not one of r, g, b, a", options.channel);
     const int channel = int(channels.find(options.channel[0]));
-    const bool by_pixel = options.pixel.size() == 2, by_cell = options.cell.size() == 3;
-    if (by_pixel == by_cell)
-        throw_input_error("dvrcompare probe", "give exactly one of --pixel X,Y and --cell I,J,K");
+    const std::vector<int> pixel =
+        by_pixel ? parse_index_list(options.pixel, 2, "--pixel", "X,Y", "128,128") : std::vector<int>{};
+    const std::vector<int> cell =
+        by_cell ? parse_index_list(options.cell, 3, "--cell", "I,J,K", "64,64,128") : std::vector<int>{};
     // Checked and locked before the rendering, not after: a second writer fails at once.
     const OutputDirectoryLock lock(options.output_dir, "probe.json", "probe");
     RenderSpec spec = parse_spec_file(options.spec);
+    if (by_pixel && (pixel[0] < 0 || pixel[1] < 0 || pixel[0] >= spec.view.width || pixel[1] >= spec.view.height))
+        throw_input_error("--pixel", "{},{} is outside the image of {} ({} x {}): x in 0..{}, y in 0..{}", pixel[0],
+                          pixel[1], options.spec, spec.view.width, spec.view.height, spec.view.width - 1,
+                          spec.view.height - 1);
     // The probe is added to whatever the spec already asks for; its results are the last entries.
     const int pixel_index = static_cast<int>(spec.metrics.pixel_probe.size());
     const int cell_index = static_cast<int>(spec.metrics.cell_probe.size());
     const int data_index = static_cast<int>(spec.metrics.data_probe.size());
-    if (by_pixel) {
-        spec.metrics.pixel_probe.emplace_back(options.pixel[0], options.pixel[1]);
-    } else {
-        const glm::ivec3 cell(options.cell[0], options.cell[1], options.cell[2]);
-        spec.metrics.cell_probe.push_back(cell);
-        spec.metrics.data_probe.push_back(cell);
-    }
     const Volume volume = load_volume(spec.volume);
+    if (by_pixel) {
+        spec.metrics.pixel_probe.emplace_back(pixel[0], pixel[1]);
+    } else {
+        const glm::ivec3 c(cell[0], cell[1], cell[2]);
+        const bool voxels = spec.volume.data_model == DataModel::voxel;
+        const glm::ivec3 last = voxels ? volume.dims - 1 : volume.dims - 2;
+        if (glm::any(glm::lessThan(c, glm::ivec3(0))) || glm::any(glm::greaterThan(c, last)))
+            throw_input_error("--cell", "{},{},{} is outside the {} of {}'s volume: i in 0..{}, j in 0..{}, k in 0..{}",
+                              c.x, c.y, c.z, voxels ? "voxels" : "cells", options.spec, last.x, last.y, last.z);
+        spec.metrics.cell_probe.push_back(c);
+        spec.metrics.data_probe.push_back(c);
+    }
     const RenderResult result = render_spec(std::move(spec), volume, options.threads);
 
     if (by_pixel) {
         const PixelProbeResult probe =
             PixelProbeResult::from_json(result.frame.probes.at("pixel_probe").at(pixel_index));
         print_pixel_probe(probe, result.frame.image.at(probe.pixel.x, probe.pixel.y));
+        if (probe.contributions.empty())
+            fmt::print(stderr, "dvrcompare: warning: pixel ({}, {}) has no contributing cell (its ray misses the "
+                               "volume or sees only transparent cells)\n", probe.pixel.x, probe.pixel.y);
         write_directory_atomically(options.output_dir, "probe.json", "probe",
                         [&](const fs::path &dir) { write_pixel_probe(dir, result, volume, channel, probe); });
         fmt::print("wrote {}/probe.json, probe.csv, probe_{{absolute,additive}}{{,_cells}}.{{svg,png}}\n",
@@ -200,6 +250,9 @@ int probe(const ProbeOptions &options) {
         const CellProbeResult probe =
             CellProbeResult::from_json(result.frame.probes.at("cell_probe").at(cell_index));
         print_cell_probe(probe);
+        // A probe that lights few or no pixels is probably not where the user meant (also in probe.json).
+        const std::string warning = result.frame.probes.at("cell_probe").at(cell_index).value("warning", "");
+        if (!warning.empty()) fmt::print(stderr, "dvrcompare: warning: {}\n", warning);
         write_directory_atomically(options.output_dir, "probe.json", "probe",
                         [&](const fs::path &dir) { write_cell_probe(dir, result, probe, data_index); });
         fmt::print(

@@ -9,7 +9,9 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 namespace dvr::cli {
 
@@ -38,6 +40,11 @@ int render(const RenderOptions &options) {
     // Where the process's time went (the whole process adds only start-up and exit to these).
     fmt::print("times: spec and volume loaded in {:.3f} s, rendered in {:.3f} s, written in {:.3f} s\n",
                seconds(loaded - start), seconds(rendered - loaded), seconds(written - rendered));
+    // Probes that light few or no pixels (their entries in probes.json carry the same warning).
+    for (const char *kind : {"cell_probe", "data_probe"})
+        for (const nlohmann::json &entry : result.frame.probes.value(kind, nlohmann::json::array()))
+            if (entry.contains("warning"))
+                fmt::print(stderr, "dvrcompare: warning: metrics.{}: {}\n", kind, entry["warning"].get<std::string>());
     return 0;
 }
 

@@ -17,6 +17,11 @@ int render(const RenderOptions &options);
 
 struct InfoOptions {
     std::string volume;
+    // .raw files only: the grid and value type a spec's volume.dims and volume.type would give.
+    std::vector<int> dims;
+    std::string type;
+    std::string endian = "little";
+    long long header_bytes = 0;
 };
 int info(const InfoOptions &options);
 
@@ -25,6 +30,7 @@ struct CompareOptions {
     std::string output_dir;
     double fail = -1.0, warn = -1.0;  // tolerances on the max absolute difference (0-1); < 0: unset
     double fail_percent = 0.0;        // share of pixels allowed above fail
+    std::string magnify = "10";       // difference images: |A - B| x this, or "auto" (auto_magnify)
     int threads = 0;
 };
 int compare(const CompareOptions &options);
@@ -32,9 +38,10 @@ int compare(const CompareOptions &options);
 struct ProbeOptions {
     std::string spec;
     std::string output_dir;
-    std::vector<int> pixel;  // x, y
-    std::vector<int> cell;   // i, j, k
+    std::string pixel;  // "X,Y", as given (parsed and checked by probe())
+    std::string cell;   // "I,J,K"
     std::string channel = "a";  // the channel the pixel-probe pictures draw: r, g, b or a
+    bool channel_given = false;  // --channel was on the command line
     int threads = 0;
 };
 int probe(const ProbeOptions &options);
@@ -68,5 +75,11 @@ struct TuneOptions {
     int threads = 0;
 };
 int tune(const TuneOptions &options);
+
+struct SchemaOptions {
+    std::string document = "spec";  // the document described: spec
+    bool markdown = false;          // the reference page instead of the JSON Schema
+};
+int schema(const SchemaOptions &options);
 
 }  // namespace dvr::cli

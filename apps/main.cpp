@@ -1,58 +1,151 @@
 // dvrcompare: the command line. Parses arguments (CLI11) and dispatches to apps/command_*.cpp.
 // Input errors print one line on stderr and exit 2; differences found by `compare` exit 1.
-// SIGINT and SIGTERM stop the work (core/cancellation.h): one line, no output, exit 128 + signal.
+// Each command's --help lists its options with their defaults and accepted values, its output files
+// and its exit statuses. SIGINT and SIGTERM stop the work (core/cancellation.h): one line, no output,
+// exit 128 + signal.
 #include "apps/commands.h"
 #include "core/cancellation.h"
 #include "core/cost_estimate.h"
 #include "core/error.h"
+#include "core/spec_reader.h"
 
 #include <CLI/CLI.hpp>
 
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr const char *kThreads = "Threads; 0: all cores";
+
+// -j N: an integer >= 0, refused in one line naming the value.
+const CLI::Validator kThreadCount(
+    [](std::string &text) -> std::string {
+        try {
+            std::size_t used = 0;
+            const long v = std::stol(text, &used);
+            if (used == text.size() && v >= 0 && v <= 4096) return "";
+        } catch (const std::exception &) {
+        }
+        return "\"" + text + "\" is not a thread count (an integer in 0..4096; 0: all cores)";
+    },
+    "0..4096");
+
+// An unknown first word is a misspelt command more often than anything else: name the closest.
+int unknown_command(const CLI::App &app, const std::string &word) {
+    std::vector<std::string> names;
+    for (const CLI::App *sub : app.get_subcommands([](const CLI::App *) { return true; }))
+        names.push_back(sub->get_name());
+    std::string list;
+    for (const std::string &n : names) list += (list.empty() ? "" : ", ") + n;
+    const std::string guess = dvr::closest_match(word, names);
+    if (guess.empty())
+        std::fprintf(stderr, "dvrcompare: \"%s\" is not a command (commands: %s; see dvrcompare --help)\n",
+                     word.c_str(), list.c_str());
+    else
+        std::fprintf(stderr, "dvrcompare: \"%s\" is not a command; did you mean %s? (commands: %s)\n",
+                     word.c_str(), guess.c_str(), list.c_str());
+    return 2;
+}
+
+}  // namespace
 
 int main(int argc, char **argv) {
-    CLI::App app{"dvrcompare: explains why two direct volume rendering images differ"};
+    CLI::App app{"dvrcompare: explains why two direct volume rendering images differ.\n"
+                 "Specs: docs/spec.md. Exit status 2 on bad input (one line on stderr naming the file, key or "
+                 "value), with nothing written."};
     app.require_subcommand(1);
 
     dvr::cli::RenderOptions render;
     auto *render_cmd = app.add_subcommand("render", "Render a spec into a render directory");
-    render_cmd->add_option("spec", render.spec, "Spec file (JSON)")->required();
-    render_cmd->add_option("-o,--output", render.output_dir, "Output directory")->required();
-    render_cmd->add_option("-j,--threads", render.threads, "Threads (0: all cores)");
+    render_cmd->add_option("spec", render.spec, "Spec file (JSON; docs/spec.md)")->required();
+    render_cmd->add_option("-o,--output", render.output_dir, "Output directory (written whole or not at all)")
+        ->required();
+    render_cmd->add_option("-j,--threads", render.threads, kThreads)
+        ->check(kThreadCount)
+        ->capture_default_str();
+    render_cmd->footer(
+        "Writes DIR/image.exr (float RGBA, premultiplied), image.png, spec.resolved.json (every default "
+        "filled in), render.json (time, threads used, counts); with metrics in the spec also layers/NAME.exr "
+        "and .png, probes.json, probes.csv, vertex_records.csv.\nExit status: 0 rendered, 2 bad input.\n");
 
     dvr::cli::InfoOptions info;
     auto *info_cmd = app.add_subcommand("info", "Print a volume's grid, type, spacing, range and histogram");
-    info_cmd->add_option("volume", info.volume, "Volume file (.nrrd, .nii, .nii.gz)")->required();
+    info_cmd->add_option("volume", info.volume, "Volume file: .nrrd, .nhdr, .nii, .nii.gz, or .raw with --dims and --type")
+        ->required();
+    info_cmd->add_option("--dims", info.dims, ".raw: grid points I,J,K")->delimiter(',')->expected(3);
+    info_cmd->add_option("--type", info.type, ".raw: value type")
+        ->check(CLI::IsMember({"uint8", "int8", "uint16", "int16", "uint32", "int32", "uint64", "int64", "float32",
+                               "float64"}));
+    info_cmd->add_option("--endian", info.endian, ".raw: byte order")
+        ->check(CLI::IsMember({"little", "big"}))
+        ->capture_default_str();
+    info_cmd->add_option("--header-bytes", info.header_bytes, ".raw: bytes to skip at the start")
+        ->check(CLI::Range(0LL, 1LL << 40))
+        ->capture_default_str();
+    info_cmd->footer("Prints to stdout; writes no file.\nExit status: 0, or 2 on bad input.\n");
 
     dvr::cli::CompareOptions compare;
     auto *compare_cmd = app.add_subcommand("compare", "Render two specs (or read two render directories) and compare them");
     compare_cmd->add_option("a", compare.a, "Spec file or render directory A")->required();
     compare_cmd->add_option("b", compare.b, "Spec file or render directory B")->required();
-    compare_cmd->add_option("-o,--output", compare.output_dir, "Output directory")->required();
-    compare_cmd->add_option("--fail", compare.fail, "Fail (exit 1) if a pixel differs by more than this (0-1 scale)");
-    compare_cmd->add_option("--warn", compare.warn, "Warn if a pixel differs by more than this (0-1 scale)");
-    compare_cmd->add_option("--failpercent", compare.fail_percent, "Allow this percentage of pixels above --fail");
-    compare_cmd->add_option("-j,--threads", compare.threads, "Threads (0: all cores)");
+    compare_cmd->add_option("-o,--output", compare.output_dir, "Output directory (written whole or not at all)")
+        ->required();
+    auto *fail_opt = compare_cmd->add_option(
+        "--fail", compare.fail, "Exit 1 if more than --failpercent % of the pixels differ by more than this in some channel (0-1 scale); default: unset");
+    compare_cmd->add_option("--warn", compare.warn, "Print how many pixels differ by more than this (0-1 scale); default: unset");
+    compare_cmd->add_option("--failpercent", compare.fail_percent, "With --fail: the percentage of pixels allowed above it, in [0, 100]")
+        ->needs(fail_opt)
+        ->capture_default_str();
+    compare_cmd->add_option("--magnify", compare.magnify,
+                            "Difference pictures show |A - B| times this: a positive number, or auto (one in a hundred "
+                            "differing pixels saturates)")
+        ->capture_default_str();
+    compare_cmd->add_option("-j,--threads", compare.threads, kThreads)
+        ->check(kThreadCount)
+        ->capture_default_str();
+    compare_cmd->footer(
+        "Writes DIR/report.json (every number), report.html (self-contained), difference.png (|A - B|, magnified), "
+        "difference_signed.png, difference.exr (A - B, float), layers/ (the A - B metric layers, when both sides "
+        "have metrics), and a/, b/: the render directory of each side rendered here.\n"
+        "Exit status: without --fail, 0 when the images are identical and 1 when they differ; with --fail T, 1 "
+        "when more than --failpercent % of the pixels differ by more than T, else 0; 2 on bad input.\n");
 
     dvr::cli::ProbeOptions probe;
     auto *probe_cmd = app.add_subcommand("probe", "Pixel or cell probe: which cells contribute, and how much");
-    probe_cmd->add_option("spec", probe.spec, "Spec file (JSON)")->required();
-    probe_cmd->add_option("-o,--output", probe.output_dir, "Output directory")->required();
-    auto *pixel_opt = probe_cmd->add_option("--pixel", probe.pixel, "Pixel X,Y")->delimiter(',')->expected(2);
-    auto *cell_opt = probe_cmd->add_option("--cell", probe.cell, "Cell I,J,K")->delimiter(',')->expected(3);
+    probe_cmd->add_option("spec", probe.spec, "Spec file (JSON; docs/spec.md)")->required();
+    probe_cmd->add_option("-o,--output", probe.output_dir, "Output directory (written whole or not at all)")->required();
+    auto *pixel_opt = probe_cmd->add_option("--pixel", probe.pixel, "Pixel X,Y (x to the right, y down, from 0)");
+    auto *cell_opt = probe_cmd->add_option("--cell", probe.cell, "Cell I,J,K (voxel for splatting), from 0");
     pixel_opt->excludes(cell_opt);
-    probe_cmd->add_option("--channel", probe.channel, "Channel the probe pictures draw: r, g, b or a (default a)");
-    probe_cmd->add_option("-j,--threads", probe.threads, "Threads (0: all cores)");
+    auto *channel_opt = probe_cmd->add_option("--channel", probe.channel, "--pixel only: the channel the pictures draw: r, g, b or a")
+        ->capture_default_str();
+    channel_opt->excludes(cell_opt);
+    probe_cmd->add_option("-j,--threads", probe.threads, kThreads)
+        ->check(kThreadCount)
+        ->capture_default_str();
+    probe_cmd->footer(
+        "Writes DIR/probe.json and probe.csv; for --pixel also probe_absolute.svg/.png, probe_additive.svg/.png "
+        "(the contributing cells seen from the side) and their *_cells zooms; for --cell data_probe_absolute.exr/.png "
+        "and data_probe_additive.exr/.png. Warns on stderr when the probe lights few or no pixels.\n"
+        "Exit status: 0, or 2 on bad input.\n");
 
     dvr::cli::VerifyOptions verify;
     auto *verify_cmd = app.add_subcommand("verify", "Hardware (GL) against the software base for one spec");
-    verify_cmd->add_option("spec", verify.spec, "Spec file (JSON)")->required();
-    verify_cmd->add_option("-o,--output", verify.output_dir, "Output directory")->required();
+    verify_cmd->add_option("spec", verify.spec, "Spec file (JSON; docs/spec.md)")->required();
+    verify_cmd->add_option("-o,--output", verify.output_dir, "Output directory (written whole or not at all)")->required();
     verify_cmd->add_option("--expected", verify.expected_differences,
                            "A list of expected differences (the format of gl/expected_differences.txt) to "
                            "check against instead of the compiled-in one");
+    verify_cmd->footer(
+        "Writes DIR/verify.json, verify.html, gl.png, software.png, difference.png.\n"
+        "Exit status: 0 when the vertex records GL received match the software's (or do not apply), 1 when they "
+        "do not, 2 on bad input or in a build without GL. Differences listed in gl/expected_differences.txt are "
+        "reported, not failed.\n");
 
     dvr::cli::StudyOptions study;
     auto *study_cmd = app.add_subcommand(
@@ -64,7 +157,8 @@ int main(int argc, char **argv) {
         ->delimiter(',');
     study_cmd->add_option("--tolerance", study.tolerance, "With --steps: the reference's error bound per channel (default 1e-6)");
     study_cmd->add_option("--repetitions", study.repetitions, "With --steps: timed renders per point (default 3)");
-    study_cmd->add_option("-j,--threads", study.threads, "Threads (0: all cores; default: the study file's, else 0)");
+    study_cmd->add_option("-j,--threads", study.threads, "Threads (0: all cores; default: the study file's, else 0)")
+        ->check(kThreadCount);
     study_cmd->add_option("--peers", study.peers,
                           "Points file of other renderers {\"peers\": [{name, seconds, image}]} scored and drawn beside "
                           "the study's points (scripts/vtk/vtk_peers.sh writes one for VTK)");
@@ -81,7 +175,7 @@ int main(int argc, char **argv) {
         ->delimiter(',');
     tune_cmd->add_option("--tolerance", tune.tolerance, "The reference's error bound per channel (default 1e-6)");
     tune_cmd->add_option("--repetitions", tune.repetitions, "Timed renders of each candidate (default 3)");
-    tune_cmd->add_option("-j,--threads", tune.threads, "Threads (0: all cores)");
+    tune_cmd->add_option("-j,--threads", tune.threads, kThreads)->check(kThreadCount)->capture_default_str();
 
     // The cost guard's options, on every command that renders (core/cost_estimate.h).
     dvr::CostBudget budget;
@@ -92,11 +186,30 @@ int main(int argc, char **argv) {
         cmd->add_flag("--force", budget.force, "Render even when the estimate is over the budget or the memory available");
     }
 
+    dvr::cli::SchemaOptions schema;
+    auto *schema_cmd = app.add_subcommand(
+        "schema", "Print the JSON Schema of a spec (docs/spec.schema.json), or with --markdown its reference (docs/spec.md)");
+    schema_cmd->add_option("document", schema.document, "The document described: spec")
+        ->check(CLI::IsMember({"spec"}))
+        ->capture_default_str();
+    schema_cmd->add_flag("--markdown", schema.markdown, "Print the Markdown reference instead of the JSON Schema");
+    schema_cmd->footer("Prints to stdout; writes no file.\nExit status: 0, or 2 on bad input.\n");
+
+    if (argc >= 2 && argv[1][0] != '-') {
+        bool known = false;
+        for (const CLI::App *sub : app.get_subcommands([](const CLI::App *) { return true; }))
+            known = known || sub->get_name() == argv[1];
+        if (!known) return unknown_command(app, argv[1]);
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError &e) {
-        return app.exit(e) == 0 ? 0 : 2;
+        if (e.get_exit_code() == 0) return app.exit(e);  // --help
+        // One line, like every other input error.
+        std::fprintf(stderr, "dvrcompare: %s (see --help)\n", e.what());
+        return 2;
     }
+    probe.channel_given = channel_opt->count() > 0;
     dvr::set_cost_budget(budget);
     // `info` never polls the flag: there Ctrl-C keeps its default action and ends the process.
     if (!*info_cmd) dvr::install_cancellation_handlers();
@@ -108,6 +221,7 @@ int main(int argc, char **argv) {
         if (*verify_cmd) return dvr::cli::verify(verify);
         if (*study_cmd) return dvr::cli::study(study);
         if (*tune_cmd) return dvr::cli::tune(tune);
+        if (*schema_cmd) return dvr::cli::schema(schema);
     } catch (const dvr::Cancelled &) {
         const int signal_number = dvr::cancellation_signal();
         std::fprintf(stderr, "dvrcompare: interrupted (%s); no output written\n",
@@ -117,8 +231,8 @@ int main(int argc, char **argv) {
         std::fprintf(stderr, "dvrcompare: %s\n", e.what());
         return 2;
     } catch (const std::exception &e) {
-        std::fprintf(stderr, "dvrcompare: error: %s\n", e.what());
-        return 2;
+        std::fprintf(stderr, "dvrcompare: internal error: %s\n", e.what());
+        return 3;
     }
     return 2;
 }

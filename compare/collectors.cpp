@@ -90,6 +90,9 @@ void MetricCollection::finish(Frame &frame) {
         for (int m : cell_probe_maps_) {
             cell_results_.push_back(cell_probe(cell_maps_[m]));
             list.push_back(cell_results_.back().to_json());
+            const std::string warning = few_pixels_warning(cell_maps_[m].cell(), cell_maps_[m].contributing_pixel_count(),
+                                                           std::int64_t(width_) * height_);
+            if (!warning.empty()) list.back()["warning"] = warning;
         }
         probes["cell_probe"] = std::move(list);
     }
@@ -107,6 +110,9 @@ void MetricCollection::finish(Frame &frame) {
                             {"cell", {map.cell().x, map.cell().y, map.cell().z}},
                             {"pixel_count", map.contributing_pixel_count()},
                             {"layers", std::move(names)}});
+            const std::string warning =
+                few_pixels_warning(map.cell(), map.contributing_pixel_count(), std::int64_t(width_) * height_);
+            if (!warning.empty()) list.back()["warning"] = warning;
         }
         probes["data_probe"] = std::move(list);
     }

@@ -302,4 +302,14 @@ std::vector<Layer> data_probe_layers(const CellContributionMap &map, int index) 
     return layers;
 }
 
+std::string few_pixels_warning(const glm::ivec3 &cell, std::int64_t pixels, std::int64_t image_pixels) {
+    if (pixels == 0)
+        return fmt::format("cell ({}, {}, {}) lights no pixel of the image (it is transparent, hidden or outside "
+                           "the view)", cell.x, cell.y, cell.z);
+    if (pixels * 1000 < image_pixels)
+        return fmt::format("cell ({}, {}, {}) lights only {} of the image's {} pixels", cell.x, cell.y, cell.z, pixels,
+                           image_pixels);
+    return "";
+}
+
 }  // namespace dvr

@@ -179,4 +179,8 @@ CellProbeResult cell_probe(const CellContributionMap &map);
 // data_probe<N>_absolute_<r|g|b|a> and data_probe<N>_additive_<r|g|b|a>.
 std::vector<Layer> data_probe_layers(const CellContributionMap &map, int index);
 
+// "" when a cell probe lights enough pixels; otherwise the warning its files and stderr carry: it
+// lights no pixel, or fewer than one in a thousand of the image's (probably not the cell meant).
+std::string few_pixels_warning(const glm::ivec3 &cell, std::int64_t pixels, std::int64_t image_pixels);
+
 }  // namespace dvr

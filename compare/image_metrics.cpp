@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -218,6 +219,25 @@ Image difference_image(const Image &a, const Image &b, double magnify, bool sign
         out.pixels[i] = p;
     }
     return out;
+}
+
+double auto_magnify(const Image &a, const Image &b) {
+    require_same_size(a, b, "auto_magnify");
+    std::vector<double> largest;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+        double m = 0.0;
+        for (int c = 0; c < 3; ++c)
+            m = std::max(m, std::abs(static_cast<double>(a.pixels[i][c]) - static_cast<double>(b.pixels[i][c])));
+        if (m > 0.0) largest.push_back(m);
+    }
+    if (largest.empty()) return 1.0;
+    const std::size_t at = std::min(largest.size() - 1, static_cast<std::size_t>(0.99 * double(largest.size())));
+    std::nth_element(largest.begin(), largest.begin() + static_cast<std::ptrdiff_t>(at), largest.end());
+    const double magnify = 1.0 / largest[at];
+    // Two significant digits, rounded down, written as a decimal (2.4, not 2.4000000000000004).
+    const int exponent = static_cast<int>(std::floor(std::log10(magnify))) - 1;
+    const long long digits = static_cast<long long>(std::floor(magnify / std::pow(10.0, exponent)));
+    return std::max(1.0, std::stod(fmt::format("{}e{}", digits, exponent)));
 }
 
 }  // namespace dvr

@@ -64,4 +64,9 @@ ImageMetrics compare_images(const Image &a, const Image &b, const ImageCompareOp
 // clamped to [0, 1].
 Image difference_image(const Image &a, const Image &b, double magnify = 10.0, bool signed_difference = false);
 
+// A magnification that shows the differences of a and b: 1 / (the 99th percentile of the nonzero
+// per-pixel largest RGB |A - B|), to two significant digits, so that one pixel in a hundred of those
+// that differ saturates and the rest spread over the grey levels; 1 when the images are equal.
+double auto_magnify(const Image &a, const Image &b);
+
 }  // namespace dvr

@@ -108,7 +108,8 @@ struct Scene {
     glm::dvec2 ray_from{0.0}, ray_to{0.0};
     glm::dvec2 arrow_from{0.0}, arrow_to{0.0};
     double value_max = 0.0;
-    double scale = 1.0;  // canvas pixels per world unit
+    double scale = 1.0;         // canvas pixels per world unit along the viewing direction
+    double exaggeration = 1.0;  // heights drawn this many times their scale (a long, thin probe)
     // The plot area: the volume, cells, ray and arrow are clipped to it.
     glm::dvec2 plot_lower{0.0}, plot_upper{0.0};
 };
@@ -198,10 +199,18 @@ Scene layout(const PixelProbeResult &probe, const ProbeGeometry &g, const ProbeP
     s.plot_lower = glm::dvec2(kMargin, kTitleBand);
     s.plot_upper = glm::dvec2(s.width - kMargin, s.height - kBottomBand);
     s.scale = std::min(plot_w / (hi.x - lo.x), plot_h / (hi.y - lo.y));
+    // A long probe framed whole at equal scales is a hairline (160 cells along 700 pixels leave 4 pixels
+    // of height): when zoomed onto the cells, heights are stretched until the band fills a third of the
+    // plot, at most 16 times, and the caption says by how much.
+    if (options.frame_cells) {
+        const double wanted = plot_h / 3.0 / (s.scale * (hi.y - lo.y));
+        s.exaggeration = std::clamp(std::floor(wanted), 1.0, 16.0);
+    }
+    const double scale_y = s.scale * s.exaggeration;
     const glm::dvec2 offset(kMargin + 0.5 * (plot_w - s.scale * (hi.x - lo.x)),
-                            kTitleBand + 0.5 * (plot_h - s.scale * (hi.y - lo.y)));
+                            kTitleBand + 0.5 * (plot_h - scale_y * (hi.y - lo.y)));
     auto canvas = [&](const glm::dvec2 &p) {
-        return glm::dvec2(offset.x + s.scale * (p.x - lo.x), offset.y + s.scale * (hi.y - p.y));
+        return glm::dvec2(offset.x + s.scale * (p.x - lo.x), offset.y + scale_y * (hi.y - p.y));
     };
     auto to_canvas = [&](const Polygon &poly) {
         Polygon out;
@@ -366,10 +375,13 @@ std::string probe_picture_svg(const PixelProbeResult &probe, const ProbeGeometry
     svg +=
         fmt::format("<g transform=\"translate({}, {})\">\n{}</g>\n", kMargin - 20.0,
                     s.height - kBottomBand + 8.0, colorbar_svg(0.0, s.value_max, Colormap::viridis, label));
+    // The caption sits on the colour bar's label line, right-aligned, clear of the bar's tick labels.
+    const std::string heights =
+        s.exaggeration > 1.0 ? fmt::format(", heights x{:g}", s.exaggeration) : std::string();
     svg += fmt::format(
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"end\" font-size=\"11\" fill=\"#555\">side view: depth along "
-        "the viewing direction to the right, the view's up vector up ({:.4g} px per world unit)</text>\n",
-        s.width - kMargin, s.height - 10, s.scale);
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"end\" font-size=\"11\" fill=\"#555\">side view: viewing "
+        "direction to the right, the view's up vector up; {:.4g} px per world unit{}</text>\n",
+        s.width - kMargin, s.height - kBottomBand + 19.0, s.scale, heights);
     svg += "</svg>\n";
     return svg;
 }

@@ -34,10 +34,7 @@ RenderResult render_spec(RenderSpec spec, const Volume &volume, int threads) {
     std::unique_ptr<MetricCollection> collectors = make_collectors(spec);
     if (spec.backend.name == BackendName::gl) {
 #ifdef DVR_WITH_GL
-        if (collectors)
-            throw_input_error(spec.source_file + ": metrics",
-                              "the data-level metrics are collected by the software base; render this spec "
-                              "with backend \"software\" (dvrcompare verify compares the two)");
+        // Metrics on GL are refused by resolve_with_volume (core/backend_capabilities.h).
         result.frame = render_gl(spec, volume);
 #else
         throw_input_error(spec.source_file + ": backend", "this build has no OpenGL path (DVR_WITH_GL=OFF)");
@@ -48,7 +45,7 @@ RenderResult render_spec(RenderSpec spec, const Volume &volume, int threads) {
     if (collectors) collectors->finish(result.frame);
     result.resolved = to_json(spec);
     result.spec = std::move(spec);
-    result.threads = threads;
+    result.threads = result.spec.backend.name == BackendName::gl ? 1 : software_threads_used(threads);
     return result;
 }
 
@@ -109,7 +106,7 @@ bool is_render_directory(const std::string &path) {
 
 void write_render_directory(const std::string &dir, const RenderResult &result) {
     write_directory_atomically(dir, "render.json", "render", [&](const fs::path &temp) {
-        fs::create_directories(temp / "layers");
+        if (!result.frame.layers.empty()) fs::create_directories(temp / "layers");
         const Frame &f = result.frame;
         write_exr((temp / "image.exr").string(), f.image);
         write_png((temp / "image.png").string(), f.image);

@@ -19,7 +19,7 @@ struct RenderResult {
     RenderSpec spec;           // resolved against the volume
     nlohmann::json resolved;   // to_json(spec)
     Frame frame;
-    int threads = 0;
+    int threads = 0;           // the threads the rendering ran on (1 for GL)
     CostEstimate estimate;     // what the cost guard estimated before rendering (render.json "estimate")
 };
 

@@ -8,9 +8,11 @@
 #include <nlohmann/json.hpp>
 #include <span>
 
+#include "core/backend_capabilities.h"
 #include "core/condition.h"
 #include "core/error.h"
 #include "core/generators.h"
+#include "core/spec_description.h"
 #include "core/spec_reader.h"
 
 namespace dvr {
@@ -212,7 +214,6 @@ namespace {
 // The key paths whose values are file paths, resolved against the file that holds them.
 const std::vector<std::vector<std::string>> kPathKeys = {{"volume", "path"}};
 
-constexpr int kMaxImageSize = 16384;
 
 template <typename Enum>
 Enum read_enum(const KeyReader &r, const std::string &key, Enum fallback) {
@@ -230,10 +231,44 @@ std::string format_number(double v) { return fmt::format("{}", v); }
     throw_input_error(r.location(key), "{} is out of range: must be {}", format_number(value), range);
 }
 
-double positive(const KeyReader &r, const std::string &key, double fallback) {
-    double v = r.number(key, fallback);
-    if (r.has(key) && !(v > 0.0)) fail_range(r, key, v, "> 0");
+// The description of the spec's object at `key` (core/spec_description.h): its accepted keys,
+// defaults and ranges are the reader's.
+const KeyDescription &described(const std::string &key) { return spec_description().root.member(key); }
+
+KeyReader described_object(const KeyReader &parent, const KeyDescription &object) {
+    KeyReader r = parent.object(object.name, object.member_names());
+    r.check_unknown();
+    return r;
+}
+
+// A number key read with its described default (or `fallback` where the default depends on other
+// keys) and checked against its described range.
+double number_key(const KeyReader &r, const KeyDescription &object, const std::string &key,
+                  std::optional<double> fallback = std::nullopt) {
+    const KeyDescription &d = object.member(key);
+    double v = r.number(key, fallback ? *fallback : d.default_value.is_number() ? d.default_value.get<double>() : 0.0);
+    if (r.has(key) && !d.range.contains(v)) fail_range(r, key, v, d.range.text(false).c_str());
     return v;
+}
+
+long long integer_key(const KeyReader &r, const KeyDescription &object, const std::string &key) {
+    const KeyDescription &d = object.member(key);
+    long long v = r.integer(key, d.default_value.is_number() ? d.default_value.get<long long>() : 0);
+    if (r.has(key) && !d.range.contains(static_cast<double>(v)))
+        fail_range(r, key, static_cast<double>(v), d.range.text(true).c_str());
+    return v;
+}
+
+template <typename Enum>
+Enum described_default(const KeyDescription &object, const std::string &key) {
+    return enum_from_string<Enum>(object.member(key).default_value.get<std::string>(), "the spec description");
+}
+
+// An enum key with its described default, or `fallback` where the default depends on other keys.
+template <typename Enum>
+Enum enum_key(const KeyReader &r, const KeyDescription &object, const std::string &key,
+              std::optional<Enum> fallback = std::nullopt) {
+    return read_enum(r, key, fallback ? *fallback : described_default<Enum>(object, key));
 }
 
 // Names the preset for "contradicts" messages, saying when it is the default.
@@ -249,33 +284,18 @@ template <typename Enum>
 void require_fixed(const KeyReader &r, const std::string &key, Enum value, Enum required,
                    const PresetContext &preset) {
     if (value == required) return;
-    throw_input_error(r.location(key), "\"{}\" contradicts {}, which uses {} {}", to_string(value),
-                      preset.describe(), key, to_string(required));
+    std::string hint;
+    if (r.file_of(key) != r.document_file())  // the value came from a base: say how to override it
+        hint = fmt::format("; to override the base, write \"{}\": null (or \"{}\") in {}'s {}", key, to_string(required),
+                           r.document_file(), r.key_path());
+    throw_input_error(r.location(key), "\"{}\" contradicts {}, which uses {} {}{}", to_string(value),
+                      preset.describe(), key, to_string(required), hint);
 }
 
 AlgorithmSpec parse_algorithm(const KeyReader &top, PresetContext &preset) {
-    KeyReader r = top.object("algorithm", {"preset",
-                                           "interpolation",
-                                           "scan_conversion",
-                                           "sampling",
-                                           "sampling_origin",
-                                           "step",
-                                           "cell_face_rule",
-                                           "color_interpolation",
-                                           "opacity_correction",
-                                           "polygonalization",
-                                           "fill_rule",
-                                           "kernel_radius",
-                                           "kernel_sigma",
-                                           "footprint",
-                                           "footprint_table_size",
-                                           "splat_order",
-                                           "intermediate_image",
-                                           "accumulator",
-                                           "early_termination",
-                                           "tolerance"});
-    r.check_unknown();
-    preset = PresetContext{read_enum(r, "preset", Preset::raycast), r.has("preset")};
+    const KeyDescription &d = described("algorithm");
+    KeyReader r = described_object(top, d);
+    preset = PresetContext{enum_key<Preset>(r, d, "preset"), r.has("preset")};
     const PresetNature &n = nature_of(preset.preset);
     AlgorithmSpec a = preset_defaults(preset.preset);
 
@@ -286,27 +306,24 @@ AlgorithmSpec parse_algorithm(const KeyReader &top, PresetContext &preset) {
     require_fixed(r, "sampling", a.sampling, n.sampling, preset);
     a.sampling_origin = read_enum(r, "sampling_origin", n.sampling_origin);
 
-    a.step = r.number("step", 0.0);
-    if (r.has("step") && !(a.step > 0.0)) fail_range(r, "step", a.step, "> 0 (world units)");
+    a.step = number_key(r, d, "step", 0.0);  // 0 until resolve_with_volume
     a.cell_face_rule = read_enum(r, "cell_face_rule", default_cell_face_rule(a.interpolation));
-    a.color_interpolation = read_enum(r, "color_interpolation", a.color_interpolation);
-    a.opacity_correction = read_enum(r, "opacity_correction", a.opacity_correction);
-    a.polygonalization = read_enum(r, "polygonalization", a.polygonalization);
+    a.color_interpolation = enum_key<ColorInterpolation>(r, d, "color_interpolation");
+    a.opacity_correction = enum_key<OpacityCorrection>(r, d, "opacity_correction");
+    a.polygonalization = enum_key<Polygonalization>(r, d, "polygonalization");
     a.fill_rule = read_enum(r, "fill_rule", a.fill_rule);
-    a.kernel_radius = positive(r, "kernel_radius", a.kernel_radius);
-    a.kernel_sigma = positive(r, "kernel_sigma", a.kernel_sigma);
-    a.footprint = read_enum(r, "footprint", a.footprint);
-    long long table = r.integer("footprint_table_size", a.footprint_table_size);
-    if (table < 8 || table > (1 << 20))
-        fail_range(r, "footprint_table_size", static_cast<double>(table), "in 8..1048576");
-    a.footprint_table_size = static_cast<int>(table);
-    a.splat_order = read_enum(r, "splat_order", a.splat_order);
-    a.intermediate_image = r.boolean("intermediate_image", a.intermediate_image);
+    a.kernel_radius = number_key(r, d, "kernel_radius");
+    a.kernel_sigma = number_key(r, d, "kernel_sigma");
+    a.footprint = enum_key<Footprint>(r, d, "footprint");
+    a.footprint_table_size = static_cast<int>(integer_key(r, d, "footprint_table_size"));
+    a.splat_order = enum_key<SplatOrder>(r, d, "splat_order");
+    a.intermediate_image = r.boolean("intermediate_image", d.member("intermediate_image").default_value.get<bool>());
     a.accumulator = read_enum(r, "accumulator", n.accumulator);
     a.early_termination = r.optional_number("early_termination");
-    if (a.early_termination && !(*a.early_termination > 0.0 && *a.early_termination <= 1.0))
-        fail_range(r, "early_termination", *a.early_termination, "in (0, 1], or null for off");
-    a.tolerance = positive(r, "tolerance", a.tolerance);
+    if (a.early_termination && !d.member("early_termination").range.contains(*a.early_termination))
+        fail_range(r, "early_termination", *a.early_termination,
+                   (d.member("early_termination").range.text() + ", or null for off").c_str());
+    a.tolerance = number_key(r, d, "tolerance");
     return a;
 }
 
@@ -319,9 +336,15 @@ std::string lowercase(std::string s) {
     return s;
 }
 
-constexpr const char *kGenerators[] = {"constant", "ramp", "marschner_lobb", "corners", "molecule"};
-constexpr const char *kRawTypes[] = {"uint8", "int8",   "uint16", "int16",   "uint32",
-                                     "int32", "uint64", "int64",  "float32", "float64"};
+std::string join(const std::vector<std::string> &names) {
+    std::string out;
+    for (const std::string &n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+}
+
+bool contains(const std::vector<std::string> &names, const std::string &name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+}
 
 // The grid of a generator when `size` is not given (as core/generators.h documents): 16^3 for
 // constant and ramp, the paper's 4^3 for corners, Marschner and Lobb's 41^3, 64^3 like the paper's
@@ -333,19 +356,25 @@ glm::ivec3 default_generator_size(const std::string &generator) {
     return glm::ivec3(16);
 }
 
-// The generators each generator-specific key applies to.
+// The generators each generator-specific key applies to, and the keys of .raw files, from the
+// description's applies_when.
 struct GeneratorKey {
-    const char *key;
+    std::string key;
     std::vector<std::string> generators;
 };
-const std::vector<GeneratorKey> kGeneratorKeys = {{"value", {"constant", "ramp", "corners"}},
-                                                  {"axis", {"ramp"}},
-                                                  {"f_m", {"marschner_lobb"}},
-                                                  {"alpha", {"marschner_lobb"}},
-                                                  {"corners", {"corners"}},
-                                                  {"charges", {"molecule"}},
-                                                  {"clamp", {"molecule"}}};
-const char *const kRawKeys[] = {"dims", "type", "endian", "header_bytes"};
+std::vector<GeneratorKey> generator_keys(const KeyDescription &volume) {
+    std::vector<GeneratorKey> keys;
+    for (const KeyDescription &m : volume.members)
+        for (const AppliesWhen &when : m.applies_when)
+            if (when.sibling == "generator") keys.push_back(GeneratorKey{m.name, when.values});
+    return keys;
+}
+std::vector<std::string> raw_keys(const KeyDescription &volume) {
+    std::vector<std::string> keys;
+    for (const KeyDescription &m : volume.members)
+        if (contains(m.excluded_by, "generator")) keys.push_back(m.name);
+    return keys;
+}
 
 void check_grid_size(const KeyReader &r, const std::string &key, const glm::ivec3 &size, int minimum) {
     for (int a = 0; a < 3; ++a)
@@ -358,8 +387,18 @@ void check_grid_size(const KeyReader &r, const std::string &key, const glm::ivec
                           size.z);
 }
 
-glm::dvec3 read_spacing(const KeyReader &r, const glm::dvec3 &fallback) {
-    glm::dvec3 s = r.vec3("spacing", fallback);
+// A string key that must be one of the described values.
+std::string choice_key(const KeyReader &r, const KeyDescription &object, const std::string &key) {
+    const KeyDescription &d = object.member(key);
+    std::string v = r.string(key, d.default_value.is_string() ? d.default_value.get<std::string>() : "");
+    if (!contains(d.values, v)) throw_input_error(r.location(key), "\"{}\" is not one of {}", v, join(d.values));
+    return v;
+}
+
+glm::dvec3 read_spacing(const KeyReader &r, const KeyDescription &volume) {
+    const json &fallback = volume.member("spacing").default_value;
+    glm::dvec3 s = r.vec3("spacing", glm::dvec3(fallback[0].get<double>(), fallback[1].get<double>(),
+                                                fallback[2].get<double>()));
     if (!(s.x > 0.0 && s.y > 0.0 && s.z > 0.0))
         throw_input_error(r.location("spacing"), "[{}, {}, {}]: every spacing must be > 0", s.x, s.y, s.z);
     return s;
@@ -368,10 +407,11 @@ glm::dvec3 read_spacing(const KeyReader &r, const glm::dvec3 &fallback) {
 VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset,
                         const std::string &base_directory) {
     if (!top.has("volume")) top.fail_missing("volume");
-    KeyReader r = top.object(
-        "volume", {"path", "generator", "data_model", "non_finite", "dims", "type", "spacing", "endian",
-                   "header_bytes", "size", "value", "axis", "f_m", "alpha", "corners", "charges", "clamp"});
-    r.check_unknown();
+    const KeyDescription &d = described("volume");
+    KeyReader r = described_object(top, d);
+    const std::vector<std::string> &generators = d.member("generator").values;
+    const std::vector<GeneratorKey> kGeneratorKeys = generator_keys(d);
+    const std::vector<std::string> kRawKeys = raw_keys(d);
     VolumeSpec v;
     std::optional<std::string> path = r.optional_string("path");
     std::optional<std::string> generator = r.optional_string("generator");
@@ -382,11 +422,11 @@ VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset,
     if (!path && !generator)
         throw_input_error(r.location(),
                           "needs path (a .nrrd, .nhdr, .nii, .nii.gz, .vti, .mha, .mhd or .raw file) or generator (one of {})",
-                          join(kGenerators));
+                          join(generators));
 
     v.data_model = read_enum(r, "data_model", preset_data_model(preset.preset));
     require_fixed(r, "data_model", v.data_model, preset_data_model(preset.preset), preset);
-    v.non_finite = read_enum(r, "non_finite", v.non_finite);
+    v.non_finite = enum_key<NonFinitePolicy>(r, d, "non_finite");
 
     if (path) {
         if (path->empty()) throw_input_error(r.location("path"), "empty file name");
@@ -414,18 +454,12 @@ VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset,
             if (!r.has("type")) r.fail_missing("type");
             v.raw_dims = r.ivec3("dims", v.raw_dims);
             check_grid_size(r, "dims", v.raw_dims, 1);
-            v.raw_type = r.string("type", "");
-            if (std::find(std::begin(kRawTypes), std::end(kRawTypes), v.raw_type) == std::end(kRawTypes))
-                throw_input_error(r.location("type"), "\"{}\" is not one of {}", v.raw_type, join(kRawTypes));
-            v.raw_spacing = read_spacing(r, v.raw_spacing);
-            v.raw_endian = r.string("endian", v.raw_endian);
-            if (v.raw_endian != "little" && v.raw_endian != "big")
-                throw_input_error(r.location("endian"), "\"{}\" is not one of little, big", v.raw_endian);
-            v.raw_header_bytes = r.integer("header_bytes", 0);
-            if (v.raw_header_bytes < 0)
-                fail_range(r, "header_bytes", static_cast<double>(v.raw_header_bytes), ">= 0");
+            v.raw_type = choice_key(r, d, "type");
+            v.raw_spacing = read_spacing(r, d);
+            v.raw_endian = choice_key(r, d, "endian");
+            v.raw_header_bytes = integer_key(r, d, "header_bytes");
         } else {
-            for (const char *key : kRawKeys)
+            for (const std::string &key : kRawKeys)
                 if (r.has(key)) throw_input_error(r.location(key), "applies only to .raw files");
             if (r.has("spacing"))
                 throw_input_error(r.location("spacing"),
@@ -436,13 +470,11 @@ VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset,
     }
 
     v.generator = *generator;
-    if (std::find_if(std::begin(kGenerators), std::end(kGenerators),
-                     [&](const char *g) { return v.generator == g; }) == std::end(kGenerators))
-        throw_input_error(r.location("generator"), "\"{}\" is not one of {}", v.generator, join(kGenerators));
-    for (const char *key : kRawKeys)
+    v.generator = choice_key(r, d, "generator");
+    for (const std::string &key : kRawKeys)
         if (r.has(key))
             throw_input_error(r.location(key), "applies only to .raw files{}",
-                              std::string(key) == "dims" ? "; generators take size" : "");
+                              key == "dims" ? "; generators take size" : "");
     for (const GeneratorKey &g : kGeneratorKeys)
         if (r.has(g.key) &&
             std::find(g.generators.begin(), g.generators.end(), v.generator) == g.generators.end()) {
@@ -453,14 +485,11 @@ VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset,
 
     v.size = r.ivec3("size", default_generator_size(v.generator));
     check_grid_size(r, "size", v.size, 2);
-    v.spacing = read_spacing(r, v.spacing);
-    v.value = r.number("value", v.value);
-    long long axis = r.integer("axis", v.axis);
-    if (axis < 0 || axis > 2) fail_range(r, "axis", static_cast<double>(axis), "0 (x), 1 (y) or 2 (z)");
-    v.axis = static_cast<int>(axis);
-    v.f_m = positive(r, "f_m", v.f_m);
-    v.alpha = r.number("alpha", v.alpha);
-    if (v.alpha < 0.0) fail_range(r, "alpha", v.alpha, ">= 0");
+    v.spacing = read_spacing(r, d);
+    v.value = number_key(r, d, "value");
+    v.axis = static_cast<int>(integer_key(r, d, "axis"));
+    v.f_m = number_key(r, d, "f_m");
+    v.alpha = number_key(r, d, "alpha");
     std::vector<std::vector<long long>> corners = r.integer_rows("corners", 3);
     for (std::size_t i = 0; i < corners.size(); ++i) {
         glm::ivec3 c(corners[i][0], corners[i][1], corners[i][2]);
@@ -472,7 +501,7 @@ VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset,
     }
     for (const std::vector<double> &row : r.number_rows("charges", 4))
         v.charges.push_back(VolumeSpec::Charge{glm::dvec3(row[0], row[1], row[2]), row[3]});
-    v.clamp = positive(r, "clamp", v.clamp);
+    v.clamp = number_key(r, d, "clamp");
     // The resolved spec names the grid points and charges the generator uses by default.
     if (v.generator == "corners" && !r.has("corners"))
         v.corners = {glm::ivec3(0), glm::ivec3(v.size.x - 1, v.size.y - 1, 0)};
@@ -481,8 +510,8 @@ VolumeSpec parse_volume(const KeyReader &top, const PresetContext &preset,
 }
 
 TransferFunction parse_transfer_function(const KeyReader &top) {
-    KeyReader r = top.object("transfer_function", {"points", "opacity_unit_length"});
-    r.check_unknown();
+    const KeyDescription &d = described("transfer_function");
+    KeyReader r = described_object(top, d);
     if (!r.has("points")) r.fail_missing("points");
     std::vector<std::vector<double>> rows = r.number_rows("points", 5);
     if (rows.empty())
@@ -506,8 +535,7 @@ TransferFunction parse_transfer_function(const KeyReader &top) {
                               format_number(row[0]));
         points.push_back(ControlPoint{row[0], glm::dvec3(row[1], row[2], row[3]), row[4]});
     }
-    double unit = r.number("opacity_unit_length", 1.0);
-    if (!(unit > 0.0)) fail_range(r, "opacity_unit_length", unit, "> 0 (world units)");
+    double unit = number_key(r, d, "opacity_unit_length");
     return TransferFunction(std::move(points), unit);
 }
 
@@ -517,30 +545,21 @@ std::string format_vec(const glm::dvec3 &v) {
 
 View parse_view(const KeyReader &top) {
     if (!top.has("view")) top.fail_missing("view");
-    KeyReader r = top.object(
-        "view", {"projection", "eye", "target", "up", "width", "height", "extent", "fov_y", "pixel_center"});
-    r.check_unknown();
+    const KeyDescription &d = described("view");
+    KeyReader r = described_object(top, d);
     View v;
-    v.projection = read_enum(r, "projection", v.projection);
+    v.projection = enum_key<Projection>(r, d, "projection");
     if (!r.has("eye")) r.fail_missing("eye");
     if (!r.has("target")) r.fail_missing("target");
     v.eye = r.vec3("eye", v.eye);
     v.target = r.vec3("target", v.target);
-    v.up = r.vec3("up", v.up);
-    for (const char *key : {"width", "height"}) {
-        long long size = r.integer(key, 256);
-        if (size < 1 || size > kMaxImageSize)
-            fail_range(r, key, static_cast<double>(size), "in 1..16384 pixels");
-        (std::string(key) == "width" ? v.width : v.height) = static_cast<int>(size);
-    }
-    v.extent = r.number("extent", 0.0);
-    if (r.has("extent") && !(v.extent > 0.0)) fail_range(r, "extent", v.extent, "> 0 (world units)");
-    v.fov_y_degrees = r.number("fov_y", v.fov_y_degrees);
-    if (!(v.fov_y_degrees > 0.0 && v.fov_y_degrees < 180.0))
-        fail_range(r, "fov_y", v.fov_y_degrees, "in (0, 180) degrees");
-    v.pixel_center = r.number("pixel_center", v.pixel_center);
-    if (!(v.pixel_center >= 0.0 && v.pixel_center < 1.0))
-        fail_range(r, "pixel_center", v.pixel_center, "in [0, 1)");
+    const json &up = d.member("up").default_value;
+    v.up = r.vec3("up", glm::dvec3(up[0].get<double>(), up[1].get<double>(), up[2].get<double>()));
+    v.width = static_cast<int>(integer_key(r, d, "width"));
+    v.height = static_cast<int>(integer_key(r, d, "height"));
+    v.extent = number_key(r, d, "extent", 0.0);  // 0 until resolve_with_volume
+    v.fov_y_degrees = number_key(r, d, "fov_y");
+    v.pixel_center = number_key(r, d, "pixel_center");
 
     glm::dvec3 view = v.target - v.eye;
     double distance = glm::length(view);
@@ -558,7 +577,12 @@ View parse_view(const KeyReader &top) {
 }
 
 BackendSpec parse_backend(const KeyReader &top) {
+    const KeyDescription &d = described("backend");
     BackendSpec b;
+    b.name = described_default<BackendName>(d, "name");
+    b.context = described_default<GlContext>(d, "context");
+    b.framebuffer = described_default<Framebuffer>(d, "framebuffer");
+    b.gallium_driver = d.member("gallium_driver").default_value.get<std::string>();
     const json *value = top.find("backend");
     if (!value) return b;
     if (value->is_string()) {
@@ -568,14 +592,13 @@ BackendSpec parse_backend(const KeyReader &top) {
     if (!value->is_object())
         top.fail_type("backend",
                       "\"software\", \"gl\" or an object {name, context, framebuffer, gallium_driver}");
-    KeyReader r = top.object("backend", {"name", "context", "framebuffer", "gallium_driver"});
-    r.check_unknown();
+    KeyReader r = described_object(top, d);
     if (!r.has("name")) r.fail_missing("name");
-    b.name = read_enum(r, "name", b.name);
-    b.context = read_enum(r, "context", b.context);
-    b.framebuffer = read_enum(r, "framebuffer", b.framebuffer);
+    b.name = enum_key<BackendName>(r, d, "name");
+    b.context = enum_key<GlContext>(r, d, "context");
+    b.framebuffer = enum_key<Framebuffer>(r, d, "framebuffer");
     b.gallium_driver = r.string("gallium_driver", b.gallium_driver);
-    if (!b.gallium_driver.empty() && b.gallium_driver != "llvmpipe" && b.gallium_driver != "softpipe")
+    if (!contains(d.member("gallium_driver").values, b.gallium_driver))
         throw_input_error(r.location("gallium_driver"),
                           "\"{}\" is not one of llvmpipe, softpipe (or \"\" for Mesa's default)",
                           b.gallium_driver);
@@ -583,17 +606,17 @@ BackendSpec parse_backend(const KeyReader &top) {
 }
 
 MetricsSpec parse_metrics(const KeyReader &top) {
-    KeyReader r =
-        top.object("metrics", {"threshold", "pixel_probe", "cell_probe", "data_probe", "vertex_records"});
-    r.check_unknown();
+    const KeyDescription &d = described("metrics");
+    const KeyDescription &threshold = d.member("threshold");
+    KeyReader r = described_object(top, d);
     MetricsSpec m;
     for (std::size_t i = 0, n = r.array_size("threshold"); i < n; ++i) {
-        KeyReader t = r.element("threshold", i, {"condition", "on"});
+        KeyReader t = r.element("threshold", i, threshold.member_names());
         t.check_unknown();
         if (!t.has("condition")) t.fail_missing("condition");
         ThresholdSpec spec;
         spec.condition = Condition::parse(t.string("condition", ""), t.location("condition")).to_string();
-        spec.on = read_enum(t, "on", spec.on);
+        spec.on = enum_key<ThresholdOn>(t, threshold, "on");
         m.threshold.push_back(spec);
     }
     for (const std::vector<long long> &p : r.integer_rows("pixel_probe", 2)) {
@@ -611,13 +634,12 @@ MetricsSpec parse_metrics(const KeyReader &top) {
             probes.emplace_back(c[0], c[1], c[2]);
         }
     }
-    m.vertex_records = r.boolean("vertex_records", m.vertex_records);
+    m.vertex_records = r.boolean("vertex_records", d.member("vertex_records").default_value.get<bool>());
     return m;
 }
 
 RenderSpec parse_document(const SpecDocument &document, const std::string &base_directory) {
-    KeyReader top(document.json, "", document.origins,
-                  {"base", "volume", "transfer_function", "view", "algorithm", "backend", "metrics"});
+    KeyReader top(document.json, "", document.origins, spec_description().root.member_names());
     top.check_unknown();
     RenderSpec spec;
     spec.source_file = document.origins.default_file();
@@ -649,6 +671,7 @@ RenderSpec parse_spec(const json &document, const std::string &where, const std:
 
 void resolve_with_volume(RenderSpec &spec, const Volume &volume) {
     const std::string where = spec.source_file.empty() ? "spec" : spec.source_file;
+    check_capabilities(spec, volume);
     if (spec.view.extent == 0.0) {
         Box box = volume.box(spec.volume.data_model);
         spec.view.extent = glm::length(box.upper - box.lower);  // the bounding sphere's diameter

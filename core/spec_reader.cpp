@@ -153,6 +153,29 @@ std::string read_text_file(const std::string &path, const std::string &where) {
     return buffer.str();
 }
 
+// A file that is not JSON at all (an image or a volume given where a spec belongs) is named as what
+// it is, rather than reported as a syntax error at line 1.
+void check_looks_like_json(const std::string &text, const std::string &name) {
+    struct Signature {
+        std::string bytes;
+        const char *what;
+    };
+    static const Signature signatures[] = {
+        {"\x89PNG", "a PNG image"},        {"NRRD", "a NRRD volume"},          {"\x1f\x8b", "a gzip file (.nii.gz?)"},
+        {"\x76\x2f\x31\x01", "an OpenEXR image"}, {"\xff\xd8\xff", "a JPEG image"}, {"GIF8", "a GIF image"},
+        {"<", "an HTML or XML file"}};
+    for (const Signature &s : signatures)
+        if (text.compare(0, s.bytes.size(), s.bytes) == 0)
+            throw_input_error(name, "not a JSON spec: the file is {}; a spec is a JSON object (docs/spec.md)", s.what);
+    // NIfTI-1 holds its magic at byte 344.
+    if (text.size() >= 348 && (text.compare(344, 4, std::string("n+1\0", 4)) == 0 ||
+                               text.compare(344, 4, std::string("ni1\0", 4)) == 0))
+        throw_input_error(name, "not a JSON spec: the file is a NIfTI volume; a spec is a JSON object (docs/spec.md)");
+    const std::size_t first = text.find_first_not_of(" \t\r\n");
+    if (first != std::string::npos && text[first] != '{' && text.find('\0') != std::string::npos)
+        throw_input_error(name, "not a JSON spec: the file is binary; a spec is a JSON object (docs/spec.md)");
+}
+
 std::string canonical_key(const std::string &path) {
     std::error_code ec;
     fs::path p = fs::weakly_canonical(fs::absolute(path), ec);
@@ -246,6 +269,7 @@ SpecDocument load_document(const std::string &path, const std::string &name, con
                           fs::path(key).filename().string());
     }
     std::string text = read_text_file(path, where_included);
+    check_looks_like_json(text, name);
     chain.push_back(key);
     json document = parse_json_text(text, name);
     std::string directory = fs::path(path).parent_path().string();

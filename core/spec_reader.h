@@ -74,6 +74,9 @@ class KeyReader {
     std::string location(const std::string &key) const;
     // The location of this object itself ("stent.json: algorithm").
     std::string location() const;
+    // The file that supplied the key (a base's name when it came from a base), and the file read.
+    const std::string &file_of(const std::string &key) const { return origins_.file_of(path_of(key)); }
+    const std::string &document_file() const { return origins_.default_file(); }
 
     // Present and not null.
     bool has(const std::string &key) const;

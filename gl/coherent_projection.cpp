@@ -42,25 +42,6 @@ struct CapturedVertex {
 };
 static_assert(sizeof(CapturedVertex) == 11 * sizeof(float));
 
-void check_spec(const RenderSpec &spec, const Volume &volume) {
-    const AlgorithmSpec &algorithm = spec.algorithm;
-    if (spec.volume.data_model != DataModel::cell)
-        throw_input_error("volume.data_model",
-                          "coherent projection on backend gl uses the cell model, not {}",
-                          to_string(spec.volume.data_model));
-    if (algorithm.sampling != Sampling::cell_face)
-        throw_input_error("algorithm.sampling",
-                          "coherent projection shades cell faces; use sampling \"cell_face\", not \"{}\"",
-                          to_string(algorithm.sampling));
-    if (algorithm.early_termination)
-        throw_input_error(
-            "algorithm.early_termination",
-            "gl coherent projection cannot stop a pixel early (blending has no per-pixel exit); "
-            "remove it");
-    if (volume.dims.x < 2 || volume.dims.y < 2 || volume.dims.z < 2)
-        throw_input_error(volume.source, "the cell model needs at least 2 grid points per axis, got {}x{}x{}",
-                          volume.dims.x, volume.dims.y, volume.dims.z);
-}
 
 }  // namespace
 
@@ -69,7 +50,7 @@ Polygonalization drawn_polygonalization(Polygonalization policy) {
 }
 
 void render_coherent_projection(const RenderSpec &spec, const Volume &volume, Frame &frame) {
-    check_spec(spec, volume);
+    // What GL coherent projection takes is checked by core/backend_capabilities.h (render_gl).
     const View &view = spec.view;
     const AlgorithmSpec &algorithm = spec.algorithm;
     const bool keep_records = spec.metrics.vertex_records;

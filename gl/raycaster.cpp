@@ -28,9 +28,7 @@ void set_box(GLuint program, const char *lower, const char *upper, const Box &bo
 
 void render_raycast(const RenderSpec &spec, const Volume &volume, Frame &frame) {
     const AlgorithmSpec &algorithm = spec.algorithm;
-    if (algorithm.sampling != Sampling::regular)
-        throw_input_error("algorithm.sampling",
-                          "the gl ray caster samples regularly; use sampling \"regular\"");
+    // Regular sampling (the preset's): core/backend_capabilities.h (render_gl).
     const View &view = spec.view;
     GlLimits limits = query_limits();
     std::vector<Tile> tiles = plan_tiles(view.width, view.height, limits);

@@ -1,5 +1,7 @@
 #include "gl/render_gl.h"
 
+#include "core/backend_capabilities.h"
+
 #include <algorithm>
 #include <chrono>
 #include <mutex>
@@ -27,21 +29,20 @@ void check_common(const RenderSpec &spec, const Volume &volume) {
     if (!(view.view_height() > 0.0))
         throw_input_error("view.extent", "the view height is {}; resolve the spec with the volume first",
                           view.view_height());
-    if (spec.algorithm.accumulator != Accumulator::float32)
-        throw_input_error("algorithm.accumulator",
-                          "backend gl accumulates in its float32 framebuffer; float64 is not available");
     if (volume.point_count() == 0 || volume.values.size() != volume.point_count())
         throw_input_error(volume.source.empty() ? std::string("volume") : volume.source,
                           "the volume holds {} values for a {} x {} x {} grid", volume.values.size(),
                           volume.dims.x, volume.dims.y, volume.dims.z);
     if (spec.algorithm.preset == Preset::raycast || spec.algorithm.preset == Preset::volume_texture) {
-        if (spec.volume.data_model != DataModel::cell)
-            throw_input_error("volume.data_model",
-                              "preset {} on backend gl uses the cell model (trilinear); not {}",
-                              to_string(spec.algorithm.preset), to_string(spec.volume.data_model));
         if (!(spec.algorithm.step > 0.0))
             throw_input_error("algorithm.step", "must be > 0, not {}", spec.algorithm.step);
     }
+    // What backend gl renders, with which options: the capability table (names the spec file and key).
+    // Metrics are left to the caller (verify renders specs that have some on GL, without them).
+    RenderSpec without_metrics = spec;
+    without_metrics.backend.name = BackendName::gl;
+    without_metrics.metrics = MetricsSpec{};
+    check_capabilities(without_metrics, volume);
 }
 
 // glad's function pointers and the current-context bookkeeping are process-wide: one rendering

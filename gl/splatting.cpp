@@ -27,32 +27,11 @@ struct SplatInstance {
     glm::vec4 color;   // r, g, b, opacity
 };
 
-void check_spec(const RenderSpec &spec, const Volume &volume) {
-    const AlgorithmSpec &algorithm = spec.algorithm;
-    if (spec.volume.data_model != DataModel::voxel)
-        throw_input_error("volume.data_model", "splatting on backend gl uses the voxel model, not {}",
-                          to_string(spec.volume.data_model));
-    if (algorithm.sampling != Sampling::splat)
-        throw_input_error("algorithm.sampling",
-                          "splatting samples with kernel footprints; use \"splat\", not \"{}\"",
-                          to_string(algorithm.sampling));
-    if (algorithm.splat_order != SplatOrder::voxel)
-        throw_input_error(
-            "algorithm.splat_order",
-            "backend gl splats in voxel order; the sheet buffer (\"sheet\") is in the software base only");
-    if (algorithm.early_termination)
-        throw_input_error(
-            "algorithm.early_termination",
-            "gl splatting cannot stop a pixel early (blending has no per-pixel exit); remove it");
-    if (volume.point_count() == 0 || volume.point_count() > std::numeric_limits<std::uint32_t>::max())
-        throw_input_error(volume.source, "splatting takes 1 to 2^32 - 1 voxels, got {}",
-                          volume.point_count());
-}
 
 }  // namespace
 
 std::vector<SplatQuad> splat_quads(const RenderSpec &spec, const Volume &volume) {
-    check_spec(spec, volume);
+    // What GL splatting takes is checked by core/backend_capabilities.h (render_gl).
     const View &view = spec.view;
     const TransferFunction &tf = spec.transfer_function;
     const double radius = spec.algorithm.kernel_radius;

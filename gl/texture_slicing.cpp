@@ -86,16 +86,7 @@ Layer texture_slicing_edge_distance(const RenderSpec &spec, const Volume &volume
 
 void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame &frame) {
     const AlgorithmSpec &algorithm = spec.algorithm;
-    if (algorithm.sampling != Sampling::slices)
-        throw_input_error("algorithm.sampling",
-                          "gl texture slicing samples on slices; use sampling \"slices\"");
-    if (algorithm.sampling_origin != SamplingOrigin::eye)
-        throw_input_error("algorithm.sampling_origin",
-                          "gl texture slicing places its planes at k*step from the eye; use \"eye\"");
-    if (algorithm.early_termination)
-        throw_input_error(
-            "algorithm.early_termination",
-            "gl texture slicing cannot stop a pixel early (blending has no per-pixel exit); remove it");
+    // Sampling on slices from the eye, no early termination: core/backend_capabilities.h (render_gl).
     const View &view = spec.view;
     GlLimits limits = query_limits();
     std::vector<Tile> tiles = plan_tiles(view.width, view.height, limits);

@@ -1,5 +1,7 @@
 #include "io/png_file.h"
 
+#include <stdexcept>
+
 #include <png.h>
 
 #include <cmath>
@@ -20,12 +22,13 @@ unsigned char to_byte(float c) {
 }
 
 void check_rgb8(const std::string &where, int width, int height, const std::vector<unsigned char> &rgb) {
+    // A caller's fault (images come from resolved specs), not the user's: not an InputError.
     if (width <= 0 || height <= 0)
-        throw_input_error(where, "cannot write an empty image ({} x {})", width, height);
+        throw std::logic_error(fmt::format("{}: cannot write an empty image ({} x {})", where, width, height));
     const std::size_t expected = static_cast<std::size_t>(width) * height * 3;
     if (rgb.size() != expected)
-        throw_input_error(where, "{} bytes given for a {} x {} RGB image ({} expected)", rgb.size(), width,
-                          height, expected);
+        throw std::logic_error(fmt::format("{}: {} bytes given for a {} x {} RGB image ({} expected)", where,
+                                           rgb.size(), width, height, expected));
 }
 
 // zlib level 3 with the "up" filter: a 512 x 512 render encodes in about 25 ms where libpng's default

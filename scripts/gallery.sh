@@ -33,8 +33,8 @@ if [ ! -x "$dvr" ]; then
 fi
 out="${GALLERY_OUT:-out/gallery}"
 threads="${DVR_THREADS:-0}"
-images="docs/images/gallery"
-doc="docs/gallery.md"
+images="${GALLERY_IMAGES:-docs/images/gallery}"
+doc="${GALLERY_DOC:-docs/gallery.md}"
 
 volumes=(stent mri_head imide)
 presets=(raycast raycast_cellface volume_texture shear_warp coherent_projection splatting reference)
@@ -92,7 +92,7 @@ trap 'rm -f "$tmp"' EXIT
 {
   echo "# Gallery: every algorithm of Table 1 on the bundled volumes"
   echo
-  echo "One scene per volume, rendered by each preset (DESIGN, Table 1) with nothing else changed: the"
+  echo "One scene per volume, rendered by each preset (the paper's Table 1) with nothing else changed: the"
   echo "volume, transfer function and view are those of \`examples/paper/gallery_<volume>.json\`, and each"
   echo "preset fills its own data model, interpolation, scan conversion and sampling pattern. 256 x 256"
   echo "pixels, premultiplied RGBA over black. Written by \`scripts/gallery.sh\`; the times are"

@@ -4,8 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh
-./build/apps/dvrcompare render examples/specs/stent_raycast.json -o out/stent_raycast
+bash scripts/build.sh --target dvrcompare  # only what this job runs; scripts/test.sh builds the rest
+./build/apps/dvrcompare render examples/paper/gallery_stent.json -o out/stent_raycast
 ./build/apps/dvrcompare compare examples/specs/stent_raycast_cellface.json examples/specs/stent_coherent_projection.json \
-    -o out/stent_cellface_vs_coherent || [ $? -eq 1 ]  # exit 1: the images differ, as expected
+    -o out/stent_cellface_vs_coherent --magnify auto || [ $? -eq 1 ]  # exit 1: the images differ, as expected
 echo "images: out/stent_raycast/image.png, report: out/stent_cellface_vs_coherent/report.html"

@@ -31,8 +31,8 @@ if [ ! -x "$dvr" ]; then
 fi
 out="${PAPER_OUT:-out/paper}"
 threads="${DVR_THREADS:-0}"
-images="docs/images/paper"
-doc="docs/paper_figures.md"
+images="${PAPER_IMAGES:-docs/images/paper}"
+doc="${PAPER_DOC:-docs/paper_figures.md}"
 specs="examples/paper"
 have_oiiotool=0
 command -v oiiotool >/dev/null 2>&1 && have_oiiotool=1

@@ -1,5 +1,7 @@
 #include "software/project.h"
 
+#include <stdexcept>
+
 #include "core/cancellation.h"
 #include "core/brick_grid.h"
 #include "core/cell_geometry.h"
@@ -562,9 +564,6 @@ Frame run_with_accumulator(const RenderSpec &spec, const Volume &volume, const I
 
 Frame project_polygon_scan_conversion(const RenderSpec &spec, const Volume &volume, const ProjectOptions &options) {
     const AlgorithmSpec &alg = spec.algorithm;
-    if (volume.dims.x < 2 || volume.dims.y < 2 || volume.dims.z < 2)
-        throw_input_error(volume.source, "the cell model needs at least 2 grid points per axis, got {}x{}x{}",
-                          volume.dims.x, volume.dims.y, volume.dims.z);
     Classifier classifier(spec.transfer_function, alg.interpolation, alg.color_interpolation);
     PolygonShading shading{alg.cell_face_rule, alg.polygonalization};
     auto body = [&]() -> Frame {
@@ -581,9 +580,6 @@ Frame project_polygon_scan_conversion(const RenderSpec &spec, const Volume &volu
 
 Frame project_volume_scan_conversion(const RenderSpec &spec, const Volume &volume, const ProjectOptions &options) {
     const AlgorithmSpec &alg = spec.algorithm;
-    if (volume.dims.x < 2 || volume.dims.y < 2 || volume.dims.z < 2)
-        throw_input_error(volume.source, "the cell model needs at least 2 grid points per axis, got {}x{}x{}",
-                          volume.dims.x, volume.dims.y, volume.dims.z);
     Classifier classifier(spec.transfer_function, alg.interpolation, alg.color_interpolation);
     auto body = [&]() -> Frame {
         if (alg.preset == Preset::reference) {
@@ -609,8 +605,8 @@ Frame project_volume_scan_conversion(const RenderSpec &spec, const Volume &volum
             case Sampling::splat:
                 break;
         }
-        throw_input_error("algorithm.sampling", "volume scan conversion does not take sampling {}",
-                          to_string(alg.sampling));
+        // The capability table (core/backend_capabilities.h) refuses such a spec before it gets here.
+        throw std::logic_error(fmt::format("volume scan conversion does not take sampling {}", to_string(alg.sampling)));
     };
     if (options.threads > 0) {
         tbb::task_arena arena(options.threads);

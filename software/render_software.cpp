@@ -1,5 +1,8 @@
 #include "software/render_software.h"
 
+#include <tbb/task_arena.h>
+
+#include "core/backend_capabilities.h"
 #include "core/error.h"
 #include "software/project.h"
 #include "software/shear_warp_warp.h"
@@ -11,15 +14,16 @@ Frame render_software(const RenderSpec &spec, const Volume &volume, CompositeObs
     ProjectOptions options;
     options.observer = observer;
     options.threads = threads;
+    {
+        // What the software base renders (core/backend_capabilities.h; the message names the spec file and
+        // key), whatever backend the spec names: verify renders GL specs here too.
+        RenderSpec as_software = spec;
+        as_software.backend.name = BackendName::software;
+        check_capabilities(as_software, volume);
+    }
     switch (spec.algorithm.preset) {
         case Preset::shear_warp:
-            if (spec.algorithm.intermediate_image) {
-                if (observer)
-                    throw_input_error(spec.source_file + ": algorithm.intermediate_image",
-                                      "the data-level metrics are collected on the ideal shear-warp; "
-                                      "set intermediate_image to false to collect them");
-                return render_shear_warp_intermediate(spec, volume);
-            }
+            if (spec.algorithm.intermediate_image) return render_shear_warp_intermediate(spec, volume);
             return project_volume_scan_conversion(spec, volume, options);
         case Preset::raycast:
         case Preset::raycast_cellface:
@@ -33,6 +37,10 @@ Frame render_software(const RenderSpec &spec, const Volume &volume, CompositeObs
     }
     throw_input_error(spec.source_file + ": algorithm.preset", "\"{}\" is not available in the software backend",
                       to_string(spec.algorithm.preset));
+}
+
+int software_threads_used(int threads) {
+    return threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
 }
 
 }  // namespace dvr

@@ -13,5 +13,7 @@ namespace dvr {
 // spec must be resolved against the volume (resolve_with_volume). observer may be nullptr.
 Frame render_software(const RenderSpec &spec, const Volume &volume, CompositeObserver *observer = nullptr,
                       int threads = 0);
+// The threads a software rendering asked for `threads` runs on: `threads`, or all cores for 0.
+int software_threads_used(int threads);
 
 }  // namespace dvr

@@ -29,3 +29,23 @@ if(_app_tests)
 endif()
 # Inputs kept from fuzzing (tests/fuzz/<target>/), replayed through the fuzz targets.
 dvr_add_test_binary(fuzz_tests fuzz dvr_fuzz_targets dvr_core)
+# The documents generated from the spec's description are current (scripts/generate_docs.sh writes them).
+add_test(NAME docs_spec_schema_current
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:dvrcompare>;schema;spec"
+    -DEXPECTED=${PROJECT_SOURCE_DIR}/docs/spec.schema.json -P ${PROJECT_SOURCE_DIR}/cmake/check_generated.cmake)
+add_test(NAME docs_spec_md_current
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:dvrcompare>;schema;spec;--markdown"
+    -DEXPECTED=${PROJECT_SOURCE_DIR}/docs/spec.md -P ${PROJECT_SOURCE_DIR}/cmake/check_generated.cmake)
+# Example specs validate against the schema; bad specs are refused by the schema and the reader alike.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME spec_schema_against_reader
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/schema/spec_schema_test.py
+      ${PROJECT_SOURCE_DIR}/docs/spec.schema.json $<TARGET_FILE:dvrcompare> ${PROJECT_SOURCE_DIR}
+      ${PROJECT_BINARY_DIR}/spec_schema_test)
+endif()
+# The figures the docs quote (docs/paper_figures.md, docs/gallery.md and their pictures) are those of
+# the current binary, times aside (scripts/check_figures.sh).
+add_test(NAME docs_figures_current
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_figures.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/check_figures)
+set_tests_properties(docs_figures_current PROPERTIES TIMEOUT 1500)

@@ -71,8 +71,8 @@ TEST(PngEncoder, OutputDecodesToTheSameBytes) {
 }
 
 TEST(PngEncoder, RejectsAWrongByteCount) {
-    EXPECT_THROW(encode_png_rgb8(2, 2, std::vector<unsigned char>(11)), InputError);
-    EXPECT_THROW(encode_png_rgb8(0, 2, {}), InputError);
+    EXPECT_THROW(encode_png_rgb8(2, 2, std::vector<unsigned char>(11)), std::logic_error);
+    EXPECT_THROW(encode_png_rgb8(0, 2, {}), std::logic_error);
 }
 
 TEST(PngEncoder, Base64MatchesRfc4648Vectors) {

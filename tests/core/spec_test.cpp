@@ -527,7 +527,7 @@ TEST(SpecErrors, EveryBadValueNamesFileKeyAndProblem) {
         {R"({"volume": {"path": null, "generator": "sphere"}})", "volume.generator",
          "is not one of constant, ramp"},
         {R"({"volume": {"path": null, "generator": "ramp", "axis": 3}})", "volume.axis",
-         "0 (x), 1 (y) or 2 (z)"},
+         "in 0..2"},
         {R"({"volume": {"path": null, "generator": "ramp", "size": [1, 4, 4]}})", "volume.size",
          "must be >= 2"},
         {R"({"volume": {"path": null, "generator": "ramp", "f_m": 3}})", "volume.f_m",

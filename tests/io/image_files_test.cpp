@@ -142,8 +142,14 @@ TEST(ImageIo, Rgb8Png) {
     EXPECT_EQ(png.width, 5);
     EXPECT_EQ(png.height, 4);
     EXPECT_EQ(png.pixels, rgb);
-    expect_input_error([&] { write_rgb8_png(dir.file("bad.png"), 5, 5, rgb); },
-                       {"bad.png", "60 bytes", "75"});
+    // A wrong byte count is the caller's fault, not the user's: std::logic_error, not InputError.
+    try {
+        write_rgb8_png(dir.file("bad.png"), 5, 5, rgb);
+        ADD_FAILURE() << "no error";
+    } catch (const std::logic_error &e) {
+        for (const char *part : {"bad.png", "60 bytes", "75"})
+            EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
     expect_only_files(dir, {"map.png"});
 }
 

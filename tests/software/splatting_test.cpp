@@ -25,6 +25,7 @@ namespace {
 RenderSpec splat_spec(const Volume &volume, glm::dvec3 eye, Projection projection, int size = 32) {
     RenderSpec s = test::base_spec(volume, Preset::splatting, projection, eye, size);
     s.algorithm = preset_defaults(Preset::splatting);
+    s.volume.data_model = DataModel::voxel;  // the preset's (render_software checks it)
     s.algorithm.footprint = Footprint::exact;
     s.view.finalize();
     return s;

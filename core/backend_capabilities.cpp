@@ -1,0 +1,185 @@
+// The capability table of the software base and the GL path.
+#include "core/backend_capabilities.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+
+#include "core/error.h"
+
+namespace dvr {
+
+namespace {
+
+std::string joined(const std::vector<Preset> &presets) {
+    std::string out;
+    for (Preset p : presets) out += (out.empty() ? "" : ", ") + std::string(to_string(p));
+    return out;
+}
+
+const std::vector<Preset> kGlPresets = {Preset::raycast, Preset::volume_texture, Preset::coherent_projection,
+                                        Preset::splatting};
+
+bool cell_model(const RenderSpec &spec) { return spec.volume.data_model == DataModel::cell; }
+
+std::vector<CapabilityRule> make_table() {
+    using P = Preset;
+    const BackendName sw = BackendName::software, gl = BackendName::gl;
+    std::vector<CapabilityRule> t;
+    // The GL path renders four presets (first: the other rules assume one of them).
+    t.push_back({gl, {}, "algorithm.preset",
+                 [](const RenderSpec &s, const Volume &) {
+                     return std::find(kGlPresets.begin(), kGlPresets.end(), s.algorithm.preset) == kGlPresets.end();
+                 },
+                 [](const RenderSpec &s, const Volume &) {
+                     return fmt::format("backend gl renders {}, not {}", joined(kGlPresets),
+                                        to_string(s.algorithm.preset));
+                 }, "the preset is not one of raycast, volume_texture, coherent_projection, splatting"});
+    // Both backends: what a preset fixes (the reader enforces it for spec files; specs built in code
+    // meet it here).
+    for (BackendName b : {sw, gl}) {
+        t.push_back({b, {}, "volume.data_model",
+                     [](const RenderSpec &s, const Volume &) {
+                         return s.volume.data_model != preset_data_model(s.algorithm.preset);
+                     },
+                     [](const RenderSpec &s, const Volume &) {
+                         return fmt::format("preset {} uses the {} model, not {}", to_string(s.algorithm.preset),
+                                            to_string(preset_data_model(s.algorithm.preset)),
+                                            to_string(s.volume.data_model));
+                     }, "it is not the preset's (see Presets)"});
+        t.push_back({b, {}, "algorithm.sampling",
+                     [](const RenderSpec &s, const Volume &) {
+                         return s.algorithm.sampling != preset_defaults(s.algorithm.preset).sampling;
+                     },
+                     [](const RenderSpec &s, const Volume &) {
+                         return fmt::format("preset {} samples {}, not {}", to_string(s.algorithm.preset),
+                                            to_string(preset_defaults(s.algorithm.preset).sampling),
+                                            to_string(s.algorithm.sampling));
+                     }, "it is not the preset's (see Presets)"});
+        t.push_back({b, {}, "algorithm.scan_conversion",
+                     [](const RenderSpec &s, const Volume &) {
+                         return s.algorithm.scan_conversion != preset_defaults(s.algorithm.preset).scan_conversion;
+                     },
+                     [](const RenderSpec &s, const Volume &) {
+                         return fmt::format("preset {} uses {} scan conversion, not {}", to_string(s.algorithm.preset),
+                                            to_string(preset_defaults(s.algorithm.preset).scan_conversion),
+                                            to_string(s.algorithm.scan_conversion));
+                     }, "it is not the preset's (see Presets)"});
+    }
+    // Both backends: the grid a data model needs.
+    for (BackendName b : {sw, gl}) {
+        t.push_back({b, {}, "volume",
+                     [](const RenderSpec &s, const Volume &v) {
+                         return cell_model(s) && (v.dims.x < 2 || v.dims.y < 2 || v.dims.z < 2);
+                     },
+                     [](const RenderSpec &, const Volume &v) {
+                         return fmt::format("the cell model needs at least 2 grid points per axis, got {}x{}x{}",
+                                            v.dims.x, v.dims.y, v.dims.z);
+                     }, "a cell-model grid has fewer than 2 points along an axis"});
+        t.push_back({b, {P::splatting}, "volume",
+                     [](const RenderSpec &, const Volume &v) {
+                         return v.point_count() == 0 || v.point_count() > std::numeric_limits<std::uint32_t>::max();
+                     },
+                     [](const RenderSpec &, const Volume &v) {
+                         return fmt::format("splatting takes 1 to 2^32 - 1 voxels, got {}", v.point_count());
+                     }, "the grid has 0 or more than 2^32 - 1 voxels"});
+    }
+    // The software base renders every preset; the ideal shear-warp only collects metrics.
+    t.push_back({sw, {P::shear_warp}, "algorithm.intermediate_image",
+                 [](const RenderSpec &s, const Volume &) { return s.algorithm.intermediate_image && s.metrics.any(); },
+                 [](const RenderSpec &, const Volume &) {
+                     return std::string("the data-level metrics are collected on the ideal shear-warp; set "
+                                        "intermediate_image to false to collect them");
+                 }, "`intermediate_image` is true and metrics are asked for"});
+    // The GL path.
+    t.push_back({gl, {}, "metrics",
+                 [](const RenderSpec &s, const Volume &) { return s.metrics.any(); },
+                 [](const RenderSpec &, const Volume &) {
+                     return std::string("the data-level metrics are collected by the software base; render this "
+                                        "spec with backend \"software\" (dvrcompare verify compares the two)");
+                 }, "any metric is asked for (the software base collects them)"});
+    t.push_back({gl, {}, "algorithm.accumulator",
+                 [](const RenderSpec &s, const Volume &) { return s.algorithm.accumulator != Accumulator::float32; },
+                 [](const RenderSpec &, const Volume &) {
+                     return std::string("backend gl accumulates in its float32 framebuffer; float64 is not available");
+                 }, "`accumulator` is `float64`"});
+    t.push_back({gl, {P::volume_texture, P::coherent_projection, P::splatting}, "algorithm.early_termination",
+                 [](const RenderSpec &s, const Volume &) { return s.algorithm.early_termination.has_value(); },
+                 [](const RenderSpec &s, const Volume &) {
+                     return fmt::format("gl {} cannot stop a pixel early (blending has no per-pixel exit); remove it",
+                                        to_string(s.algorithm.preset));
+                 }, "`early_termination` is given"});
+    t.push_back({gl, {P::volume_texture}, "algorithm.sampling_origin",
+                 [](const RenderSpec &s, const Volume &) { return s.algorithm.sampling_origin != SamplingOrigin::eye; },
+                 [](const RenderSpec &, const Volume &) {
+                     return std::string("gl texture slicing places its planes at k * step from the eye; use \"eye\"");
+                 }, "`sampling_origin` is not `eye`"});
+    t.push_back({gl, {P::splatting}, "algorithm.splat_order",
+                 [](const RenderSpec &s, const Volume &) { return s.algorithm.splat_order != SplatOrder::voxel; },
+                 [](const RenderSpec &, const Volume &) {
+                     return std::string("backend gl splats in voxel order; the sheet buffer (\"sheet\") is in the "
+                                        "software base only");
+                 }, "`splat_order` is `sheet`"});
+    return t;
+}
+
+bool applies(const CapabilityRule &rule, const RenderSpec &spec) {
+    if (rule.backend != spec.backend.name) return false;
+    return rule.presets.empty() ||
+           std::find(rule.presets.begin(), rule.presets.end(), spec.algorithm.preset) != rule.presets.end();
+}
+
+}  // namespace
+
+const std::vector<CapabilityRule> &capability_table() {
+    static const std::vector<CapabilityRule> table = make_table();
+    return table;
+}
+
+std::vector<Preset> presets_rendered_by(BackendName backend) {
+    if (backend == BackendName::gl) return kGlPresets;
+    std::vector<Preset> all;
+    for (const std::string &name : enum_names<Preset>()) all.push_back(enum_from_string<Preset>(name, "preset"));
+    return all;
+}
+
+void check_capabilities(const RenderSpec &spec, const Volume &volume) {
+    const std::string file = spec.source_file.empty() ? "spec" : spec.source_file;
+    for (const CapabilityRule &rule : capability_table()) {
+        if (!applies(rule, spec) || !rule.refuses(spec, volume)) continue;
+        std::string key = rule.key;
+        if (key == "volume") key = spec.volume.path.empty() ? "volume.generator" : "volume.path";
+        throw_input_error(file + ": " + key, "{}", rule.reason(spec, volume));
+    }
+}
+
+std::string capability_markdown() {
+    std::string out = "| backend | renders |\n|---|---|\n";
+    for (BackendName b : {BackendName::software, BackendName::gl})
+        out += fmt::format("| `{}` | {} |\n", to_string(b), joined(presets_rendered_by(b)));
+    out += "\nWhat each refuses, checked when the spec is resolved against its volume (the message names the spec "
+           "file and the key):\n\n| backend | presets | key | refused when |\n|---|---|---|---|\n";
+    // Rules both backends share are one row.
+    struct Row {
+        std::string backends, presets, key, summary;
+    };
+    std::vector<Row> rows;
+    for (const CapabilityRule &rule : capability_table()) {
+        Row row{"`" + std::string(to_string(rule.backend)) + "`",
+                rule.presets.empty() ? std::string("all") : joined(rule.presets), rule.key, rule.summary};
+        auto same = std::find_if(rows.begin(), rows.end(), [&](const Row &r) {
+            return r.presets == row.presets && r.key == row.key && r.summary == row.summary;
+        });
+        if (same != rows.end())
+            same->backends += ", " + row.backends;
+        else
+            rows.push_back(row);
+    }
+    for (const Row &r : rows)
+        out += fmt::format("| {} | {} | `{}` | {} |\n", r.backends, r.presets,
+                           r.key == "volume" ? std::string("volume.path / volume.generator") : r.key, r.summary);
+    return out;
+}
+
+}  // namespace dvr

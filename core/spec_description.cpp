@@ -1,0 +1,485 @@
+// Every key of a spec, written once: core/spec.cpp reads by it, `dvrcompare schema spec` prints it.
+#include "core/spec_description.h"
+
+#include <fmt/format.h>
+
+#include "core/backend_capabilities.h"
+#include "core/spec.h"
+
+namespace dvr {
+
+using nlohmann::json;
+
+namespace {
+
+KeyDescription key(std::string name, KeyType type, std::string meaning) {
+    KeyDescription k;
+    k.name = std::move(name);
+    k.type = type;
+    k.meaning = std::move(meaning);
+    return k;
+}
+
+KeyDescription with_default(KeyDescription k, json value) {
+    k.default_value = std::move(value);
+    return k;
+}
+
+KeyDescription with_default_text(KeyDescription k, std::string text) {
+    k.default_text = std::move(text);
+    return k;
+}
+
+KeyDescription with_range(KeyDescription k, NumberRange range) {
+    k.range = std::move(range);
+    return k;
+}
+
+KeyDescription required(KeyDescription k) {
+    k.required = true;
+    return k;
+}
+
+template <typename Enum>
+KeyDescription choice(std::string name, std::string meaning) {
+    KeyDescription k = key(std::move(name), KeyType::choice, std::move(meaning));
+    k.values = enum_names<Enum>();
+    return k;
+}
+
+template <typename Enum>
+KeyDescription choice(std::string name, Enum fallback, std::string meaning) {
+    KeyDescription k = choice<Enum>(std::move(name), std::move(meaning));
+    k.default_value = to_string(fallback);
+    return k;
+}
+
+KeyDescription rows(std::string name, std::vector<RowColumn> columns, std::string meaning) {
+    KeyDescription k = key(std::move(name), KeyType::rows, std::move(meaning));
+    k.columns = std::move(columns);
+    return k;
+}
+
+RowColumn index_column(std::string name) { return RowColumn{std::move(name), NumberRange::at_least(0), true}; }
+
+AppliesWhen to_generators(std::vector<std::string> generators) {
+    std::string text;
+    for (std::size_t i = 0; i < generators.size(); ++i)
+        text += (i == 0 ? "" : i + 1 == generators.size() ? " or " : ", ") + ("`" + generators[i] + "`");
+    return AppliesWhen{"generator", generators, {}, "generator " + text};
+}
+
+KeyDescription for_generators(KeyDescription k, std::vector<std::string> generators) {
+    k.applies_when.push_back(to_generators(std::move(generators)));
+    k.excluded_by.push_back("path");
+    return k;
+}
+
+const AppliesWhen kRawPath{"path", {}, {".raw"}, "a `.raw` path"};
+
+KeyDescription for_raw(KeyDescription k) {
+    k.applies_when.push_back(kRawPath);
+    k.excluded_by.push_back("generator");
+    return k;
+}
+
+KeyDescription volume_description() {
+    KeyDescription v = required(key("volume", KeyType::object, "The scalar grid: a file or a generator."));
+    v.exactly_one_of = {"path", "generator"};
+    v.members = {
+        key("path", KeyType::string,
+            "A volume file, relative to the spec file that holds this key: `.nrrd`, `.nii`, `.nii.gz` or "
+            "`.raw` (a headerless grid, described by `dims` and `type`)."),
+        [] {
+            KeyDescription g = key("generator", KeyType::choice,
+                                   "A synthetic volume with known values (constant, a linear ramp, "
+                                   "Marschner and Lobb's test function, the paper's Fig. 3 corners, a "
+                                   "Hipip-like molecule's potential).");
+            g.values = {"constant", "ramp", "marschner_lobb", "corners", "molecule"};
+            return g;
+        }(),
+        with_default_text(choice<DataModel>("data_model",
+                                            "`cell`: values at the grid points, trilinear inside each cell; "
+                                            "`voxel`: each grid point the centre of a box (splatting). "
+                                            "A preset fixes it."),
+                          "the preset's"),
+        choice<NonFinitePolicy>("non_finite", NonFinitePolicy::error,
+                                "What a NaN or infinite value in the file does: `error` refuses the file "
+                                "naming the first such point, `zero` reads it as 0."),
+        for_raw(with_range(required(key("dims", KeyType::integer_triple,
+                                        "Grid points along x, y, z of a `.raw` file (x fastest).")),
+                           NumberRange::at_least(1))),
+        [] {
+            KeyDescription t = for_raw(required(key("type", KeyType::choice, "Value type of a `.raw` file.")));
+            t.values = {"uint8", "int8",   "uint16", "int16",   "uint32",
+                        "int32", "uint64", "int64",  "float32", "float64"};
+            return t;
+        }(),
+        [] {
+            KeyDescription s = with_range(with_default(key("spacing", KeyType::number_triple,
+                                                           "Distance between grid points along x, y, z (world "
+                                                           "units); files other than `.raw` hold their own."),
+                                                       json::array({1.0, 1.0, 1.0})),
+                                          NumberRange::above(0));
+            s.applies_when.push_back(AppliesWhen{"path", {}, {".raw"}, "a `.raw` path or a generator"});
+            return s;
+        }(),
+        [] {
+            KeyDescription e = for_raw(key("endian", KeyType::choice, "Byte order of a `.raw` file."));
+            e.values = {"little", "big"};
+            e.default_value = "little";
+            return e;
+        }(),
+        for_raw(with_range(with_default(key("header_bytes", KeyType::integer,
+                                            "Bytes to skip at the start of a `.raw` file."),
+                                        0),
+                           NumberRange::at_least(0))),
+        [] {
+            KeyDescription s = with_range(with_default_text(key("size", KeyType::integer_triple,
+                                                                "Grid points of a generator along x, y, z."),
+                                                            "16^3 (constant, ramp), 4^3 (corners), 41^3 "
+                                                            "(marschner_lobb), 64^3 (molecule)"),
+                                          NumberRange::at_least(2));
+            s.excluded_by.push_back("path");
+            return s;
+        }(),
+        for_generators(with_default(key("value", KeyType::number,
+                                        "constant: the value; ramp: the value at the last plane (0 at the "
+                                        "first); corners: the value at the corner points (0 elsewhere)."),
+                                    1.0),
+                       {"constant", "ramp", "corners"}),
+        for_generators(with_range(with_default(key("axis", KeyType::integer,
+                                                   "The axis the ramp runs along: 0 (x), 1 (y) or 2 (z)."),
+                                               0),
+                                  NumberRange::between(0, 2)),
+                       {"ramp"}),
+        for_generators(with_range(with_default(key("f_m", KeyType::number,
+                                                   "Marschner and Lobb's frequency f_M."),
+                                               6.0),
+                                  NumberRange::above(0)),
+                       {"marschner_lobb"}),
+        for_generators(with_range(with_default(key("alpha", KeyType::number, "Marschner and Lobb's alpha."),
+                                               0.25),
+                                  NumberRange::at_least(0)),
+                       {"marschner_lobb"}),
+        for_generators(with_default_text(rows("corners", {index_column("i"), index_column("j"), index_column("k")},
+                                              "The grid points that hold `value`; each must lie in the grid."),
+                                         "[[0, 0, 0], [size.x - 1, size.y - 1, 0]] (the paper's Fig. 3)"),
+                       {"corners"}),
+        for_generators(with_default_text(rows("charges",
+                                              {RowColumn{"x", {}, false}, RowColumn{"y", {}, false},
+                                               RowColumn{"z", {}, false}, RowColumn{"charge", {}, false}},
+                                              "Point charges, positions in grid units; the potential is "
+                                              "sum q / max(distance, 0.5)."),
+                                         "12 charges in two clusters, positive near x = 0.3 (n - 1), negative "
+                                         "near x = 0.7 (n - 1)"),
+                       {"molecule"}),
+        for_generators(with_range(with_default(key("clamp", KeyType::number,
+                                                   "Potentials are clamped to [-clamp, clamp]."),
+                                               10.0),
+                                  NumberRange::above(0)),
+                       {"molecule"}),
+    };
+    return v;
+}
+
+KeyDescription transfer_function_description() {
+    KeyDescription t = required(key("transfer_function", KeyType::object,
+                                    "Piecewise linear colour and opacity of the scalar, constant beyond the "
+                                    "first and last points."));
+    KeyDescription points = required(rows("points",
+                                          {RowColumn{"scalar", {}, false},
+                                           RowColumn{"r", NumberRange::between(0, 1), false},
+                                           RowColumn{"g", NumberRange::between(0, 1), false},
+                                           RowColumn{"b", NumberRange::between(0, 1), false},
+                                           RowColumn{"opacity", NumberRange::between(0, 1), false}},
+                                          "Control points sorted by scalar; two points at one scalar make a "
+                                          "step (the later holds at that scalar), a third is an error. "
+                                          "`opacity` is that of a slab `opacity_unit_length` thick."));
+    points.minimum_rows = 1;
+    t.members = {points,
+                 with_range(with_default(key("opacity_unit_length", KeyType::number,
+                                             "The thickness the points' opacities are given for: a segment "
+                                             "of length L has alpha = 1 - (1 - opacity)^(L / unit)."),
+                                         1.0),
+                            NumberRange::above(0, "world units"))};
+    return t;
+}
+
+KeyDescription view_description() {
+    const View defaults;
+    KeyDescription v = required(key("view", KeyType::object, "The camera and the image."));
+    v.members = {
+        choice<Projection>("projection", defaults.projection,
+                           "`orthographic` (parallel rays from the eye plane) or `perspective` (rays from "
+                           "the eye)."),
+        required(key("eye", KeyType::number_triple, "The eye position (world units).")),
+        required(key("target", KeyType::number_triple,
+                     "The point the view looks at; target - eye is the viewing direction.")),
+        with_default(key("up", KeyType::number_triple,
+                         "The up direction of the image; not parallel to the viewing direction."),
+                     json::array({defaults.up.x, defaults.up.y, defaults.up.z})),
+        with_range(with_default(key("width", KeyType::integer, "Image width."), defaults.width),
+                   NumberRange::between(1, 16384, "pixels")),
+        with_range(with_default(key("height", KeyType::integer, "Image height."), defaults.height),
+                   NumberRange::between(1, 16384, "pixels")),
+        with_range(with_default_text(key("extent", KeyType::number,
+                                         "Orthographic: the height of the view on the image plane."),
+                                     "the diameter of the volume box's bounding sphere"),
+                   NumberRange::above(0, "world units")),
+        [&] {
+            NumberRange r = NumberRange::between(0, 180, "degrees");
+            r.minimum_exclusive = r.maximum_exclusive = true;
+            return with_range(with_default(key("fov_y", KeyType::number, "Perspective: the vertical field of view."),
+                                           defaults.fov_y_degrees),
+                              r);
+        }(),
+        [&] {
+            NumberRange r = NumberRange::between(0, 1);
+            r.maximum_exclusive = true;
+            return with_range(with_default(key("pixel_center", KeyType::number,
+                                               "Where in its pixel a pixel's ray starts: pixel (x, y)'s "
+                                               "centre is (x + c, y + c), row 0 at the top."),
+                                           defaults.pixel_center),
+                              r);
+        }(),
+    };
+    return v;
+}
+
+KeyDescription algorithm_description() {
+    const AlgorithmSpec defaults = preset_defaults(Preset::raycast);
+    const char *kPreset = "the preset's";
+    KeyDescription a = key("algorithm", KeyType::object,
+                           "How the volume is rendered: a preset (one of the paper's algorithms, simulated "
+                           "by the base algorithm) and the choices it leaves open.");
+    a.members = {
+        choice<Preset>("preset", Preset::raycast,
+                       "The algorithm; it fixes the data model, scan conversion and sampling pattern and "
+                       "gives every other key below its default (see Presets)."),
+        with_default_text(choice<Interpolation>("interpolation",
+                                                "`data`: classify the interpolated scalar; `color`: "
+                                                "interpolate the classified grid points."),
+                          kPreset),
+        with_default_text(choice<ScanConversion>("scan_conversion",
+                                                 "`volume`: per-pixel rays (simulated ray casting); "
+                                                 "`polygon`: projected polygons with Gouraud shading. "
+                                                 "Fixed by the preset."),
+                          kPreset),
+        with_default_text(choice<Sampling>("sampling",
+                                           "The sampling pattern along a ray. Fixed by the preset."),
+                          kPreset),
+        with_default_text(choice<SamplingOrigin>("sampling_origin",
+                                                 "Where regular samples start: at the ray's volume `entry`, "
+                                                 "or at the `eye` (planes parallel to the image)."),
+                          kPreset),
+        with_range(with_default_text(key("step", KeyType::number,
+                                         "Distance between samples (regular sampling, slices)."),
+                                     "half the smallest grid spacing"),
+                   NumberRange::above(0, "world units")),
+        with_default_text(choice<CellFaceRule>("cell_face_rule",
+                                               "Cell-face sampling: one segment per cell, coloured by the "
+                                               "average of the front and back data, of their colours, or "
+                                               "pre-integrated exactly."),
+                          "`average_data` under data interpolation, `average_color` under color"),
+        choice<ColorInterpolation>("color_interpolation", defaults.color_interpolation,
+                                   "Colour interpolation: opacity-weighted (`associated`) or not (`separate`)."),
+        choice<OpacityCorrection>("opacity_correction", defaults.opacity_correction,
+                                  "`per_ray`: opacity corrected for the sample spacing along each ray "
+                                  "(step / cos(theta) for perspective slices); `none`: not corrected."),
+        choice<Polygonalization>("polygonalization", defaults.polygonalization,
+                                 "Coherent projection: how a projected polygon is cut into Gouraud triangles "
+                                 "(`quad` interpolates along the edges and spans of the whole polygon; "
+                                 "`hardware` as GL draws a triangle fan)."),
+        with_default_text(choice<FillRule>("fill_rule",
+                                           "Which pixels a polygon covers: `top_left` snaps vertices to "
+                                           "1/256 pixel like the hardware; `exact` uses unsnapped positions."),
+                          "`exact` for volume scan conversion, `top_left` for polygon"),
+        with_range(with_default(key("kernel_radius", KeyType::number, "Splatting: the kernel's radius (voxels)."),
+                                defaults.kernel_radius),
+                   NumberRange::above(0)),
+        with_range(with_default(key("kernel_sigma", KeyType::number,
+                                    "Splatting: the Gaussian kernel's standard deviation (voxels)."),
+                                defaults.kernel_sigma),
+                   NumberRange::above(0)),
+        choice<Footprint>("footprint", defaults.footprint,
+                          "Splatting: the footprint read from Westover's radial `table` or evaluated `exact`."),
+        with_range(with_default(key("footprint_table_size", KeyType::integer,
+                                    "Splatting: radial samples of the footprint table."),
+                                defaults.footprint_table_size),
+                   NumberRange::between(8, 1 << 20)),
+        choice<SplatOrder>("splat_order", defaults.splat_order,
+                           "Splatting: each `voxel` composited in depth order, or a `sheet` buffer per grid "
+                           "plane (Westover)."),
+        with_default(key("intermediate_image", KeyType::boolean,
+                         "Shear-warp: render the sheared intermediate image and warp it onto the screen."),
+                     defaults.intermediate_image),
+        with_default_text(choice<Accumulator>("accumulator", "Precision of the compositing sums."), kPreset),
+        [] {
+            NumberRange r = NumberRange::between(0, 1);
+            r.minimum_exclusive = true;
+            return with_range(with_default_text(key("early_termination", KeyType::number,
+                                                    "Stop a ray once its opacity reaches this (it changes "
+                                                    "the metrics)."),
+                                                "off (null)"),
+                              r);
+        }(),
+        with_range(with_default(key("tolerance", KeyType::number,
+                                    "Reference: the bound on the absolute error per channel."),
+                                defaults.tolerance),
+                   NumberRange::above(0)),
+    };
+    return a;
+}
+
+KeyDescription backend_description() {
+    const BackendSpec defaults;
+    KeyDescription b = key("backend", KeyType::object,
+                           "Where the rendering runs: the software base, or OpenGL on offscreen Mesa "
+                           "(`gl`, in builds with GL; see docs/gl.md).");
+    b.shorthand = "name";
+    b.default_text = "`\"software\"`";
+    b.members = {
+        required(choice<BackendName>("name", defaults.name, "`software` or `gl`.")),
+        choice<GlContext>("context", defaults.context, "gl: the context, EGL surfaceless or OSMesa."),
+        choice<Framebuffer>("framebuffer", defaults.framebuffer,
+                            "gl: the colour buffer's format, float32 or 8 bits per channel."),
+        [] {
+            KeyDescription d = key("gallium_driver", KeyType::choice,
+                                   "gl: Mesa's software rasterizer; \"\" leaves Mesa's default.");
+            d.values = {"", "llvmpipe", "softpipe"};
+            d.default_value = "";
+            return d;
+        }(),
+    };
+    return b;
+}
+
+KeyDescription metrics_description() {
+    KeyDescription m = key("metrics", KeyType::object,
+                           "What the render directory records beside the image (layers/, probes.json): "
+                           "nothing by default.");
+    KeyDescription threshold = key("threshold", KeyType::object_list,
+                                   "Threshold metrics: per pixel, the first composite step at which the "
+                                   "condition holds, the number of cells entered up to it, and more "
+                                   "(layers/threshold_N_*.exr).");
+    KeyDescription condition = required(key("condition", KeyType::string,
+                                            "A condition on r, g, b, a, e.g. \"r >= 0.2 && a >= 0.1\"."));
+    condition.grammar =
+        "condition   := conjunction (\"||\" conjunction)*\n"
+        "conjunction := primary (\"&&\" primary)*        (&& binds tighter than ||)\n"
+        "primary     := \"(\" condition \")\" | channel operator number\n"
+        "channel     := r | g | b | a\n"
+        "operator    := >= | > | <= | < | == | !=";
+    threshold.members = {condition,
+                         choice<ThresholdOn>("on", ThresholdOn::accumulated,
+                                             "What the condition tests after each step: the `accumulated` "
+                                             "associated RGBA, or the step's own `sample` RGBA (not "
+                                             "premultiplied).")};
+    m.members = {
+        threshold,
+        rows("pixel_probe", {index_column("x"), index_column("y")},
+             "Pixels whose every contribution (cell, depth, colour) is recorded; each must lie in the image."),
+        rows("cell_probe", {index_column("i"), index_column("j"), index_column("k")},
+             "Cells (voxels for splatting) whose contributions' statistics over all pixels are recorded; "
+             "each must lie in the grid."),
+        rows("data_probe", {index_column("i"), index_column("j"), index_column("k")},
+             "Cells whose contribution on every pixel is recorded as an image layer."),
+        with_default(key("vertex_records", KeyType::boolean,
+                         "Coherent projection: keep every projected vertex's record (vertex_records.csv)."),
+                     false),
+    };
+    return m;
+}
+
+// The presets' fixed keys and defaults, as a table drawn from preset_defaults.
+std::string preset_table() {
+    std::string out =
+        "A preset fixes `volume.data_model`, `algorithm.scan_conversion` and `algorithm.sampling` (restating "
+        "them is fine, a different value is an error) and gives the other algorithm keys their defaults:\n\n"
+        "| preset | data_model | scan_conversion | sampling | interpolation | sampling_origin | cell_face_rule "
+        "| fill_rule | accumulator |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const std::string &name : enum_names<Preset>()) {
+        Preset p = enum_from_string<Preset>(name, "preset");
+        AlgorithmSpec a = preset_defaults(p);
+        out += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} | {} | {} |\n", name,
+                           to_string(preset_data_model(p)), to_string(a.scan_conversion), to_string(a.sampling),
+                           to_string(a.interpolation), to_string(a.sampling_origin), to_string(a.cell_face_rule),
+                           to_string(a.fill_rule), to_string(a.accumulator));
+    }
+    return out;
+}
+
+std::vector<DocumentRule> preset_rules() {
+    std::vector<DocumentRule> rules;
+    for (const std::string &name : enum_names<Preset>()) {
+        Preset p = enum_from_string<Preset>(name, "preset");
+        AlgorithmSpec a = preset_defaults(p);
+        auto fixed = [](const char *value) { return json{{"enum", json::array({value, nullptr})}}; };
+        json condition = {{"required", {"algorithm"}},
+                          {"properties", {{"algorithm", {{"required", {"preset"}},
+                                                         {"properties", {{"preset", {{"const", name}}}}}}}}}};
+        json then = {{"properties",
+                      {{"algorithm",
+                        {{"properties",
+                          {{"scan_conversion", fixed(to_string(a.scan_conversion))},
+                           {"sampling", fixed(to_string(a.sampling))}}}}},
+                       {"volume", {{"properties", {{"data_model", fixed(to_string(preset_data_model(p)))}}}}}}}};
+        rules.push_back(DocumentRule{
+            fmt::format("`preset: {}` fixes data_model {}, scan_conversion {}, sampling {}.", name,
+                        to_string(preset_data_model(p)), to_string(a.scan_conversion), to_string(a.sampling)),
+            json{{"if", condition}, {"then", then}}});
+    }
+    rules.push_back(DocumentRule{
+        "`algorithm.preset` absent means `raycast`, unless a base gives it: a base's data_model that the "
+        "derived spec's preset contradicts is deleted with `\"data_model\": null`.",
+        nullptr});
+    return rules;
+}
+
+DocumentDescription describe_spec() {
+    DocumentDescription d;
+    d.schema_id = "urn:dvrcompare:spec.schema.json";
+    d.title = "The spec file";
+    d.generated_by = "dvrcompare schema spec --markdown";
+    d.summary =
+        "A spec is a JSON file that describes one rendering completely: the volume, the transfer "
+        "function, the view, the algorithm, the backend and the metrics to record. `dvrcompare render`, "
+        "`compare`, `probe`, `verify` and `study` read it; a render directory's `spec.resolved.json` is "
+        "the spec with every default filled in, and reads back as the same rendering. The JSON Schema of "
+        "this page is docs/spec.schema.json (`dvrcompare schema spec`); editors that know JSON Schema "
+        "validate and complete specs with it.\n\n"
+        "- A key that is absent or `null` takes its default. A key that is not described here is an "
+        "error that names the closest accepted key.\n"
+        "- `base` names another spec, relative to the file holding it; this file is merged over it "
+        "(objects key by key, arrays and scalars replace, `null` deletes the base's value). A key marked "
+        "required must be given by the file or one of its bases.\n"
+        "- Paths (`base`, `volume.path`) are relative to the file that holds them.\n"
+        "- Integers may be written as 256 or 256.0. Numbers must be finite.\n"
+        "- Every error names the file that gave the key, the key and what was expected, and exits with "
+        "status 2.\n"
+        "- The rendering model these keys choose between is docs/rendering-model.md.";
+    d.root.name = "";
+    d.root.type = KeyType::object;
+    d.root.members = {key("base", KeyType::string,
+                          "Another spec this one is merged over, relative to this file."),
+                      volume_description(),
+                      transfer_function_description(),
+                      view_description(),
+                      algorithm_description(),
+                      backend_description(),
+                      metrics_description()};
+    d.rules = preset_rules();
+    d.sections.emplace_back("Presets", preset_table());
+    d.sections.emplace_back("Backends", capability_markdown());
+    return d;
+}
+
+}  // namespace
+
+const DocumentDescription &spec_description() {
+    static const DocumentDescription description = describe_spec();
+    return description;
+}
+
+}  // namespace dvr

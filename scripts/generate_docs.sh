@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Writes the documents generated from the code: docs/spec.schema.json and docs/spec.md from the spec's
+# description (core/spec_description.cpp). The test docs_generated_current fails when they are stale.
+# Usage: scripts/generate_docs.sh [path/to/dvrcompare]   (default build/apps/dvrcompare)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+exe="${1:-build/apps/dvrcompare}"
+"$exe" schema spec > docs/spec.schema.json
+"$exe" schema spec --markdown > docs/spec.md
+echo "wrote docs/spec.schema.json, docs/spec.md"
