@@ -188,9 +188,9 @@ int main(int argc, char **argv) {
 
     dvr::cli::SchemaOptions schema;
     auto *schema_cmd = app.add_subcommand(
-        "schema", "Print the JSON Schema of a spec (docs/spec.schema.json), or with --markdown its reference (docs/spec.md)");
-    schema_cmd->add_option("document", schema.document, "The document described: spec")
-        ->check(CLI::IsMember({"spec"}))
+        "schema", "Print the JSON Schema of a spec or a study file (docs/spec.schema.json, docs/study.schema.json), or with --markdown its reference (docs/spec.md, docs/study.md)");
+    schema_cmd->add_option("document", schema.document, "The document described: spec or study")
+        ->check(CLI::IsMember({"spec", "study"}))
         ->capture_default_str();
     schema_cmd->add_flag("--markdown", schema.markdown, "Print the Markdown reference instead of the JSON Schema");
     schema_cmd->footer("Prints to stdout; writes no file.\nExit status: 0, or 2 on bad input.\n");

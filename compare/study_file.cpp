@@ -1,5 +1,7 @@
 #include "compare/study_file.h"
 
+#include "compare/study_description.h"
+
 #include "core/error.h"
 #include "core/spec_reader.h"
 
@@ -17,13 +19,13 @@ using nlohmann::json;
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {"base",    "scene",   "reference", "warmup", "repetitions",
-                                           "threads", "metrics", "variants",  "peers", "error_channels"};
+// The accepted keys come from the study file's description (compare/study_description.h).
+// (Read on first use, not at static initialisation: the description reads other files' tables.)
+std::vector<std::string> top_keys() { return study_description().root.member_names(); }
+std::vector<std::string> variant_keys() { return study_description().root.member("variants").member_names(); }
 // More grid points than any study needs (each is a timed render, repeated): the bound that keeps a
 // mistyped grid from expanding for hours.
 constexpr std::size_t kMaxStudyPoints = 10000;
-
-const std::vector<std::string> kVariantKeys = {"name", "preset", "algorithm", "backend", "threads", "grid"};
 const std::vector<std::string> kBackendKeys = {"backend", "context", "framebuffer", "gallium_driver"};
 
 // The algorithm keys a variant may fix or sweep: every key of the resolved spec's `algorithm`
@@ -128,7 +130,7 @@ StudyVariant parse_variant(const KeyReader &v) {
 }
 
 StudyFile parse_resolved(const SpecDocument &document, const std::string &directory) {
-    KeyReader top(document.json, "", document.origins, kTopKeys);
+    KeyReader top(document.json, "", document.origins, top_keys());
     top.check_unknown();
     StudyFile study;
     study.source_file = document.origins.default_file();
@@ -156,7 +158,7 @@ StudyFile parse_resolved(const SpecDocument &document, const std::string &direct
     // The scene must be a valid spec on its own (its messages name its file).
     (void)parse_spec(study.scene, study.scene_where, study.scene_directory);
 
-    KeyReader ref = top.object("reference", {"tolerance", "check_factor"});
+    KeyReader ref = top.object("reference", study_description().root.member("reference").member_names());
     ref.check_unknown();
     study.reference.tolerance = ref.number("tolerance", study.reference.tolerance);
     if (!(study.reference.tolerance > 0.0) || !(study.reference.tolerance < 1.0))
@@ -185,7 +187,7 @@ StudyFile parse_resolved(const SpecDocument &document, const std::string &direct
     std::size_t count = top.array_size("variants");
     if (count == 0)
         throw_input_error(top.location("variants"), "expected a non-empty list of variants (each a preset with a grid)");
-    for (std::size_t i = 0; i < count; ++i) study.variants.push_back(parse_variant(top.element("variants", i, kVariantKeys)));
+    for (std::size_t i = 0; i < count; ++i) study.variants.push_back(parse_variant(top.element("variants", i, variant_keys())));
 
     if (const json *peers = top.find("peers")) {
         if (!peers->is_string()) top.fail_type("peers", "a points file name (JSON)");

@@ -18,8 +18,12 @@ std::string joined(const std::vector<Preset> &presets) {
     return out;
 }
 
-const std::vector<Preset> kGlPresets = {Preset::raycast, Preset::volume_texture, Preset::coherent_projection,
-                                        Preset::splatting};
+// The presets the GL path renders (a function: read by other files' static tables on first use).
+const std::vector<Preset> &gl_presets() {
+    static const std::vector<Preset> presets = {Preset::raycast, Preset::volume_texture, Preset::coherent_projection,
+                                                Preset::splatting};
+    return presets;
+}
 
 bool cell_model(const RenderSpec &spec) { return spec.volume.data_model == DataModel::cell; }
 
@@ -30,10 +34,10 @@ std::vector<CapabilityRule> make_table() {
     // The GL path renders four presets (first: the other rules assume one of them).
     t.push_back({gl, {}, "algorithm.preset",
                  [](const RenderSpec &s, const Volume &) {
-                     return std::find(kGlPresets.begin(), kGlPresets.end(), s.algorithm.preset) == kGlPresets.end();
+                     return std::find(gl_presets().begin(), gl_presets().end(), s.algorithm.preset) == gl_presets().end();
                  },
                  [](const RenderSpec &s, const Volume &) {
-                     return fmt::format("backend gl renders {}, not {}", joined(kGlPresets),
+                     return fmt::format("backend gl renders {}, not {}", joined(gl_presets()),
                                         to_string(s.algorithm.preset));
                  }, "the preset is not one of raycast, volume_texture, coherent_projection, splatting"});
     // Both backends: what a preset fixes (the reader enforces it for spec files; specs built in code
@@ -138,7 +142,7 @@ const std::vector<CapabilityRule> &capability_table() {
 }
 
 std::vector<Preset> presets_rendered_by(BackendName backend) {
-    if (backend == BackendName::gl) return kGlPresets;
+    if (backend == BackendName::gl) return gl_presets();
     std::vector<Preset> all;
     for (const std::string &name : enum_names<Preset>()) all.push_back(enum_from_string<Preset>(name, "preset"));
     return all;

@@ -23,6 +23,7 @@ const char *to_string(KeyType type) {
         case KeyType::number_triple: return "[x, y, z] numbers";
         case KeyType::integer_triple: return "[i, j, k] integers";
         case KeyType::rows: return "list of rows";
+        case KeyType::values: return "non-empty list of values";
     }
     return "?";
 }
@@ -211,6 +212,7 @@ json key_schema(const KeyDescription &key) {
             s = {{"type", "array"}, {"items", item}, {"minItems", 3}, {"maxItems", 3}};
             break;
         }
+        case KeyType::values: s = {{"type", "array"}, {"minItems", 1}}; break;
         case KeyType::rows: {
             json columns = json::array();
             for (const RowColumn &c : key.columns) {
@@ -228,6 +230,7 @@ json key_schema(const KeyDescription &key) {
             break;
         }
     }
+    if (!key.alternative_schema.is_null()) s = json{{"anyOf", json::array({s, key.alternative_schema})}};
     if (!key.meaning.empty()) s["description"] = key.meaning;
     if (!key.default_value.is_null()) s["default"] = key.default_value;
     return s;
@@ -287,7 +290,8 @@ std::string type_text(const KeyDescription &key) {
         case KeyType::object:
             if (!key.shorthand.empty()) return "object, or a string: its " + code(key.shorthand);
             return "object";
-        default: return to_string(key.type);
+        default: return key.alternative_text.empty() ? to_string(key.type)
+                                                     : std::string(to_string(key.type)) + ", or " + key.alternative_text;
     }
 }
 

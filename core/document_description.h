@@ -24,6 +24,7 @@ enum class KeyType {
     number_triple,   // [x, y, z] numbers
     integer_triple,  // [i, j, k] integers
     rows,            // an array of rows, each a fixed number of numbers (`columns`)
+    values,          // a non-empty array of values of any type (checked where they are used)
 };
 const char *to_string(KeyType type);
 
@@ -78,6 +79,10 @@ struct KeyDescription {
     std::vector<KeyDescription> members;  // object, object_list
     // object: exactly one of these members is given (in a complete document).
     std::vector<std::string> exactly_one_of;
+    // Another form the key may take, as a JSON Schema (e.g. an inline spec object beside a file
+    // name); null when none.
+    nlohmann::json alternative_schema;
+    std::string alternative_text;  // that form in words, for the reference page
 
     // The member called `name`; a name not described is a programming error (std::logic_error).
     const KeyDescription &member(std::string_view name) const;

@@ -23,13 +23,28 @@ jsonschema.Draft7Validator.check_schema(schema)
 validator = jsonschema.Draft7Validator(schema)
 failures = []
 
-# Every example spec (study files, which are not specs, live in files named *study*).
-examples = sorted(p for p in (root / "examples").rglob("*.json") if "study" not in p.name)
+# Every example spec; the study files (examples/studies/) against the study file's schema.
+examples = sorted(p for p in (root / "examples").rglob("*.json") if "studies" not in p.parts)
 assert examples, "no example specs found"
 for path in examples:
     errors = list(validator.iter_errors(json.loads(path.read_text())))
     if errors:
         failures.append(f"{path.relative_to(root)}: the schema refuses it: {errors[0].message}")
+study_schema = json.loads((schema_path.parent / "study.schema.json").read_text())
+jsonschema.Draft7Validator.check_schema(study_schema)
+study_validator = jsonschema.Draft7Validator(study_schema)
+studies = sorted((root / "examples" / "studies").glob("*.json"))
+for path in studies:
+    errors = list(study_validator.iter_errors(json.loads(path.read_text())))
+    if errors:
+        failures.append(f"{path.relative_to(root)}: the study schema refuses it: {errors[0].message}")
+for name, study in {"unknown key": {"scene": "x.json", "variants": [{"preset": "raycast"}], "colour": 1},
+                    "no variants": {"scene": "x.json", "variants": []},
+                    "misspelt preset": {"scene": "x.json", "variants": [{"preset": "raycats"}]},
+                    "unknown grid key": {"scene": "x.json", "variants": [{"preset": "raycast", "grid": {"stp": [1]}}]},
+                    "repetitions 0": {"scene": "x.json", "repetitions": 0, "variants": [{"preset": "raycast"}]}}.items():
+    if study_validator.is_valid(study):
+        failures.append(f"bad study '{name}': the study schema accepts it")
 
 GOOD = {
     "volume": {"generator": "ramp", "size": [4, 4, 4]},
