@@ -34,7 +34,11 @@ RenderResult render_spec(RenderSpec spec, const Volume &volume, int threads) {
     std::unique_ptr<MetricCollection> collectors = make_collectors(spec);
     if (spec.backend.name == BackendName::gl) {
 #ifdef DVR_WITH_GL
-        // Metrics on GL are refused by resolve_with_volume (core/backend_capabilities.h).
+        // Not in the capability table: verify resolves GL specs that keep their metrics, and ignores them.
+        if (collectors)
+            throw_input_error(spec.source_file + ": metrics",
+                              "the data-level metrics are collected by the software base; render this spec "
+                              "with backend \"software\" (dvrcompare verify compares the two)");
         result.frame = render_gl(spec, volume);
 #else
         throw_input_error(spec.source_file + ": backend", "this build has no OpenGL path (DVR_WITH_GL=OFF)");

@@ -97,12 +97,6 @@ std::vector<CapabilityRule> make_table() {
                                         "intermediate_image to false to collect them");
                  }, "`intermediate_image` is true and metrics are asked for"});
     // The GL path.
-    t.push_back({gl, {}, "metrics",
-                 [](const RenderSpec &s, const Volume &) { return s.metrics.any(); },
-                 [](const RenderSpec &, const Volume &) {
-                     return std::string("the data-level metrics are collected by the software base; render this "
-                                        "spec with backend \"software\" (dvrcompare verify compares the two)");
-                 }, "any metric is asked for (the software base collects them)"});
     t.push_back({gl, {}, "algorithm.accumulator",
                  [](const RenderSpec &s, const Volume &) { return s.algorithm.accumulator != Accumulator::float32; },
                  [](const RenderSpec &, const Volume &) {

@@ -58,12 +58,6 @@ TEST(BackendCapabilities, GlRefusalsNameTheSpecFileAndKey) {
     }
 }
 
-TEST(BackendCapabilities, MetricsOnGlAreRefusedAtMetrics) {
-    json spec = scene("raycast", "gl");
-    spec["metrics"] = {{"pixel_probe", {{1, 1}}}};
-    EXPECT_EQ(refusal(spec).rfind("scene.json: metrics: the data-level metrics are collected by the software base", 0), 0u)
-        << refusal(spec);
-}
 
 TEST(BackendCapabilities, TheSoftwareBaseRendersEveryPresetTheGlPathFour) {
     EXPECT_EQ(presets_rendered_by(BackendName::software).size(), enum_names<Preset>().size());
