@@ -8,5 +8,5 @@ exe="${1:-build/apps/dvrcompare}"
 "$exe" schema spec > docs/spec.schema.json
 "$exe" schema spec --markdown > docs/spec.md
 "$exe" schema study > docs/study.schema.json
-"$exe" schema study --markdown > docs/study.md
-echo "wrote docs/spec.schema.json, docs/spec.md, docs/study.schema.json, docs/study.md"
+"$exe" schema study --markdown > docs/study_file.md
+echo "wrote docs/spec.schema.json, docs/spec.md, docs/study.schema.json, docs/study_file.md"

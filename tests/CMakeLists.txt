@@ -41,7 +41,7 @@ add_test(NAME docs_study_schema_current
     -DEXPECTED=${PROJECT_SOURCE_DIR}/docs/study.schema.json -P ${PROJECT_SOURCE_DIR}/cmake/check_generated.cmake)
 add_test(NAME docs_study_md_current
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:dvrcompare>;schema;study;--markdown"
-    -DEXPECTED=${PROJECT_SOURCE_DIR}/docs/study.md -P ${PROJECT_SOURCE_DIR}/cmake/check_generated.cmake)
+    -DEXPECTED=${PROJECT_SOURCE_DIR}/docs/study_file.md -P ${PROJECT_SOURCE_DIR}/cmake/check_generated.cmake)
 # Example specs validate against the schema; bad specs are refused by the schema and the reader alike.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
