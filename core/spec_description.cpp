@@ -88,8 +88,9 @@ KeyDescription volume_description() {
     v.exactly_one_of = {"path", "generator"};
     v.members = {
         key("path", KeyType::string,
-            "A volume file, relative to the spec file that holds this key: `.nrrd`, `.nii`, `.nii.gz` or "
-            "`.raw` (a headerless grid, described by `dims` and `type`)."),
+            "A volume file, relative to the spec file that holds this key: NRRD (`.nrrd`, `.nhdr`), NIfTI-1 "
+            "(`.nii`, `.nii.gz`), VTK XML image data (`.vti`), MetaImage (`.mha`, `.mhd`) or `.raw` (a headerless "
+            "grid, described by `dims` and `type`)."),
         [] {
             KeyDescription g = key("generator", KeyType::choice,
                                    "A synthetic volume with known values (constant, a linear ramp, "
