@@ -101,7 +101,7 @@ print("## Conditions of this run\n")
 load_file = os.path.join(root, "load_at_start.txt")
 load = open(load_file).read().split() if os.path.exists(load_file) else [f"{os.getloadavg()[0]:.2f}"]
 print(f"- Date: {time.strftime('%Y-%m-%d', time.gmtime())}; machine: {os.cpu_count()} cores, {cpu_model()}; "
-      f"load average when the studies started: {load[0]} (times on a loaded machine are slower and spread wider; "
+      f"load average when the studies started: {' '.join(load)} (times on a loaded machine are slower and spread wider; "
       "the ratios within one run are what to compare).")
 if first is not None:
     r = gl_renderer(first)
