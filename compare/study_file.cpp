@@ -321,14 +321,21 @@ StudyFile step_study(const std::string &spec_path, const std::vector<double> &st
     return study;
 }
 
-RenderSpec study_reference_spec(const StudyFile &study, double tolerance) {
-    json document = study.scene;
+RenderSpec reference_spec(const json &scene, double tolerance, const json &metrics, const std::string &where,
+                          const std::string &directory) {
+    json document = scene;
     document["algorithm"] = {{"preset", "reference"}, {"tolerance", tolerance}, {"accumulator", "float64"}};
     document["backend"] = "software";
     document["volume"]["data_model"] = "cell";
-    document["metrics"] = study.metrics;
-    RenderSpec spec = parse_spec(document, study.scene_where + " (reference)", study.scene_directory);
-    return spec;
+    if (metrics.is_null())
+        document.erase("metrics");
+    else
+        document["metrics"] = metrics;
+    return parse_spec(document, where + " (reference)", directory);
+}
+
+RenderSpec study_reference_spec(const StudyFile &study, double tolerance) {
+    return reference_spec(study.scene, tolerance, study.metrics, study.scene_where, study.scene_directory);
 }
 
 }  // namespace dvr

@@ -76,6 +76,12 @@ struct StudyPoint {
 // naming the variant and its key when a combination is not a valid spec.
 std::vector<StudyPoint> expand_study(const StudyFile &study);
 
+// The reference of a scene (a resolved spec document): the reference preset at `tolerance`, a
+// float64 accumulator, the cell data model and the software backend, with `metrics` (null: none).
+// Shared by the study and the tuner, so both measure against the same thing.
+RenderSpec reference_spec(const nlohmann::json &scene, double tolerance, const nlohmann::json &metrics,
+                          const std::string &where, const std::string &directory);
+
 // The spec of the study's reference: the scene with the reference preset at `tolerance`, a float64
 // accumulator, the cell data model, the software backend and the study's metrics.
 RenderSpec study_reference_spec(const StudyFile &study, double tolerance);

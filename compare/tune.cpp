@@ -36,14 +36,9 @@ class Tuner {
         directory_ = fs::path(request.spec_path).parent_path().string();
         spec_ = parse_spec(scene_, request.spec_path, directory_);
         volume_ = load_volume(spec_.volume);
-        json reference = scene_;
-        reference["algorithm"] = {{"preset", "reference"}, {"tolerance", request.tolerance}, {"accumulator", "float64"}};
-        reference["backend"] = "software";
-        reference["volume"]["data_model"] = "cell";
-        reference.erase("metrics");
         progress("the reference");
-        RenderResult r = render_spec(parse_spec(reference, request.spec_path + " (reference)", directory_), volume_,
-                                     request.threads);
+        RenderResult r = render_spec(reference_spec(scene_, request.tolerance, nullptr, request.spec_path, directory_),
+                                     volume_, request.threads);
         result_.reference_seconds = r.frame.stats.seconds;
         reference_ = std::move(r.frame.image);
         std::vector<std::string> bounds;
