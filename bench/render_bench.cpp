@@ -32,7 +32,7 @@ void render_spec_benchmark(benchmark::State &state, const std::string &spec_file
     state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// ../shared/specs/stent_bench.json: the CT volume filling 512x512, step 0.5.
+// examples/specs/stent_bench.json: the CT volume filling 512x512, step 0.5.
 void StentBenchRaycast(benchmark::State &state) { render_spec_benchmark(state, "stent_bench.json", false); }
 BENCHMARK(StentBenchRaycast)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 

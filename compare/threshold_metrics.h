@@ -1,4 +1,4 @@
-// ThresholdMetric: the paper's threshold-based metrics (§5; DESIGN "Threshold metrics", model 11) for
+// ThresholdMetric: the paper's threshold-based metrics (§5; docs/rendering-model.md (11) and "Metrics") for
 // one condition: per pixel, at the first composite step after which the condition holds, the number of
 // cells entered, the eye distance and the volume distance. Pixels that never reach it stay NaN.
 #pragma once
@@ -17,7 +17,7 @@
 namespace dvr {
 
 // The accumulated associated RGBA after a step, computed as the float32 compositor does it
-// (DESIGN 5): C_acc,new = C_acc,old + (1 - a_acc,old) C_i.
+// (docs/rendering-model.md (5)): C_acc,new = C_acc,old + (1 - a_acc,old) C_i.
 inline glm::vec4 accumulated_after(const CompositeEvent &event) {
     return event.accumulated_before + (1.0f - event.accumulated_before.w) * event.absolute;
 }

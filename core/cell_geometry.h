@@ -1,4 +1,4 @@
-// Cell decomposition (DESIGN 8), written once for the software base and the GL path: a cell's faces
+// Cell decomposition (docs/rendering-model.md (8)), written once for the software base and the GL path: a cell's faces
 // are classified front / back / edge-on for the view, and its projection is split into the convex
 // polygons proj(F) ∩ proj(B) of one front face F and one back face B, inside each of which every ray
 // enters through F and leaves through B. Vertices are labelled (a cell corner, or the crossing of a

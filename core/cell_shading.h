@@ -1,4 +1,4 @@
-// Polygon scan conversion's per-vertex data (DESIGN 9), written once for the software coherent
+// Polygon scan conversion's per-vertex data (docs/rendering-model.md (9)), written once for the software coherent
 // projection and the GL path: at every vertex of every projected polygon of a cell, the front and
 // back depths and data values, the thickness and the vertex colour by the cell-face rule over that
 // thickness. Silhouette vertices (corners on both the front and the back face) have thickness 0,

@@ -1,4 +1,4 @@
-// Classification (DESIGN rendering model 3, 4, 7): how a point of a cell gets its emission colour
+// Classification (docs/rendering-model.md (3), (4), (7)): how a point of a cell gets its emission colour
 // and unit-slab opacity, and how one ray segment becomes an associated RGBA. Shared by the software
 // integrators, the coherent-projection vertex colours and the GL path, so each rule exists once.
 #pragma once
@@ -64,7 +64,7 @@ class Classifier {
 };
 
 // The opacity of a segment of length L for unit-slab opacity o: 1 - (1 - o)^(L / unit), with
-// o = 1 giving 1 for L > 0 and 0 for L = 0 (DESIGN 3).
+// o = 1 giving 1 for L > 0 and 0 for L = 0 (docs/rendering-model.md (3)).
 template <typename Real>
 inline Real segment_alpha(Real opacity, Real length, Real unit) {
     if (!(length > Real(0)) || !(opacity > Real(0))) return Real(0);
@@ -102,7 +102,7 @@ inline Real extinction(Real opacity, Real unit) {
 }
 
 // Associated RGBA of a ray segment of length L between a front and a back point, by the cell-face
-// rule (DESIGN 7): average_data classifies (f_front + f_back) / 2 (data interpolation only);
+// rule (docs/rendering-model.md (7)): average_data classifies (f_front + f_back) / 2 (data interpolation only);
 // average_color averages the two samples' colours and extinctions; preintegrated integrates the
 // emission-absorption model exactly for f linear along the segment (data interpolation; with
 // colour interpolation it integrates the linearly varying classified colour and extinction).

@@ -1,4 +1,4 @@
-// Condition: a threshold condition on an RGBA value, e.g. "r >= 0.2 && a >= 0.1" (DESIGN, threshold
+// Condition: a threshold condition on an RGBA value, e.g. "r >= 0.2 && a >= 0.1" (docs/rendering-model.md, threshold
 // metrics). Parsed once and compiled to a flat list of comparisons with short-circuit jumps, so that
 // evaluating it (once per composite step per pixel) is a short loop with no call per node.
 //

@@ -45,7 +45,7 @@ bool cell_transparent(const Volume &volume, const TransferFunction &tf, Interpol
     return true;
 }
 
-// The principal axis of object-order slicing (DESIGN 15): largest |d_a| / s_a, ties x, y, z.
+// The principal axis of object-order slicing (docs/rendering-model.md (15)): largest |d_a| / s_a, ties x, y, z.
 int principal_axis(const glm::dvec3 &d, const glm::dvec3 &spacing) {
     const glm::dvec3 g = glm::abs(d) / spacing;
     return g.x >= g.y && g.x >= g.z ? 0 : (g.y >= g.z ? 1 : 2);

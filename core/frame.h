@@ -12,7 +12,7 @@
 
 namespace dvr {
 
-// One vertex of one projected polygon of one cell, as coherent projection shades it (DESIGN 9).
+// One vertex of one projected polygon of one cell, as coherent projection shades it (docs/rendering-model.md (9)).
 // The software and GL paths both produce these; `verify` compares them to 1e-7.
 struct VertexRecord {
     glm::ivec3 cell{0};

@@ -1,4 +1,4 @@
-// The spec: enum names, presets (DESIGN Table 1), parsing and validation of every key, resolution
+// The spec: enum names, presets (the paper's Table 1), parsing and validation of every key, resolution
 // against the loaded volume, and the resolved JSON. File reading and `base` merging: spec_reader.cpp.
 #include "core/spec.h"
 
@@ -145,7 +145,7 @@ DVR_INSTANTIATE_ENUM(Projection)
 
 namespace {
 
-// What makes a preset the algorithm it is (DESIGN Table 1): data_model, scan_conversion and sampling
+// What makes a preset the algorithm it is (the paper's Table 1): data_model, scan_conversion and sampling
 // are fixed. The rest are defaults a spec may change; interpolation among them, since the base
 // algorithm simulates either classification order with every sampling pattern (Table 1's "color" is
 // the usual choice of those algorithms, and the default here).

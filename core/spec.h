@@ -1,4 +1,4 @@
-// RenderSpec: one rendering, fully described (DESIGN "The specification is the interface").
+// RenderSpec: one rendering, fully described (its keys: docs/spec.md).
 // parse_spec_file reads a JSON spec (with `base` inheritance), validates every key and value, fills
 // every default from the preset, and resolves relative paths; to_json writes the resolved spec
 // (spec.resolved.json), which parses back to the same RenderSpec.
@@ -155,7 +155,7 @@ Enum enum_from_string(const std::string &text, const std::string &where);
 template <typename Enum>
 std::vector<std::string> enum_names();
 
-// What a preset fills in (DESIGN Table 1): its data model, and every algorithm axis at its default
+// What a preset fills in (the paper's Table 1): its data model, and every algorithm axis at its default
 // (cell_face_rule follows the preset's interpolation: average_data for data, average_color for color).
 DataModel preset_data_model(Preset preset);
 AlgorithmSpec preset_defaults(Preset preset);

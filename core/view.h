@@ -1,4 +1,4 @@
-// View: the camera of DESIGN's rendering model (2): eye, target, up, image size, orthographic
+// View: the camera of docs/rendering-model.md (2): eye, target, up, image size, orthographic
 // (extent = view height in world units) or perspective (fov_y), pixel centres at +pixel_center.
 // Rays carry t = distance from the eye plane (orthographic) or from the eye (perspective).
 #pragma once

@@ -1,4 +1,4 @@
-// Visibility order of the cells of a regular grid (DESIGN 14, the paper's procedure project step 1).
+// Visibility order of the cells of a regular grid (docs/rendering-model.md (14), the paper's procedure project step 1).
 // Along each axis the cell indices are sorted by the distance of the cell's slab from the eye
 // (orthographic: in the direction of d); nesting the three sequences (k outer, then j, then i)
 // gives an exact front-to-back order, because along any ray every index moves away from the eye.

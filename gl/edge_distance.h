@@ -1,4 +1,4 @@
-// Boundary analysis of the GL path (DESIGN: "error against distance to the nearest projected
+// Boundary analysis of the GL path ("error against distance to the nearest projected
 // polygon edge"): per pixel, the distance from its centre to the nearest edge of the polygons a
 // rendering draws (the triangle edges of the drawn polygonalization for coherent projection, the
 // footprint squares for splatting), and an image difference split into bins of that distance.

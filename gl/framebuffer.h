@@ -30,7 +30,7 @@ GlLimits query_limits();
 
 // Front-to-back "under" compositing into a framebuffer that holds the accumulation (C_acc, a_acc),
 // with fragments carrying associated (C_i, a_i): C_acc += (1 - a_acc) C_i, a_acc += (1 - a_acc) a_i
-// (DESIGN 5), i.e. glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE); no depth test, no culling.
+// (docs/rendering-model.md (5)), i.e. glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE); no depth test, no culling.
 void set_front_to_back_blending();
 
 // Test hook: while alive, query_limits reports at most these values (0 leaves a limit as it is),

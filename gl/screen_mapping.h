@@ -1,4 +1,4 @@
-// From DESIGN's screen (continuous pixel coordinates, row 0 at the top, pixel centres at
+// From the screen of docs/rendering-model.md (2) (continuous pixel coordinates, row 0 at the top, pixel centres at
 // +pixel_center) to GL's clip and window coordinates of one framebuffer tile, and the view
 // uniforms every shader shares. GL samples pixel centres at +0.5 with row 0 at the bottom.
 #pragma once
@@ -17,7 +17,7 @@ glm::dvec2 window_of_screen(const View &view, const Tile &tile, double sx, doubl
 
 // Normalized device coordinates of the screen point (sx, sy) in the tile, computed in double and
 // rounded to float once: polygon scan conversion draws with w = 1, so GL interpolates its vertex
-// colours linearly in screen space (Gouraud, DESIGN 9).
+// colours linearly in screen space (Gouraud, docs/rendering-model.md (9)).
 glm::vec2 ndc_of_screen(const View &view, const Tile &tile, double sx, double sy);
 
 // Clip coordinates of a projected point: orthographic (ndc, 0, 1); perspective (ndc * z, 0, z)

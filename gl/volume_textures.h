@@ -30,7 +30,7 @@ struct Brick {
 // eye crosses in increasing order). Throws InputError if max_points < 2 and the grid needs bricks.
 std::vector<Brick> plan_bricks(const Volume &volume, const View &view, int max_points);
 
-// What a brick's texture holds at each grid point (DESIGN rendering model 4).
+// What a brick's texture holds at each grid point (docs/rendering-model.md (4)).
 enum class TextureContent {
     scalar,      // f (R32F): data interpolation, classified per sample
     associated,  // (r*o, g*o, b*o, o) (RGBA32F): colour interpolation of associated colours

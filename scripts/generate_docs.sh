@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Writes the documents generated from the code: docs/spec.schema.json and docs/spec.md from the spec's
-# description (core/spec_description.cpp). The test docs_generated_current fails when they are stale.
+# description (core/spec_description.cpp), docs/study.schema.json and docs/study_file.md from the study
+# file's (compare/study_description.cpp). The tests docs_spec_*_current and docs_study_*_current fail
+# when they are stale.
 # Usage: scripts/generate_docs.sh [path/to/dvrcompare]   (default build/apps/dvrcompare)
 set -euo pipefail
 cd "$(dirname "$0")/.."

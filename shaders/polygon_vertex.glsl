@@ -1,4 +1,4 @@
-// Coherent projection (polygon scan conversion, DESIGN 9): the vertices of the triangles of each
+// Coherent projection (polygon scan conversion, docs/rendering-model.md (9)): the vertices of the triangles of each
 // cell's projected polygons, positioned on the CPU (NDC from the double screen position, w = 1,
 // so the colour is interpolated linearly in screen space: Gouraud) with their associated RGBA.
 // The record attributes (a_screen .. a_thickness) are passed through unchanged, so transform

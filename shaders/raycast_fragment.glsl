@@ -1,4 +1,4 @@
-// The GLSL ray caster (preset raycast on backend gl): per fragment the ray of DESIGN's view
+// The GLSL ray caster (preset raycast on backend gl): per fragment the ray of docs/rendering-model.md's view
 // model (2), samples t_k = t_0 + k*step for t_entry <= t_k < t_exit (6), trilinear through the
 // 3D texture, exact transfer function, alpha = 1 - (1 - o)^(step/unit), front-to-back
 // compositing in float (5). A volume split into bricks is cast one brick per pass: each pass

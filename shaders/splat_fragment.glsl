@@ -1,4 +1,4 @@
-// Splatting: per fragment, the pixel's ray of DESIGN's view model (2) and its distance rho from
+// Splatting: per fragment, the pixel's ray of docs/rendering-model.md (2) and its distance rho from
 // the voxel centre in voxel units (u0 = S^-1 (o - c), w = S^-1 d, rho = |u0 x w| / |w|); the
 // footprint F(rho) / |w| (world length) from the radial table (linear in rho, as
 // software/splat_kernel.h's FootprintTable) or in closed form (exact); alpha = 1 - (1 - o)^(F /

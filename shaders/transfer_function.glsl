@@ -1,4 +1,4 @@
-// Classification shared by the ray caster and texture slicing (DESIGN rendering model 3, 4).
+// Classification shared by the ray caster and texture slicing (docs/rendering-model.md (3), (4)).
 // The transfer function is evaluated exactly from its control points (two 1D textures read with
 // texelFetch): piecewise linear, held constant beyond the ends, the later point of a step holding
 // at its scalar -- the rule of core/transfer_function.cpp.

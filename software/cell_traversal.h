@@ -1,4 +1,4 @@
-// Analytic count of the cells a ray has entered (DESIGN 11): from the volume entry up to a given
+// Analytic count of the cells a ray has entered (docs/rendering-model.md (11)): from the volume entry up to a given
 // cell, empty cells included, whether or not they were projected. Crossings of several grid planes
 // at one point (a ray through an edge or a vertex) enter one cell, not several.
 #pragma once

@@ -1,4 +1,4 @@
-// The compositor (DESIGN 5): front-to-back "over" of associated colours into a pixel's state, in the
+// The compositor (docs/rendering-model.md (5)): front-to-back "over" of associated colours into a pixel's state, in the
 // accumulator's precision, emitting one CompositeEvent per step to the observer when there is one.
 // The per-pixel state is something a brick could start from (not only zero), as the distributed
 // design needs.

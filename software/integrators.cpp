@@ -60,7 +60,7 @@ glm::dvec4 ReferenceIntegration::integrate_segment(const CellCorners &corners, c
     const double min_step = length * 1e-9;
     while (s < length) {
         // Opacity 1 (infinite extinction) where the step starts: everything behind is hidden and
-        // the remaining transmittance takes this point's colour, alpha exactly 1 (DESIGN 3).
+        // the remaining transmittance takes this point's colour, alpha exactly 1 (docs/rendering-model.md (3)).
         Sample<double> here = sample_at(s);
         if (here.opacity >= 1.0) {
             for (int n = 0; n < 3; ++n) y[n] += y[3] * here.rgb[n];

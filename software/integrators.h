@@ -1,6 +1,7 @@
 // Integrators: one small type per sampling pattern, the only place where the volume rendering
-// integral is approximated (DESIGN "software/"). Each turns the front and back points of one pixel's
-// ray in one cell (a Fragment, from volume scan conversion) into composite steps, front to back.
+// integral is approximated (the rest of software/ only walks cells and composites). Each turns the
+// front and back points of one pixel's ray in one cell (a Fragment, from volume scan conversion) into
+// composite steps, front to back.
 #pragma once
 
 #include "core/cell_geometry.h"
@@ -106,7 +107,7 @@ class RegularSampling {
 };
 
 // Cell-face sampling (raycast_cellface, and the rule coherent projection applies at its vertices):
-// one step per cell, the segment from the front to the back point (DESIGN 7).
+// one step per cell, the segment from the front to the back point (docs/rendering-model.md (7)).
 class CellFaceSampling {
   public:
     CellFaceSampling(const Classifier &classifier, const AlgorithmSpec &algorithm)
@@ -139,7 +140,7 @@ class CellFaceSampling {
     CellFaceRule rule_;
 };
 
-// Object-aligned slices (shear-warp, DESIGN 15): samples where the ray crosses the grid planes
+// Object-aligned slices (shear-warp, docs/rendering-model.md (15)): samples where the ray crosses the grid planes
 // perpendicular to the principal axis, t_front <= t < t_back, each standing for s_a / |d_a|.
 class ObjectSliceSampling {
   public:

@@ -355,7 +355,7 @@ class VolumeScanConversion {
         }
     }
 
-    // Polygon scan conversion (coherent projection, DESIGN 9): the vertex colours of each projected
+    // Polygon scan conversion (coherent projection, docs/rendering-model.md (9)): the vertex colours of each projected
     // polygon, Gouraud-interpolated in screen space over the triangles of the polygonalization
     // policy (or over the whole polygon, scanline by scanline, for `quad`).
     void polygon_scan_conversion(const glm::ivec3 &c, const CellBox &box, const CellCorners &corners,

@@ -1,5 +1,5 @@
 // Shear-warp with its intermediate image (Lacroute & Levoy), the option on top of the ideal
-// shear-warp of DESIGN 15 (algorithm.intermediate_image): rays leave the pixels of an intermediate
+// shear-warp of docs/rendering-model.md (15) (algorithm.intermediate_image): rays leave the pixels of an intermediate
 // image aligned with the grid of the first slice of the principal axis (one pixel per grid point), take
 // their samples where they cross the slices (bilinear in the slice, colour classification as the spec
 // says), and the intermediate image is then warped onto the screen by bilinear resampling, the

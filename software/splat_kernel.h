@@ -1,4 +1,4 @@
-// The reconstruction kernel of splatting (DESIGN rendering model 10) and its footprint, in voxel
+// The reconstruction kernel of splatting (docs/splatting.md) and its footprint, in voxel
 // units: the Gaussian h(u) = c exp(-|u|^2 / (2 sigma^2)) truncated to the closed ball |u| <= R and
 // scaled (c) so that its integral over the ball is 1 voxel. In world units the kernel of voxel v is
 // h(S^-1 (x - x_v)) with S = diag(spacing): ellipsoidal for unequal spacing, with integral

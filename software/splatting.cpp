@@ -26,7 +26,7 @@ namespace dvr {
 
 namespace {
 
-// Depths closer than this fraction of the smallest spacing are ties (DESIGN 10).
+// Depths closer than this fraction of the smallest spacing are ties (docs/splatting.md).
 constexpr double kTieTolerance = 1e-9;
 
 glm::ivec3 voxel_of(const Volume &volume, std::uint32_t linear) {

@@ -1,4 +1,4 @@
-// Splatting in the base algorithm (DESIGN rendering model 10): the voxel model, each voxel a
+// Splatting in the base algorithm (docs/splatting.md): the voxel model, each voxel a
 // truncated Gaussian kernel (software/splat_kernel.h) whose footprint is scan converted as the
 // bounding box of its projection (software/scan_converter.h, the spec's fill rule) and composited
 // per covered pixel with alpha = 1 - exp(-tau(f_v) F), C = rgb(f_v) alpha (software/compositor.h).

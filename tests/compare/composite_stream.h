@@ -1,5 +1,5 @@
 // Hand-built composite event streams for the metric collector tests: the steps of one pixel, with
-// the accumulated RGBA computed exactly as the float32 compositor does (DESIGN 5), so a test knows
+// the accumulated RGBA computed exactly as the float32 compositor does (docs/rendering-model.md (5)), so a test knows
 // every event's numbers independently of any renderer.
 #pragma once
 

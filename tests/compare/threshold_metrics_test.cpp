@@ -1,4 +1,4 @@
-// Threshold metrics (DESIGN 11) on hand-built event streams: the slab's closed form, "not reached",
+// Threshold metrics (docs/rendering-model.md (11)) on hand-built event streams: the slab's closed form, "not reached",
 // `on: sample`, zero-alpha steps, and the same layers whatever threads deliver the pixels.
 #include "compare/threshold_metrics.h"
 

@@ -1,6 +1,6 @@
 // The spec: the format's example specs parse as they are; `base` merging (object merge, array replace,
 // null delete, nested bases, paths relative to the file holding them, cycles); every bad input gives an
-// InputError naming the file and the key; presets fill what DESIGN Table 1 says; to_json parses back to
+// InputError naming the file and the key; presets fill what the paper's Table 1 says; to_json parses back to
 // the same spec; resolution against the volume.
 #include "core/spec.h"
 
@@ -82,7 +82,7 @@ RenderSpec parse_patched(const json &patch, const std::string &where = "test.jso
     return parse_spec(document, where, "/data");
 }
 
-// The four specs of the format's documentation (shared/specs), verbatim.
+// Four of the example specs (examples/specs), verbatim, with their volume path one folder up.
 const char *kStentRaycast = R"({
   "volume": { "path": "../data/ct_stent.nrrd", "data_model": "cell" },
   "transfer_function": {
@@ -202,24 +202,18 @@ TEST_F(FormatSpecs, CoherentGlSwitchesPresetAndBackend) {
     EXPECT_EQ(s.backend.framebuffer, Framebuffer::rgba32f);
 }
 
-// The project's own example specs, and the format's copies when this checkout sits beside them.
+// The project's example specs.
 std::vector<fs::path> example_specs() {
     std::vector<fs::path> files;
-    for (const char *folder : {DVR_SOURCE_DIR "/examples/specs", DVR_SOURCE_DIR "/../shared/specs"}) {
-        if (!fs::is_directory(folder)) continue;
-        for (const auto &entry : fs::directory_iterator(folder))
-            if (entry.path().extension() == ".json") files.push_back(entry.path());
-    }
+    for (const auto &entry : fs::directory_iterator(DVR_SOURCE_DIR "/examples/specs"))
+        if (entry.path().extension() == ".json") files.push_back(entry.path());
     std::sort(files.begin(), files.end());
     return files;
 }
 
 TEST(ExampleSpecs, EveryOneParsesNamesAnExistingVolumeAndRoundTrips) {
     std::vector<fs::path> files = example_specs();
-    std::size_t own = std::count_if(files.begin(), files.end(), [](const fs::path &p) {
-        return p.string().find("examples/specs") != std::string::npos;
-    });
-    EXPECT_GE(own, 25u);  // 4 stent specs, 7 presets x 3 volumes, 4 paper_fig3
+    EXPECT_GE(files.size(), 25u);  // 4 stent specs, 7 presets x 3 volumes, 4 paper_fig3
     for (const fs::path &file : files) {
         SCOPED_TRACE(file.string());
         RenderSpec s;

@@ -136,7 +136,7 @@ Value oracle_trilinear(const Volume &v, const glm::dvec3 &p, PointValue point_va
     return sum;
 }
 
-// Associated RGBA of one sample standing for a segment of length L (DESIGN 3, 4).
+// Associated RGBA of one sample standing for a segment of length L (docs/rendering-model.md (3), (4)).
 inline glm::dvec4 oracle_sample(const RenderSpec &spec, const Volume &v, const glm::dvec3 &p, double L) {
     const TransferFunction &tf = spec.transfer_function;
     glm::dvec3 rgb;
@@ -164,7 +164,7 @@ inline glm::dvec4 oracle_sample(const RenderSpec &spec, const Volume &v, const g
 struct OracleRay {
     glm::dvec3 origin, direction;
 };
-// The pixel's ray from eye, target, up alone (DESIGN 2).
+// The pixel's ray from eye, target, up alone (docs/rendering-model.md (2)).
 inline OracleRay oracle_ray(const View &view, int x, int y) {
     glm::dvec3 d = glm::normalize(view.target - view.eye);
     glm::dvec3 r = glm::normalize(glm::cross(d, view.up));

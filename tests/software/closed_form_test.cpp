@@ -96,7 +96,7 @@ std::vector<RenderSpec> slab_views(const Volume &volume, Preset preset, const Tr
     return specs;
 }
 
-// Views whose eye plane cuts the slab (DESIGN 2: the box is cut there, t_entry = max(0, entry)):
+// Views whose eye plane cuts the slab (docs/rendering-model.md (2): the box is cut there, t_entry = max(0, entry)):
 // the eye inside the box, orthographic (rays from the eye plane; off-centre ones may start outside
 // the box) and perspective.
 std::vector<RenderSpec> cut_views(const Volume &volume, Preset preset, const TransferFunction &tf,
@@ -241,7 +241,7 @@ TEST(ClosedForm, RaycastCellFaceConstantSlabIsExactForEveryRule) {
     }
 }
 
-// The limits of DESIGN 3: opacity 1 means alpha = 1 for any L > 0 (and colour = rgb), opacity 0
+// The limits of docs/rendering-model.md (3): opacity 1 means alpha = 1 for any L > 0 (and colour = rgb), opacity 0
 // means nothing at all, for every volume scan conversion preset.
 void expect_opacity_limits(Preset preset, Sampling sampling) {
     Volume volume = slab_volume(0.5f);

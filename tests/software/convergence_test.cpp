@@ -82,7 +82,7 @@ void expect_decreasing(const std::vector<Level> &levels) {
 }
 
 TEST(Convergence, RaycastIsFirstOrderInTheStep) {
-    // Left Riemann sum (DESIGN 6): each sample stands for [t_k, t_k + dt), so the error is O(dt),
+    // Left Riemann sum (docs/rendering-model.md (6)): each sample stands for [t_k, t_k + dt), so the error is O(dt),
     // from the integrand's variation over a step and from the last step overrunning t_exit.
     // Measured 1.02 (docs/convergence.md); band [0.8, 1.3].
     std::vector<Level> levels = step_series(Preset::raycast);

@@ -1,4 +1,4 @@
-// Where the eye plane cuts the volume (DESIGN 2: t_entry = max(0, box entry)), with pixel centres
+// Where the eye plane cuts the volume (docs/rendering-model.md (2): t_entry = max(0, box entry)), with pixel centres
 // on grid planes: rays that run exactly on a face shared by two cells cut at t = 0, and on the
 // volume's own faces. Each segment of such a ray must be composited once, by the cell that owns
 // it under the fill rule, as for cells that are not cut. The oracle is a direct ray caster written

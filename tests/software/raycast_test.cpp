@@ -1,6 +1,6 @@
 // raycast in the base algorithm against an independent direct ray caster: a plain per-pixel loop
 // over samples t_k = t_entry + k dt, with its own ray set-up, box clipping, trilinear interpolation
-// and transfer function, written here from DESIGN's rendering model alone.
+// and transfer function, written here from docs/rendering-model.md alone.
 #include "software/project.h"
 #include "core/volume_io.h"
 #include "test_scenes.h"

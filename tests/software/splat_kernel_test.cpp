@@ -1,4 +1,4 @@
-// The splatting kernel (DESIGN 10) against numerical quadrature written here: its normalisation,
+// The splatting kernel (docs/splatting.md) against numerical quadrature written here: its normalisation,
 // its lattice ripple (the figure stated in software/splat_kernel.h), the closed-form footprint and
 // partial chords, and the radial table against the exact footprint within its stated bound.
 #include "software/splat_kernel.h"

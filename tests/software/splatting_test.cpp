@@ -1,4 +1,4 @@
-// Splatting in the base algorithm (DESIGN 10) against oracles written here: the analytic slab of a
+// Splatting in the base algorithm (docs/splatting.md) against oracles written here: the analytic slab of a
 // constant volume (Beer-Lambert, within the kernel's ripple), a direct per-pixel splat sum that
 // visits every voxel with its own footprint geometry, order and compositing (voxel order and
 // Westover's sheets), the splat order's tie rules, the events, and determinism.

@@ -105,7 +105,7 @@ void check_object_slices(const RenderSpec &spec, const Volume &volume, int axis,
                 // 1e-6 relative: the step's length is held in float32.
                 ASSERT_NEAR(e.t_back - e.t_front, length, 1e-6 * length);
             }
-            // The crossings, counted here with the same plane positions origin + m s (DESIGN 1).
+            // The crossings, counted here with the same plane positions origin + m s (docs/rendering-model.md (1)).
             test::RaySegment seg = test::ray_box(ray, box);
             int expected = 0;
             if (seg.hit && ray.direction[axis] != 0.0)

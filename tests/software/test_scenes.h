@@ -87,7 +87,7 @@ inline TransferFunction constant_tf(glm::dvec3 rgb, double opacity, double unit 
 }
 
 // A ray's segment inside a closed box, by a slab test written here (not dvr::intersect_box):
-// t_entry = max(0, entry), as DESIGN 2 cuts a box at the eye plane. hit is false when the segment
+// t_entry = max(0, entry), as docs/rendering-model.md (2) cuts a box at the eye plane. hit is false when the segment
 // is empty.
 struct RaySegment {
     double t_entry = 0.0, t_exit = 0.0;
@@ -114,7 +114,7 @@ inline RaySegment ray_box(const Ray &ray, const glm::dvec3 &lower, const glm::dv
 }
 inline RaySegment ray_box(const Ray &ray, const Box &box) { return ray_box(ray, box.lower, box.upper); }
 
-// The regular samples t_k = t0 + k dt (k any integer) with t_entry <= t_k < t_exit (DESIGN 6).
+// The regular samples t_k = t0 + k dt (k any integer) with t_entry <= t_k < t_exit (docs/rendering-model.md (6)).
 // ambiguous: a sample lies within `eps` of either end (other than exactly at t_entry, as the first
 // sample is when t0 = t_entry), where the renderer's rounding of t_entry, t_exit or t_k may put it
 // on the other side.
