@@ -10,7 +10,36 @@
 
 namespace dvr {
 
+using nlohmann::json;
+
 namespace {
+
+// `schema` applied to the dotted key of a spec file ("algorithm.accumulator"); with `present`, the
+// key must also be there (each object on the way too).
+json on_key(const std::string &dotted, json schema, bool present = false) {
+    std::vector<std::string> parts;
+    for (std::size_t start = 0;;) {
+        std::size_t dot = dotted.find('.', start);
+        parts.push_back(dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+    }
+    for (auto part = parts.rbegin(); part != parts.rend(); ++part) {
+        json object = {{"properties", {{*part, schema}}}};
+        if (present) object["required"] = json::array({*part});
+        schema = object;
+    }
+    return schema;
+}
+
+// The key is absent, null (its default, which the rule accepts) or one of `values`.
+json one_of(json values) {
+    values.push_back(nullptr);
+    return json{{"enum", values}};
+}
+
+// A metric list with at least one entry.
+json non_empty_list() { return json{{"type", "array"}, {"minItems", 1}}; }
 
 std::string joined(const std::vector<Preset> &presets) {
     std::string out;
@@ -40,6 +69,11 @@ std::vector<CapabilityRule> make_table() {
                      return fmt::format("backend gl renders {}, not {}", joined(gl_presets()),
                                         to_string(s.algorithm.preset));
                  }, "the preset is not one of raycast, volume_texture, coherent_projection, splatting"});
+    {
+        json names = json::array();
+        for (Preset p : gl_presets()) names.push_back(to_string(p));
+        t.back().schema_requires = on_key("algorithm.preset", one_of(names));
+    }
     // Both backends: what a preset fixes (the reader enforces it for spec files; specs built in code
     // meet it here).
     for (BackendName b : {sw, gl}) {
@@ -96,29 +130,50 @@ std::vector<CapabilityRule> make_table() {
                      return std::string("the data-level metrics are collected on the ideal shear-warp; set "
                                         "intermediate_image to false to collect them");
                  }, "`intermediate_image` is true and metrics are asked for"});
+    t.back().schema_when = on_key("algorithm.intermediate_image", json{{"const", true}}, true);
+    {
+        json metrics = json::object();
+        for (const char *list : {"threshold", "pixel_probe", "cell_probe", "data_probe"})
+            metrics[list] = json{{"not", non_empty_list()}};
+        t.back().schema_requires = json{{"properties", {{"metrics", {{"properties", metrics}}}}}};
+    }
+    t.push_back({sw, {P::shear_warp}, "algorithm.intermediate_image",
+                 [](const RenderSpec &s, const Volume &) {
+                     return s.algorithm.intermediate_image && s.view.projection != Projection::orthographic;
+                 },
+                 [](const RenderSpec &, const Volume &) {
+                     return std::string("the warped intermediate image is modelled for orthographic views only; "
+                                        "set intermediate_image to false for the ideal shear-warp");
+                 }, "`intermediate_image` is true and `view.projection` is not `orthographic`"});
+    t.back().schema_when = on_key("algorithm.intermediate_image", json{{"const", true}}, true);
+    t.back().schema_requires = on_key("view.projection", one_of(json::array({"orthographic"})));
     // The GL path.
     t.push_back({gl, {}, "algorithm.accumulator",
                  [](const RenderSpec &s, const Volume &) { return s.algorithm.accumulator != Accumulator::float32; },
                  [](const RenderSpec &, const Volume &) {
                      return std::string("backend gl accumulates in its float32 framebuffer; float64 is not available");
                  }, "`accumulator` is `float64`"});
+    t.back().schema_requires = on_key("algorithm.accumulator", one_of(json::array({"float32"})));
     t.push_back({gl, {P::volume_texture, P::coherent_projection, P::splatting}, "algorithm.early_termination",
                  [](const RenderSpec &s, const Volume &) { return s.algorithm.early_termination.has_value(); },
                  [](const RenderSpec &s, const Volume &) {
                      return fmt::format("gl {} cannot stop a pixel early (blending has no per-pixel exit); remove it",
                                         to_string(s.algorithm.preset));
                  }, "`early_termination` is given"});
+    t.back().schema_requires = on_key("algorithm.early_termination", json{{"type", "null"}});
     t.push_back({gl, {P::volume_texture}, "algorithm.sampling_origin",
                  [](const RenderSpec &s, const Volume &) { return s.algorithm.sampling_origin != SamplingOrigin::eye; },
                  [](const RenderSpec &, const Volume &) {
                      return std::string("gl texture slicing places its planes at k * step from the eye; use \"eye\"");
                  }, "`sampling_origin` is not `eye`"});
+    t.back().schema_requires = on_key("algorithm.sampling_origin", one_of(json::array({"eye"})));
     t.push_back({gl, {P::splatting}, "algorithm.splat_order",
                  [](const RenderSpec &s, const Volume &) { return s.algorithm.splat_order != SplatOrder::voxel; },
                  [](const RenderSpec &, const Volume &) {
                      return std::string("backend gl splats in voxel order; the sheet buffer (\"sheet\") is in the "
                                         "software base only");
                  }, "`splat_order` is `sheet`"});
+    t.back().schema_requires = on_key("algorithm.splat_order", one_of(json::array({"voxel"})));
     return t;
 }
 
@@ -157,15 +212,20 @@ std::string capability_markdown() {
     for (BackendName b : {BackendName::software, BackendName::gl})
         out += fmt::format("| `{}` | {} |\n", to_string(b), joined(presets_rendered_by(b)));
     out += "\nWhat each refuses, checked when the spec is resolved against its volume (the message names the spec "
-           "file and the key):\n\n| backend | presets | key | refused when |\n|---|---|---|---|\n";
+           "file and the key). The last column says whether docs/spec.schema.json refuses it too: a schema sees "
+           "the spec file alone, so it states a row where the file itself names the backend and the preset (a "
+           "key it leaves out may come from a base), and not where the volume file decides:\n\n| backend | presets | key | refused when | in the schema |\n|---|---|---|---|---|\n";
     // Rules both backends share are one row.
     struct Row {
-        std::string backends, presets, key, summary;
+        std::string backends, presets, key, summary, schema;
     };
     std::vector<Row> rows;
     for (const CapabilityRule &rule : capability_table()) {
         Row row{"`" + std::string(to_string(rule.backend)) + "`",
-                rule.presets.empty() ? std::string("all") : joined(rule.presets), rule.key, rule.summary};
+                rule.presets.empty() ? std::string("all") : joined(rule.presets), rule.key, rule.summary,
+                !rule.schema_requires.is_null() ? "yes"
+                : rule.key == "volume"          ? "no: the volume file decides"
+                                                : "yes, by the preset rules (Rules across keys)"};
         auto same = std::find_if(rows.begin(), rows.end(), [&](const Row &r) {
             return r.presets == row.presets && r.key == row.key && r.summary == row.summary;
         });
@@ -175,8 +235,9 @@ std::string capability_markdown() {
             rows.push_back(row);
     }
     for (const Row &r : rows)
-        out += fmt::format("| {} | {} | `{}` | {} |\n", r.backends, r.presets,
-                           r.key == "volume" ? std::string("volume.path / volume.generator") : r.key, r.summary);
+        out += fmt::format("| {} | {} | `{}` | {} | {} |\n", r.backends, r.presets,
+                           r.key == "volume" ? std::string("volume.path / volume.generator") : r.key, r.summary,
+                           r.schema);
     return out;
 }
 

@@ -6,6 +6,8 @@
 #include "core/spec.h"
 #include "core/volume.h"
 
+#include <nlohmann/json.hpp>
+
 #include <functional>
 #include <string>
 #include <vector>
@@ -21,6 +23,11 @@ struct CapabilityRule {
     std::function<bool(const RenderSpec &, const Volume &)> refuses;
     std::function<std::string(const RenderSpec &, const Volume &)> reason;
     std::string summary;  // when it refuses, in words, for the reference page
+    // The rule in JSON Schema, on the spec file's root, where a schema can say it: when the file names
+    // the backend and a preset of `presets` (docs/spec.schema.json builds that condition) and also
+    // matches `schema_when` (null: no further condition), it must match `schema_requires`. Null
+    // `schema_requires`: the rule depends on the volume file, or another rule of the schema states it.
+    nlohmann::json schema_when = nullptr, schema_requires = nullptr;
 };
 
 // Every rule, both backends; a Markdown rendering of it is part of docs/spec.md.

@@ -138,6 +138,67 @@ json key_schema(const KeyDescription &key);
 
 json not_null() { return json{{"not", json{{"type", "null"}}}}; }
 
+// The sibling `when` names is present, not null, and holds one of its values or suffixes: `matching`
+// true; or present, not null and something else: false.
+json sibling_holds(const AppliesWhen &when, bool matching) {
+    json alternatives = json::array();
+    if (!when.values.empty()) alternatives.push_back({{"enum", when.values}});
+    if (!when.suffixes.empty())
+        alternatives.push_back({{"type", "string"}, {"pattern", suffix_pattern(when.suffixes)}});
+    json sibling = json::object();
+    sibling["allOf"] = json::array(
+        {not_null(), matching ? json{{"anyOf", alternatives}} : json{{"not", json{{"anyOf", alternatives}}}}});
+    json condition = json::object();
+    condition["required"] = json::array({when.sibling});
+    condition["properties"][when.sibling] = sibling;
+    return condition;
+}
+
+// The member `name` is present and not null.
+json present(const std::string &name) {
+    json s = json::object();
+    s["required"] = json::array({name});
+    s["properties"][name] = not_null();
+    return s;
+}
+
+// What a complete object holds: its required members (present and not null; those that apply only
+// beside a sibling's value, when the sibling holds it), one of each `exactly_one_of`, and the same of
+// its object members. The empty schema when it requires nothing. (On a value that is not an object,
+// "required" holds trivially: a shorthand string passes.)
+json completeness(const KeyDescription &object) {
+    json all_of = json::array();
+    json required = json::array();
+    json properties = json::object();
+    for (const KeyDescription &m : object.members) {
+        if (m.required && m.applies_when.empty()) {
+            required.push_back(m.name);
+            properties[m.name] = not_null();
+        }
+        if (m.required && !m.applies_when.empty()) {
+            json condition = json::object();
+            condition["allOf"] = json::array();
+            for (const AppliesWhen &when : m.applies_when) condition["allOf"].push_back(sibling_holds(when, true));
+            all_of.push_back(json{{"if", condition}, {"then", present(m.name)}});
+        }
+        if (m.type == KeyType::object) {
+            json inner = completeness(m);
+            if (!inner.empty())
+                properties[m.name] = properties.contains(m.name) ? json{{"allOf", {properties[m.name], inner}}} : inner;
+        }
+    }
+    if (object.exactly_one_of.size() >= 2) {
+        json any_of = json::array();
+        for (const std::string &name : object.exactly_one_of) any_of.push_back(present(name));
+        all_of.push_back(json{{"anyOf", any_of}});
+    }
+    json s = json::object();
+    if (!required.empty()) s["required"] = required;
+    if (!properties.empty()) s["properties"] = properties;
+    if (!all_of.empty()) s["allOf"] = all_of;
+    return s;
+}
+
 json object_schema(const KeyDescription &key) {
     json s = {{"type", "object"}, {"additionalProperties", false}};
     json properties = json::object();
@@ -148,19 +209,8 @@ json object_schema(const KeyDescription &key) {
         // "m absent or null": the form a key that does not apply must take.
         json absent = json::object();
         absent["properties"][m.name] = json{{"type", "null"}};
-        for (const AppliesWhen &when : m.applies_when) {
-            json matching = json::array();
-            if (!when.values.empty()) matching.push_back({{"enum", when.values}});
-            if (!when.suffixes.empty())
-                matching.push_back({{"type", "string"}, {"pattern", suffix_pattern(when.suffixes)}});
-            // The sibling is present, not null, and holds something else.
-            json sibling = json::object();
-            sibling["allOf"] = json::array({not_null(), json{{"not", json{{"anyOf", matching}}}}});
-            json condition = json::object();
-            condition["required"] = json::array({when.sibling});
-            condition["properties"][when.sibling] = sibling;
-            all_of.push_back(json{{"if", condition}, {"then", absent}});
-        }
+        for (const AppliesWhen &when : m.applies_when)
+            all_of.push_back(json{{"if", sibling_holds(when, false)}, {"then", absent}});
         for (const std::string &other : m.excluded_by) {
             json condition = json::object();
             condition["required"] = json::array({other});
@@ -197,10 +247,15 @@ json key_schema(const KeyDescription &key) {
                 s = json{{"anyOf", json::array({text, s})}};
             }
             break;
-        case KeyType::object_list:
-            s = {{"type", "array"}, {"items", object_schema(key)}};
+        case KeyType::object_list: {
+            // A list replaces a base's list whole, so each element is complete on its own.
+            json item = object_schema(key);
+            json complete = completeness(key);
+            if (!complete.empty()) item["allOf"].push_back(complete);
+            s = {{"type", "array"}, {"items", item}};
             if (key.minimum_rows > 0) s["minItems"] = key.minimum_rows;
             break;
+        }
         case KeyType::number: s = scalar_schema(false, key.range); break;
         case KeyType::integer: s = scalar_schema(true, key.range); break;
         case KeyType::boolean: s = {{"type", "boolean"}}; break;
@@ -369,6 +424,7 @@ std::string to_markdown(const DocumentDescription &description) {
     write_object(out, description.root, "");
     bool any_rule = false;
     for (const DocumentRule &rule : description.rules) {
+        if (rule.text.empty()) continue;
         if (!any_rule) out += "\n## Rules across keys\n\n";
         any_rule = true;
         out += "- " + rule.text + "\n";

@@ -90,7 +90,8 @@ struct KeyDescription {
 };
 
 // A rule across keys that no single key states (e.g. what a preset fixes), in words and as a JSON
-// Schema fragment applied to the document's root (null where a schema cannot say it).
+// Schema fragment applied to the document's root (null where a schema cannot say it). A rule with no
+// text is one the reference page states elsewhere (a table of its own).
 struct DocumentRule {
     std::string text;
     nlohmann::json schema;
@@ -110,8 +111,9 @@ struct DocumentDescription {
 
 // A JSON Schema (draft-07) of the document: types, ranges, accepted values, unknown keys refused,
 // keys that apply only beside another key's value, and the rules that have a schema. Absent or null
-// keys take their defaults (null also deletes a base's value), so every key also accepts null; required
-// keys are not required by the schema, since a file may take them from a base.
+// keys take their defaults (null also deletes a base's value), so every key also accepts null. Required
+// keys are not required of the document, since a file may take them from a base or be one, but they
+// are of each element of a list of objects (a list replaces a base's list whole).
 nlohmann::json to_json_schema(const DocumentDescription &description);
 
 // The reference page: every key with its type, default, range or accepted values and meaning.

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "core/backend_capabilities.h"
 #include "core/spec.h"
 
@@ -411,15 +413,56 @@ std::string preset_table() {
     return out;
 }
 
+// Conditions on a spec file, for rules across keys. A schema sees one file, which may take keys from a
+// base or be the base of another, so it assumes no default: a condition holds where the file names
+// the value.
+
+// The file names `backend`, as the string or the object's name.
+json names_backend(BackendName backend) {
+    const std::string name = to_string(backend);
+    json object = {{"type", "object"}, {"required", {"name"}}, {"properties", {{"name", {{"const", name}}}}}};
+    return json{{"required", {"backend"}},
+                {"properties", {{"backend", {{"anyOf", json::array({json{{"const", name}}, object})}}}}}};
+}
+
+// The file names one of `presets`.
+json names_preset(const std::vector<Preset> &presets) {
+    json names = json::array();
+    for (Preset p : presets) names.push_back(to_string(p));
+    return json{{"required", {"algorithm"}},
+                {"properties",
+                 {{"algorithm", {{"required", {"preset"}}, {"properties", {{"preset", {{"enum", names}}}}}}}}}};
+}
+
+// The capability table's rules that a schema can state (core/backend_capabilities.h); the reference
+// page shows the table itself under Backends.
+std::vector<DocumentRule> capability_rules() {
+    const std::vector<Preset> gl_presets = presets_rendered_by(BackendName::gl);
+    std::vector<DocumentRule> rules;
+    for (const CapabilityRule &rule : capability_table()) {
+        if (rule.schema_requires.is_null()) continue;
+        json condition = json::array();
+        // A software rule on presets the GL path does not render needs no backend condition: on gl the
+        // preset itself is refused.
+        bool gl_renders_one = std::any_of(rule.presets.begin(), rule.presets.end(), [&](Preset p) {
+            return std::find(gl_presets.begin(), gl_presets.end(), p) != gl_presets.end();
+        });
+        if (rule.backend != BackendName::software || rule.presets.empty() || gl_renders_one)
+            condition.push_back(names_backend(rule.backend));
+        if (!rule.presets.empty()) condition.push_back(names_preset(rule.presets));
+        if (!rule.schema_when.is_null()) condition.push_back(rule.schema_when);
+        rules.push_back(DocumentRule{"", json{{"if", {{"allOf", condition}}}, {"then", rule.schema_requires}}});
+    }
+    return rules;
+}
+
 std::vector<DocumentRule> preset_rules() {
     std::vector<DocumentRule> rules;
     for (const std::string &name : enum_names<Preset>()) {
         Preset p = enum_from_string<Preset>(name, "preset");
         AlgorithmSpec a = preset_defaults(p);
         auto fixed = [](const char *value) { return json{{"enum", json::array({value, nullptr})}}; };
-        json condition = {{"required", {"algorithm"}},
-                          {"properties", {{"algorithm", {{"required", {"preset"}},
-                                                         {"properties", {{"preset", {{"const", name}}}}}}}}}};
+        json condition = names_preset({p});
         json then = {{"properties",
                       {{"algorithm",
                         {{"properties",
@@ -435,6 +478,15 @@ std::vector<DocumentRule> preset_rules() {
         "`algorithm.preset` absent means `raycast`, unless a base gives it: a base's data_model that the "
         "derived spec's preset contradicts is deleted with `\"data_model\": null`.",
         nullptr});
+    rules.push_back(DocumentRule{
+        "Each `metrics.threshold` entry gives its `condition`, whatever the base holds: a list replaces a "
+        "base's list whole.",
+        nullptr});
+    rules.push_back(DocumentRule{
+        "Which presets each backend renders, and which options it refuses with which preset: the table under "
+        "Backends (the schema states each row that the spec file decides).",
+        nullptr});
+    for (DocumentRule &rule : capability_rules()) rules.push_back(std::move(rule));
     return rules;
 }
 

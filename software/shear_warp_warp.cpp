@@ -11,13 +11,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 namespace dvr {
 
 IntermediateImage render_intermediate_image(const RenderSpec &spec, const Volume &volume) {
+    // The capability table refuses other views when the spec is resolved (core/backend_capabilities.h).
     if (spec.view.projection != Projection::orthographic)
-        throw_input_error(spec.source_file + ": algorithm.intermediate_image",
-                          "the warped intermediate image is modelled for orthographic views only");
+        throw std::logic_error("render_intermediate_image: the intermediate image needs an orthographic view");
     const glm::dvec3 d = spec.view.direction();
     IntermediateImage ii;
     const int a = ObjectSliceSampling::principal_axis(d, volume.spacing);

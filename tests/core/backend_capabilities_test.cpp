@@ -58,6 +58,24 @@ TEST(BackendCapabilities, GlRefusalsNameTheSpecFileAndKey) {
     }
 }
 
+TEST(BackendCapabilities, TheIntermediateImageIsOrthographicAndCollectsNoMetrics) {
+    json with_metrics = scene("shear_warp", "software", {{"intermediate_image", true}});
+    with_metrics["metrics"] = {{"pixel_probe", {{1, 1}}}};
+    EXPECT_EQ(refusal(with_metrics).rfind("scene.json: algorithm.intermediate_image: the data-level metrics", 0), 0u)
+        << refusal(with_metrics);
+    json perspective = scene("shear_warp", "software", {{"intermediate_image", true}});
+    perspective["view"]["projection"] = "perspective";
+    EXPECT_EQ(refusal(perspective).rfind("scene.json: algorithm.intermediate_image: the warped intermediate image is "
+                                         "modelled for orthographic views only",
+                                         0),
+              0u)
+        << refusal(perspective);
+    // The ideal shear-warp (no intermediate image) takes both.
+    json ideal = perspective;
+    ideal["algorithm"]["intermediate_image"] = false;
+    ideal["metrics"] = with_metrics["metrics"];
+    EXPECT_EQ(refusal(ideal), "");
+}
 
 TEST(BackendCapabilities, TheSoftwareBaseRendersEveryPresetTheGlPathFour) {
     EXPECT_EQ(presets_rendered_by(BackendName::software).size(), enum_names<Preset>().size());

@@ -4,7 +4,9 @@
 Every example spec validates against the schema, and each bad spec below is refused by both the
 schema and `dvrcompare render` (exit status 2, nothing written). The bad specs are the mistakes a
 schema can state: unknown keys, types, ranges, accepted values, keys that apply only beside another
-key's value, and what a preset fixes. (Missing keys are left out: a file may take them from a base.)
+key's value, what a preset fixes, and what a backend refuses with a preset (the capability table rows
+the spec file decides). Missing keys are left out, since a file may take them from a base, except in
+the entries of a list, which replaces a base's list whole.
 
 Usage: spec_schema_test.py SCHEMA DVRCOMPARE REPOSITORY_ROOT WORK_DIR
 """
@@ -130,6 +132,26 @@ BAD = {
     "threshold unknown key": variant("metrics", {"threshold": [{"condition": "a >= 0.1", "at": 1}]}),
     "threshold on misspelt": variant("metrics", {"threshold": [{"condition": "a >= 0.1", "on": "samples"}]}),
     "vertex_records not a boolean": variant("metrics", {"vertex_records": "yes"}),
+    "threshold without condition": variant("metrics", {"threshold": [{"on": "sample"}]}),
+    # Rules across keys: the capability table (core/backend_capabilities.cpp).
+    "gl renders no shear-warp": both(("algorithm.preset", "shear_warp"), ("backend", "gl")),
+    "gl renders no reference": both(("algorithm.preset", "reference"), ("backend", {"name": "gl"})),
+    "gl accumulates in float32": both(("algorithm.accumulator", "float64"), ("backend", "gl")),
+    "gl texture slicing stops no pixel early": both(
+        ("algorithm.preset", "volume_texture"), ("algorithm.early_termination", 0.99), ("backend", "gl")),
+    "gl coherent projection stops no pixel early": both(
+        ("algorithm.preset", "coherent_projection"), ("algorithm.early_termination", 0.99),
+        ("backend", {"name": "gl", "context": "osmesa"})),
+    "gl texture slicing from the entry": both(
+        ("algorithm.preset", "volume_texture"), ("algorithm.sampling_origin", "entry"), ("backend", "gl")),
+    "gl splatting in sheets": both(
+        ("algorithm.preset", "splatting"), ("algorithm.splat_order", "sheet"), ("backend", "gl")),
+    "shear-warp intermediate image with metrics": both(
+        ("algorithm.preset", "shear_warp"), ("algorithm.intermediate_image", True),
+        ("metrics", {"pixel_probe": [[1, 1]]})),
+    "shear-warp intermediate image in perspective": both(
+        ("algorithm.preset", "shear_warp"), ("algorithm.intermediate_image", True),
+        ("view.projection", "perspective")),
 }
 
 GOOD_TOO = {
@@ -138,6 +160,25 @@ GOOD_TOO = {
     "restating what the preset fixes": both(("algorithm.sampling", "regular"), ("volume.data_model", "cell")),
     "backend as a string": variant("backend", "software"),
     "an integer written 8.0": variant("view.width", 8.0),
+    "a file that takes its keys from a base": {"base": "base.json", "view": {"width": 4}},
+    "the ideal shear-warp in perspective, with metrics": both(
+        ("algorithm.preset", "shear_warp"), ("view.projection", "perspective"),
+        ("metrics", {"pixel_probe": [[1, 1]]})),
+    "the intermediate image without metrics": both(
+        ("algorithm.preset", "shear_warp"), ("algorithm.intermediate_image", True)),
+    "software splatting in sheets": both(("algorithm.preset", "splatting"), ("algorithm.splat_order", "sheet")),
+    "software texture slicing from the entry": both(
+        ("algorithm.preset", "volume_texture"), ("algorithm.sampling_origin", "entry")),
+}
+
+# What a backend refuses with one preset it accepts with another; the reader's side of these needs
+# an OpenGL context (tests/gl/ renders them), so here the schema alone is checked.
+GOOD_SCHEMA_ONLY = {
+    "gl ray casting stops early": both(("algorithm.early_termination", 0.99), ("backend", "gl")),
+    "gl texture slicing from the eye": both(
+        ("algorithm.preset", "volume_texture"), ("algorithm.sampling_origin", "eye"), ("backend", "gl")),
+    "gl splatting voxel by voxel": both(
+        ("algorithm.preset", "splatting"), ("algorithm.splat_order", "voxel"), ("backend", {"name": "gl"})),
 }
 
 
@@ -146,6 +187,7 @@ def render(name, spec):
     shutil.rmtree(case, ignore_errors=True)
     case.mkdir(parents=True)
     (case / "spec.json").write_text(json.dumps(spec))
+    (case / "base.json").write_text(json.dumps(GOOD))
     run = subprocess.run([str(exe), "render", str(case / "spec.json"), "-o", str(case / "out"), "-j", "1"],
                          capture_output=True, text=True)
     return run.returncode, run.stderr.strip(), (case / "out").exists()
@@ -166,8 +208,13 @@ for name, spec in GOOD_TOO.items():
     if status != 0:
         failures.append(f"good spec '{name}': the reader refuses it: {err}")
 
+for name, spec in GOOD_SCHEMA_ONLY.items():
+    errors = list(validator.iter_errors(spec))
+    if errors:
+        failures.append(f"good spec '{name}': the schema refuses it: {errors[0].message}")
+
 for f in failures:
     print(f)
-print(f"{len(examples)} example specs, {len(BAD)} bad and {len(GOOD_TOO)} good specs checked; "
+print(f"{len(examples)} example specs, {len(BAD)} bad and {len(GOOD_TOO) + len(GOOD_SCHEMA_ONLY)} good specs checked; "
       f"{len(failures)} failures")
 sys.exit(1 if failures else 0)
