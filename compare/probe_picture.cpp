@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "compare/colormap.h"
+#include "compare/picture_text.h"
 #include "compare/svg_text.h"
 
 namespace dvr {
@@ -102,6 +103,8 @@ struct CellShape {
 struct Scene {
     int width = 0, height = 0;
     std::string title;
+    std::string caption;  // below the plot, right of the colour bar
+    std::string note;     // in the middle of the plot when no cell contributes
     Polygon box;
     std::vector<CellShape> cells;  // far to near
     bool has_ray = false;
@@ -236,6 +239,14 @@ Scene layout(const PixelProbeResult &probe, const ProbeGeometry &g, const ProbeP
         "pixel ({}, {}): {} contribution, channel {}; {} contributing cell{} of {} on the ray", probe.pixel.x,
         probe.pixel.y, to_string(options.kind), kChannelNames[channel], probe.contributions.size(),
         probe.contributions.size() == 1 ? "" : "s", probe.cells_with_steps);
+    const std::string heights =
+        s.exaggeration > 1.0 ? fmt::format(", heights x{:g}", s.exaggeration) : std::string();
+    s.caption = fmt::format(
+        "side view: viewing direction to the right, the view's up vector up; {:.4g} px per world unit{}", s.scale,
+        heights);
+    if (probe.contributions.empty())
+        s.note = s.has_ray ? "no cell contributes: the ray sees only transparent cells"
+                           : "no cell contributes: the ray misses the volume";
     return s;
 }
 
@@ -368,6 +379,10 @@ std::string probe_picture_svg(const PixelProbeResult &probe, const ProbeGeometry
         s.arrow_from.x, s.arrow_from.y, shaft_end.x, shaft_end.y, hex(kArrowColour));
     svg += fmt::format("<polygon points=\"{}\" fill=\"{}\"/>\n", points_attribute(head), hex(kArrowColour));
     svg += "</g>\n";
+    if (!s.note.empty())
+        svg += fmt::format("<text x=\"{:.2f}\" y=\"{:.2f}\" text-anchor=\"middle\" fill=\"#b00\">{}</text>\n",
+                           0.5 * (s.plot_lower.x + s.plot_upper.x), 0.5 * (s.plot_lower.y + s.plot_upper.y),
+                           xml_escape(s.note));
     svg +=
         fmt::format("<text x=\"{:.2f}\" y=\"{:.2f}\" font-size=\"11\" fill=\"{}\">viewing direction</text>\n",
                     s.arrow_from.x, s.arrow_from.y - 8.0, hex(kArrowColour));
@@ -376,12 +391,8 @@ std::string probe_picture_svg(const PixelProbeResult &probe, const ProbeGeometry
         fmt::format("<g transform=\"translate({}, {})\">\n{}</g>\n", kMargin - 20.0,
                     s.height - kBottomBand + 8.0, colorbar_svg(0.0, s.value_max, Colormap::viridis, label));
     // The caption sits on the colour bar's label line, right-aligned, clear of the bar's tick labels.
-    const std::string heights =
-        s.exaggeration > 1.0 ? fmt::format(", heights x{:g}", s.exaggeration) : std::string();
-    svg += fmt::format(
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"end\" font-size=\"11\" fill=\"#555\">side view: viewing "
-        "direction to the right, the view's up vector up; {:.4g} px per world unit{}</text>\n",
-        s.width - kMargin, s.height - kBottomBand + 19.0, s.scale, heights);
+    svg += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\" font-size=\"11\" fill=\"#555\">{}</text>\n",
+                       s.width - kMargin, s.height - kBottomBand + 19.0, xml_escape(s.caption));
     svg += "</svg>\n";
     return svg;
 }
@@ -403,22 +414,34 @@ std::vector<unsigned char> probe_picture_rgb(const PixelProbeResult &probe, cons
     const Polygon head = arrowhead(s.arrow_from, s.arrow_to, 12.0);
     canvas.line(s.arrow_from, 0.5 * (head[1] + head[2]), 3.0, kArrowColour);
     canvas.fill(head, kArrowColour);
-    canvas.clip_lower = glm::ivec2(0);
-    canvas.clip_upper = glm::ivec2(s.width, s.height);
-    // The colour bar, where the SVG has it (without its text).
-    const double bar_x = kMargin, bar_y = s.height - kBottomBand + 24.0, bar_w = 256.0, bar_h = 14.0;
-    for (int x = 0; x < static_cast<int>(bar_w); ++x) {
-        const glm::vec3 c = colormap_color((x + 0.5) / bar_w, Colormap::viridis);
-        canvas.fill({{bar_x + x, bar_y},
-                     {bar_x + x + 1, bar_y},
-                     {bar_x + x + 1, bar_y + bar_h},
-                     {bar_x + x, bar_y + bar_h}},
-                    c);
-    }
-    canvas.outline(
-        {{bar_x, bar_y}, {bar_x + bar_w, bar_y}, {bar_x + bar_w, bar_y + bar_h}, {bar_x, bar_y + bar_h}}, 1.0,
-        glm::vec3(0.27f));
-    return canvas.rgb;
+    // The text of the SVG in the picture's one font: the title (wrapped), the arrow's label, the colour
+    // bar with its numbers, and the caption right of the bar.
+    RgbPicture picture(s.width, s.height, kBackground);
+    picture.rgb = std::move(canvas.rgb);
+    const glm::vec3 ink(0.13f), grey(0.33f);
+    const int margin = static_cast<int>(kMargin);
+    // A title too long for one line breaks after its "; ", between the pixel and its cells.
+    std::vector<std::string> title = {s.title};
+    const std::size_t semicolon = s.title.find("; ");
+    if (text_width(s.title) > s.width - 2 * margin && semicolon != std::string::npos)
+        title = {s.title.substr(0, semicolon + 1), s.title.substr(semicolon + 2)};
+    for (std::size_t n = 0; n < title.size() && n < 2; ++n)
+        draw_text(picture, margin, (title.size() == 1 ? 21 : 15) + 14 * static_cast<int>(n), title[n], ink);
+    draw_text(picture, static_cast<int>(std::lround(s.arrow_from.x)), static_cast<int>(std::lround(s.arrow_from.y - 8.0)),
+              "viewing direction", kArrowColour);
+    if (!s.note.empty())
+        draw_text(picture, static_cast<int>(0.5 * (s.plot_lower.x + s.plot_upper.x)),
+                  static_cast<int>(0.5 * (s.plot_lower.y + s.plot_upper.y)), s.note, glm::vec3(0.7f, 0.0f, 0.0f),
+                  TextAnchor::middle);
+    const int bar_x = margin, bar_y = s.height - static_cast<int>(kBottomBand) + 24, bar_w = 256, bar_h = 14;
+    draw_colour_bar(picture, bar_x, bar_y, bar_w, bar_h, 0.0, s.value_max, Colormap::viridis,
+                    fmt::format("{} contribution", to_string(options.kind)));
+    const int caption_x = bar_x + bar_w + 24;
+    const std::vector<std::string> caption = wrap_text(s.caption, s.width - margin - caption_x);
+    for (std::size_t n = 0; n < caption.size() && n < 3; ++n)
+        draw_text(picture, s.width - margin, bar_y - 5 + 16 * static_cast<int>(n), caption[n], grey,
+                  TextAnchor::end);
+    return picture.rgb;
 }
 
 }  // namespace dvr

@@ -1,7 +1,8 @@
 // The pixel probe's picture (the paper's Fig. 5 d/e): the cells contributing to one probed pixel seen
 // from the side, each filled by its contribution through viridis, inside the volume's outline, with
-// the pixel's ray and the viewing direction drawn as an arrow. As SVG (titled, with a colour bar) and
-// as 8-bit RGB pixels for a PNG (the same drawing, without text).
+// the pixel's ray and the viewing direction drawn as an arrow. As SVG and as 8-bit RGB pixels for a
+// PNG, the same drawing with the same text: a title, the colour bar with its numbers, the arrow's
+// label, the scale, and a note in the plot when no cell contributes.
 #pragma once
 
 #include <glm/glm.hpp>
