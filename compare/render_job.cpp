@@ -2,6 +2,7 @@
 
 #include "compare/collectors.h"
 #include "compare/output_directory.h"
+#include "compare/probe_layer_picture.h"
 #include "compare/colormap.h"
 #include "compare/report.h"
 #include "core/cancellation.h"
@@ -125,10 +126,17 @@ void write_render_directory(const std::string &dir, const RenderResult &result) 
         nlohmann::json layer_ranges = nlohmann::json::object();
         for (const Layer &layer : f.layers) {
             write_layer_exr((temp / "layers" / (layer.name + ".exr")).string(), layer);
-            // A picture of the layer: viridis over its range, NaN ("not reached") black.
+            // A picture of the layer: viridis over its range, NaN ("not reached") black; a data probe's is
+            // framed by its title, colour bar and viewing direction (compare/probe_layer_picture.h).
             ValueRange range = display_range(layer, Colormap::viridis);
-            write_rgb8_png((temp / "layers" / (layer.name + ".png")).string(), layer.width, layer.height,
-                           colormap_rgb(layer, range.lo, range.hi, Colormap::viridis));
+            const std::string png = (temp / "layers" / (layer.name + ".png")).string();
+            if (const auto text = data_probe_layer_text(layer.name, f.probes)) {
+                const ProbeLayerPicture picture =
+                    probe_layer_picture(layer, range.lo, range.hi, Colormap::viridis, result.spec.view, *text);
+                write_rgb8_png(png, picture.width, picture.height, picture.rgb);
+            } else {
+                write_rgb8_png(png, layer.width, layer.height, colormap_rgb(layer, range.lo, range.hi, Colormap::viridis));
+            }
             layer_names.push_back(layer.name);
             layer_ranges[layer.name] = {range.lo, range.hi};
         }
