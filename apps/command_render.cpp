@@ -41,7 +41,7 @@ int render(const RenderOptions &options) {
     fmt::print("times: spec and volume loaded in {:.3f} s, rendered in {:.3f} s, written in {:.3f} s\n",
                seconds(loaded - start), seconds(rendered - loaded), seconds(written - rendered));
     // Probes that light few or no pixels (their entries in probes.json carry the same warning).
-    for (const char *kind : {"cell_probe", "data_probe"})
+    for (const char *kind : {"pixel_probe", "cell_probe", "data_probe"})
         for (const nlohmann::json &entry : result.frame.probes.value(kind, nlohmann::json::array()))
             if (entry.contains("warning"))
                 fmt::print(stderr, "dvrcompare: warning: metrics.{}: {}\n", kind, entry["warning"].get<std::string>());

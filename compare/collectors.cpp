@@ -82,7 +82,11 @@ void MetricCollection::finish(Frame &frame) {
         pixel_probe_->finish();
         pixel_results_ = pixel_probe_->results();
         nlohmann::json list = nlohmann::json::array();
-        for (const PixelProbeResult &result : pixel_results_) list.push_back(result.to_json());
+        for (const PixelProbeResult &result : pixel_results_) {
+            list.push_back(result.to_json());
+            const std::string warning = no_contribution_warning(result);
+            if (!warning.empty()) list.back()["warning"] = warning;
+        }
         probes["pixel_probe"] = std::move(list);
     }
     if (!cell_probe_maps_.empty()) {

@@ -302,6 +302,13 @@ std::vector<Layer> data_probe_layers(const CellContributionMap &map, int index) 
     return layers;
 }
 
+std::string no_contribution_warning(const PixelProbeResult &probe) {
+    if (!probe.contributions.empty()) return "";
+    return fmt::format("pixel ({}, {}) has no contributing cell (its ray misses the volume or sees only "
+                       "transparent cells)",
+                       probe.pixel.x, probe.pixel.y);
+}
+
 std::string few_pixels_warning(const glm::ivec3 &cell, std::int64_t pixels, std::int64_t image_pixels) {
     if (pixels == 0)
         return fmt::format("cell ({}, {}, {}) lights no pixel of the image (it is transparent, hidden or outside "

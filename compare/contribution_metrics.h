@@ -183,4 +183,7 @@ std::vector<Layer> data_probe_layers(const CellContributionMap &map, int index);
 // lights no pixel, or fewer than one in a thousand of the image's (probably not the cell meant).
 std::string few_pixels_warning(const glm::ivec3 &cell, std::int64_t pixels, std::int64_t image_pixels);
 
+// "" when a pixel probe has a contributing cell; otherwise the warning its files and stderr carry.
+std::string no_contribution_warning(const PixelProbeResult &probe);
+
 }  // namespace dvr

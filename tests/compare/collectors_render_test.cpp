@@ -171,5 +171,27 @@ TEST(CollectorsOnTheSlab, SameBitsForOneAndTwoThreads) {
     }
 }
 
+// The slab seen from beside it: the image covers x in [8, 16] and the volume ends at x = 8, so no ray
+// meets it. The probes say so in their entries (render and probe print the same on stderr).
+TEST(CollectorsOnTheSlab, ProbesThatLightNothingSaySo) {
+    RenderSpec spec = slab_spec();
+    spec.view.eye.x = spec.view.target.x = 12.0;
+    spec.view.finalize();
+    const Volume volume = generate_volume(spec.volume);
+    resolve_with_volume(spec, volume);
+    const std::unique_ptr<MetricCollection> collectors = make_collectors(spec);
+    Frame frame = render_software(spec, volume, collectors.get(), 1);
+    collectors->finish(frame);
+    EXPECT_EQ(frame.probes["pixel_probe"][0].value("warning", ""),
+              "pixel (8, 8) has no contributing cell (its ray misses the volume or sees only transparent cells)");
+    EXPECT_EQ(frame.probes["cell_probe"][0].value("warning", ""),
+              "cell (3, 4, 5) lights no pixel of the image (it is transparent, hidden or outside the view)");
+    EXPECT_EQ(frame.probes["data_probe"][0].value("warning", ""), frame.probes["cell_probe"][0]["warning"]);
+    // Where the probes do light pixels (the slab seen whole), no warning.
+    const Rendered seen = render(1);
+    for (const char *kind : {"pixel_probe", "cell_probe", "data_probe"})
+        EXPECT_FALSE(seen.frame.probes[kind][0].contains("warning")) << kind;
+}
+
 }  // namespace
 }  // namespace dvr
