@@ -127,7 +127,8 @@ void draw_colour_bar(RgbPicture &picture, int x, int y, int w, int h, double lo,
     const double ticks[3] = {lo, 0.5 * (lo + hi), hi};
     const int at[3] = {x, x + w / 2, x + w - 1};
     const TextAnchor anchors[3] = {TextAnchor::start, TextAnchor::middle, TextAnchor::end};
-    for (int t = 0; t < 3; ++t) {
+    // One number when the range is a single value (nothing to scale: every tick would repeat it).
+    for (int t = 0; t < (hi == lo ? 1 : 3); ++t) {
         picture.fill_rectangle(at[t], y + h + 1, 1, 4, edge);
         draw_text(picture, at[t], y + h + 17, tick_number(ticks[t]), ink, anchors[t]);
     }

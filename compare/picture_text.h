@@ -38,7 +38,7 @@ void draw_text(RgbPicture &picture, int x, int baseline, std::string_view text, 
 std::vector<std::string> wrap_text(std::string_view text, int width);
 
 // A horizontal colour bar of `map` from lo (left) to hi (right) at (x, y), w x h, outlined, with tick
-// marks and numbers at lo, the middle and hi below it and `label` above it: 16 + h + 20 pixels tall
+// marks and numbers at lo, the middle and hi below it (lo alone when hi == lo) and `label` above it: 16 + h + 20 pixels tall
 // in all, from y - 16 to y + h + 20.
 void draw_colour_bar(RgbPicture &picture, int x, int y, int w, int h, double lo, double hi, Colormap map,
                      const std::string &label);

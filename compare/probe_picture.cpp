@@ -381,8 +381,7 @@ std::string probe_picture_svg(const PixelProbeResult &probe, const ProbeGeometry
     svg += "</g>\n";
     if (!s.note.empty())
         svg += fmt::format("<text x=\"{:.2f}\" y=\"{:.2f}\" text-anchor=\"middle\" fill=\"#b00\">{}</text>\n",
-                           0.5 * (s.plot_lower.x + s.plot_upper.x), 0.5 * (s.plot_lower.y + s.plot_upper.y),
-                           xml_escape(s.note));
+                           0.5 * (s.plot_lower.x + s.plot_upper.x), s.plot_upper.y - 12.0, xml_escape(s.note));
     svg +=
         fmt::format("<text x=\"{:.2f}\" y=\"{:.2f}\" font-size=\"11\" fill=\"{}\">viewing direction</text>\n",
                     s.arrow_from.x, s.arrow_from.y - 8.0, hex(kArrowColour));
@@ -431,8 +430,7 @@ std::vector<unsigned char> probe_picture_rgb(const PixelProbeResult &probe, cons
               "viewing direction", kArrowColour);
     if (!s.note.empty())
         draw_text(picture, static_cast<int>(0.5 * (s.plot_lower.x + s.plot_upper.x)),
-                  static_cast<int>(0.5 * (s.plot_lower.y + s.plot_upper.y)), s.note, glm::vec3(0.7f, 0.0f, 0.0f),
-                  TextAnchor::middle);
+                  static_cast<int>(s.plot_upper.y) - 12, s.note, glm::vec3(0.7f, 0.0f, 0.0f), TextAnchor::middle);
     const int bar_x = margin, bar_y = s.height - static_cast<int>(kBottomBand) + 24, bar_w = 256, bar_h = 14;
     draw_colour_bar(picture, bar_x, bar_y, bar_w, bar_h, 0.0, s.value_max, Colormap::viridis,
                     fmt::format("{} contribution", to_string(options.kind)));

@@ -137,6 +137,32 @@ TEST(ProbePicture, NoContributionStillDrawsTheVolumeAndArrow) {
     const std::vector<unsigned char> rgb = probe_picture_rgb(probe, geometry, options);
     EXPECT_GT(find_colour(rgb, options.width, glm::vec3(0.902f, 0.333f, 0.051f)).count, 20);
     EXPECT_GT(find_colour(rgb, options.width, glm::vec3(0.945f)).count, 1000);  // the volume's side
+    // The picture says why it is empty: pixel (0, 0)'s ray (x = 0.25, y = 3.75 of the box [0, 4]^3
+    // seen along -z) meets the box, so it sees only transparent cells.
+    EXPECT_NE(svg.find("no cell contributes: the ray sees only transparent cells"), std::string::npos);
+    int red = 0;  // the note is the picture's only red (glyph edges blend it with the background)
+    for (std::size_t p = 0; p * 3 < rgb.size(); ++p)  // not the orange arrow (green 85)
+        red += rgb[3 * p] > 150 && rgb[3 * p + 1] < 60 && rgb[3 * p + 2] < 60;
+    EXPECT_GT(red, 50);
+}
+
+TEST(ProbePicture, ThePngCarriesTheTitleAndTheColourBarNumbers) {
+    // Text is drawn in near-black ink (0.13): the title band and the tick numbers hold such pixels,
+    // which the drawing without text had none of above the plot.
+    const ProbeGeometry geometry = axis_geometry();
+    ProbePictureOptions options;
+    const std::vector<unsigned char> rgb = probe_picture_rgb(three_cells(), geometry, options);
+    auto dark_in_rows = [&](int y0, int y1) {
+        int n = 0;
+        for (int y = y0; y < y1; ++y)
+            for (int x = 0; x < options.width; ++x) {
+                const unsigned char *px = &rgb[(static_cast<std::size_t>(y) * options.width + x) * 3];
+                n += px[0] < 90 && px[1] < 90 && px[2] < 90 && px[0] == px[1] && px[1] == px[2];
+            }
+        return n;
+    };
+    EXPECT_GT(dark_in_rows(0, 34), 100);                                   // the title
+    EXPECT_GT(dark_in_rows(options.height - 20, options.height), 20);      // the tick numbers
 }
 
 }  // namespace
