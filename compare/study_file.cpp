@@ -26,7 +26,8 @@ std::vector<std::string> variant_keys() { return study_description().root.member
 // More grid points than any study needs (each is a timed render, repeated): the bound that keeps a
 // mistyped grid from expanding for hours.
 constexpr std::size_t kMaxStudyPoints = 10000;
-const std::vector<std::string> kBackendKeys = {"backend", "context", "framebuffer", "gallium_driver"};
+const std::vector<std::string> kBackendKeys = {"backend", "context", "framebuffer", "gallium_driver",
+                                                "empty_space_skipping"};
 
 // The algorithm keys a variant may fix or sweep: every key of the resolved spec's `algorithm`
 // object but the preset, which names the variant. Taken from to_json so the list cannot drift

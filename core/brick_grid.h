@@ -1,5 +1,6 @@
-// BrickGrid: which bricks of kBrickCells^3 cells are transparent under the transfer function, so
-// the renderers' transparency test is made once for a brick's 512 cells instead of once per cell.
+// BrickGrid: which bricks of B^3 cells (B = 8 unless asked) are transparent under the transfer
+// function, so the renderers' transparency test is made once for a brick's cells instead of once
+// per cell, and the GL ray caster can advance its rays across them.
 // Exact: a brick is transparent only when every one of its cells is.
 #pragma once
 
@@ -16,10 +17,25 @@ namespace dvr {
 
 class BrickGrid {
   public:
-    static constexpr int kBrickCells = 8;  // per axis
+    static constexpr int kBrickCells = 8;  // per axis, by default
+
+    // What a brick's test covers beyond its own cells. The software base tests exactly the cells
+    // it will skip (no margin). A renderer whose sample positions and filtering round differently
+    // from the brick's bounds (the GL ray caster: float positions, the texture unit's weights) asks
+    // for a margin: the grid points one layer around the brick, and the scalar range widened by a
+    // relative value_margin, so that a sample that rounds into a transparent brick is transparent.
+    struct Margin {
+        int points = 0;
+        double value = 0.0;  // relative to the larger of |lo| and |hi| (plus 1e-30 absolute)
+    };
+    // log2 of the brick's cells per axis (8 = 1 << 3).
+    static constexpr int kBrickShift = 3;
 
     // Sizes the grid for the cells of `volume`, every brick undecided (not transparent).
     explicit BrickGrid(const Volume &volume);
+    // Bricks of (1 << brick_shift)^3 cells.
+    BrickGrid(const Volume &volume, Margin margin, int brick_shift = kBrickShift);
+    int brick_cells() const { return 1 << shift_; }
 
     // Decides the bricks of slab bk (brick z index); slabs are independent, so callers may decide
     // them in parallel. A brick is transparent when the renderers' per-cell test would find every
@@ -30,9 +46,13 @@ class BrickGrid {
     void compute_slab(int bk, const TransferFunction &tf, Interpolation interpolation);
     int slabs() const { return bricks_.z; }
 
+    glm::ivec3 bricks() const { return bricks_; }
+    // One byte per brick, i fastest: 1 transparent, 0 not (or not decided).
+    const std::vector<std::uint8_t> &transparent() const { return transparent_; }
+
     // Whether the brick holding cell (i, j, k) was marked transparent.
     bool transparent_cell(int i, int j, int k) const {
-        return transparent_[brick_index(i / kBrickCells, j / kBrickCells, k / kBrickCells)] != 0;
+        return transparent_[brick_index(i >> shift_, j >> shift_, k >> shift_)] != 0;
     }
 
   private:
@@ -41,6 +61,8 @@ class BrickGrid {
     }
 
     const Volume *volume_;
+    Margin margin_;
+    int shift_ = kBrickShift;
     glm::ivec3 bricks_{0};
     std::vector<std::uint8_t> transparent_;
 };

@@ -583,6 +583,7 @@ BackendSpec parse_backend(const KeyReader &top) {
     b.context = described_default<GlContext>(d, "context");
     b.framebuffer = described_default<Framebuffer>(d, "framebuffer");
     b.gallium_driver = d.member("gallium_driver").default_value.get<std::string>();
+    b.empty_space_skipping = d.member("empty_space_skipping").default_value.get<bool>();
     const json *value = top.find("backend");
     if (!value) return b;
     if (value->is_string()) {
@@ -591,7 +592,8 @@ BackendSpec parse_backend(const KeyReader &top) {
     }
     if (!value->is_object())
         top.fail_type("backend",
-                      "\"software\", \"gl\" or an object {name, context, framebuffer, gallium_driver}");
+                      "\"software\", \"gl\" or an object {name, context, framebuffer, gallium_driver, "
+                      "empty_space_skipping}");
     KeyReader r = described_object(top, d);
     if (!r.has("name")) r.fail_missing("name");
     b.name = enum_key<BackendName>(r, d, "name");
@@ -602,6 +604,7 @@ BackendSpec parse_backend(const KeyReader &top) {
         throw_input_error(r.location("gallium_driver"),
                           "\"{}\" is not one of llvmpipe, softpipe (or \"\" for Mesa's default)",
                           b.gallium_driver);
+    b.empty_space_skipping = r.boolean("empty_space_skipping", b.empty_space_skipping);
     return b;
 }
 
@@ -805,7 +808,8 @@ json to_json(const RenderSpec &spec) {
     j["backend"] = {{"name", to_string(b.name)},
                     {"context", to_string(b.context)},
                     {"framebuffer", to_string(b.framebuffer)},
-                    {"gallium_driver", b.gallium_driver}};
+                    {"gallium_driver", b.gallium_driver},
+                    {"empty_space_skipping", b.empty_space_skipping}};
 
     const MetricsSpec &m = spec.metrics;
     json metrics = json::object();

@@ -114,6 +114,7 @@ struct BackendSpec {
     GlContext context = GlContext::egl;
     Framebuffer framebuffer = Framebuffer::rgba32f;
     std::string gallium_driver;  // "" (Mesa's default), "llvmpipe" or "softpipe"
+    bool empty_space_skipping = true;  // gl ray caster; exact (the same bits as without)
 };
 
 // ---- metrics ------------------------------------------------------------------------------------

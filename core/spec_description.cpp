@@ -322,8 +322,10 @@ KeyDescription algorithm_description() {
             NumberRange r = NumberRange::between(0, 1);
             r.minimum_exclusive = true;
             return with_range(with_default_text(key("early_termination", KeyType::number,
-                                                    "Stop a ray once its opacity reaches this (it changes "
-                                                    "the metrics)."),
+                                                    "Stop a ray once its opacity reaches this: each "
+                                                    "channel stays within 1 minus it of the full "
+                                                    "composite (colours are in [0, 1]); it changes the "
+                                                    "metrics."),
                                                 "off (null)"),
                               r);
         }(),
@@ -354,6 +356,11 @@ KeyDescription backend_description() {
             d.default_value = "";
             return d;
         }(),
+        with_default(key("empty_space_skipping", KeyType::boolean,
+                         "gl ray caster: rays advance across bricks of 4^3 cells that the transfer function "
+                         "makes transparent. Exact: the same samples are composited, so the image is the "
+                         "same bit for bit (docs/gl.md); `false` samples every step."),
+                     defaults.empty_space_skipping),
     };
     return b;
 }

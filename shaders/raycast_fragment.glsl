@@ -3,6 +3,12 @@
 // 3D texture, exact transfer function, alpha = 1 - (1 - o)^(step/unit), front-to-back
 // compositing in float (5). A volume split into bricks is cast one brick per pass: each pass
 // continues from the previous pass's accumulation (u_previous) with the samples in its brick.
+// The spec's choices are compiled in (gl/raycaster.cpp prepends the #defines): llvmpipe runs a
+// branch on a uniform masked, both sides, per sample; a compiled-out branch costs nothing.
+//   DVR_PERSPECTIVE         1: rays from the eye; 0: orthographic
+//   DVR_FROM_ENTRY          1: t_0 = t_entry; 0: t_0 = 0 (the eye)
+//   DVR_EARLY_TERMINATION   1: stop once acc.a >= u_early_termination
+//   DVR_SKIPPING            1: advance across occupancy bricks marked transparent (u_occupancy)
 uniform int u_perspective;
 uniform vec3 u_eye, u_target, u_right, u_upward, u_direction;
 uniform float u_pixel_size, u_target_distance, u_pixel_center;
@@ -16,9 +22,28 @@ uniform vec3 u_texture_scale, u_texture_offset;
 uniform float u_step;
 uniform int u_sampling_from_entry;          // 1: t_0 = t_entry; 0: t_0 = 0 (the eye)
 uniform float u_eye_phase;                  // orthographic: D - step floor(D / step), D = |target - eye|
-uniform float u_early_termination;          // > 1: off
+uniform float u_early_termination;          // with DVR_EARLY_TERMINATION
 uniform int u_has_previous;
 uniform sampler2D u_previous;
+
+#if DVR_SKIPPING
+// Occupancy bricks of B^3 cells (core/brick_grid.h, with a margin of one layer of points and a
+// relative value margin), one bit per brick, i fastest: 1 = every sample that rounds into the
+// brick is transparent. A uniform block: a bit from it costs a load, a texel a texture fetch
+// (on llvmpipe about as much as the sample's own trilinear fetch).
+layout(std140) uniform Occupancy {
+    uvec4 u_occupancy_bits[DVR_OCCUPANCY_VECTORS];
+};
+uniform ivec3 u_occupancy_dims;     // bricks per axis
+uniform vec3 u_occupancy_scale, u_occupancy_offset;  // p * scale + offset = brick coordinate
+uniform vec3 u_occupancy_origin, u_occupancy_size;    // brick b's box: origin + b * size, + size
+
+bool brick_transparent(ivec3 b) {
+    int i = (b.z * u_occupancy_dims.y + b.y) * u_occupancy_dims.x + b.x;
+    uint word = u_occupancy_bits[i >> 7][(i >> 5) & 3];
+    return ((word >> uint(i & 31)) & 1u) != 0u;
+}
+#endif
 
 out vec4 o_color;
 
@@ -54,30 +79,63 @@ void main() {
     // error of the volume's size times 2^-24, not of D (a far eye would move samples by D 2^-24).
     vec3 origin, dir;
     float t_min, t0_eye;
-    if (u_perspective != 0) {
-        origin = u_eye;
-        dir = normalize(q - u_eye);
-        t_min = 0.0;
-        t0_eye = 0.0;
-    } else {
-        dir = u_direction;
-        origin = q;
-        t_min = -u_target_distance;
-        t0_eye = -u_eye_phase;  // a multiple of the step from the eye plane, near q
-    }
+#if DVR_PERSPECTIVE
+    origin = u_eye;
+    dir = normalize(q - u_eye);
+    t_min = 0.0;
+    t0_eye = 0.0;
+#else
+    dir = u_direction;
+    origin = q;
+    t_min = -u_target_distance;
+    t0_eye = -u_eye_phase;  // a multiple of the step from the eye plane, near q
+#endif
     float t_entry, t_exit, b_entry, b_exit;
     if (!intersect_box(origin, dir, u_box_lower, u_box_upper, t_min, t_entry, t_exit)) return;
     if (!intersect_box(origin, dir, u_brick_lower, u_brick_upper, t_min, b_entry, b_exit)) return;
-    float t0 = u_sampling_from_entry != 0 ? t_entry : t0_eye;
+#if DVR_FROM_ENTRY
+    float t0 = t_entry;
+#else
+    float t0 = t0_eye;
+#endif
     float lo = max(t_entry, b_entry), hi = min(t_exit, b_exit);
     // The first k with t_k >= lo (ceil, then corrected for rounding).
     int k = int(max(0.0, ceil((lo - t0) / u_step)));
     while (k > 0 && t0 + float(k - 1) * u_step >= lo) --k;
     while (t0 + float(k) * u_step < lo) ++k;
-    while (acc.a < u_early_termination) {
+#if DVR_SKIPPING
+    // Samples before t_check lie in a brick already found occupied. Skipping changes no sample
+    // position (t_k = t0 + k step throughout) and passes over only samples that would add 0.
+    float t_check = -3.0e38;
+    // A brick's exit along each axis: (bound - origin) / d, as (bound - origin) * inv; an axis the
+    // ray does not move along never bounds it. Rounding moves an exit by far less than the one
+    // layer of points the occupancy test adds around each brick.
+    vec3 inv = vec3(dir.x != 0.0 ? 1.0 / dir.x : 0.0, dir.y != 0.0 ? 1.0 / dir.y : 0.0,
+                    dir.z != 0.0 ? 1.0 / dir.z : 0.0);
+    vec3 far_side = step(vec3(0.0), dir);  // 1 where the ray leaves through the upper bound
+#endif
+    for (;;) {
+#if DVR_EARLY_TERMINATION
+        if (acc.a >= u_early_termination) break;
+#endif
         float t = t0 + float(k) * u_step;
         if (t >= hi) break;
         vec3 p = origin + t * dir;
+#if DVR_SKIPPING
+        if (t >= t_check) {
+            ivec3 b = clamp(ivec3(floor(p * u_occupancy_scale + u_occupancy_offset)), ivec3(0),
+                            u_occupancy_dims - 1);
+            vec3 bound = u_occupancy_origin + (vec3(b) + far_side) * u_occupancy_size;
+            vec3 exits = mix(vec3(3.0e38), (bound - origin) * inv, notEqual(dir, vec3(0.0)));
+            float t_leave = min(exits.x, min(exits.y, exits.z));
+            if (brick_transparent(b)) {
+                // The first k with t_k >= t_leave; at least one sample on (this one is in the brick).
+                k = max(k + 1, int(ceil((t_leave - t0) / u_step)));
+                continue;
+            }
+            t_check = t_leave;
+        }
+#endif
         vec4 c = classify_sample(p * u_texture_scale + u_texture_offset, u_step);
         acc.rgb += (1.0 - acc.a) * c.rgb;
         acc.a += (1.0 - acc.a) * c.a;

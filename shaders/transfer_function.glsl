@@ -1,15 +1,23 @@
 // Classification shared by the ray caster and texture slicing (docs/rendering-model.md (3), (4)).
 // The transfer function is evaluated exactly from its control points (two 1D textures read with
 // texelFetch): piecewise linear, held constant beyond the ends, the later point of a step holding
-// at its scalar -- the rule of core/transfer_function.cpp.
+// at its scalar -- the rule of core/transfer_function.cpp. A program may instead define
+// DVR_TF_COMPILED and its own tf_evaluate with the points as constants (gl/compiled_transfer_function.h).
 uniform sampler1D u_tf_scalars;  // R32F: control point scalars, sorted
 uniform sampler1D u_tf_values;   // RGBA32F: (r, g, b, opacity)
 uniform int u_tf_count;
 uniform float u_unit;            // opacity_unit_length (world units)
 
 uniform sampler3D u_volume;      // R32F scalar or RGBA32F pre-classified colour
-uniform int u_interpolation;     // 0 data, 1 colour (associated), 2 colour (separate)
+// 0 data, 1 colour (associated), 2 colour (separate): compiled in where a program defines
+// DVR_INTERPOLATION (the ray caster), else a uniform.
+#ifdef DVR_INTERPOLATION
+const int u_interpolation = DVR_INTERPOLATION;
+#else
+uniform int u_interpolation;
+#endif
 
+#ifndef DVR_TF_COMPILED
 vec4 tf_evaluate(float f) {
     if (u_tf_count <= 0) return vec4(0.0);
     // i = the last control point with scalar <= f (upper bound - 1).
@@ -29,6 +37,7 @@ vec4 tf_evaluate(float f) {
     float w = (f - sa) / (sb - sa);  // sb > sa: i is the last point <= f < sb
     return va + (vb - va) * w;
 }
+#endif
 
 // Opacity of a segment of length L for the unit-slab opacity o: 1 - (1 - o)^(L / unit), with
 // the model's limits (o = 1 gives 1 for L > 0; L = 0 gives 0).
