@@ -1,5 +1,6 @@
-// dvrcompare compare A B -o DIR: A and B are spec files (rendered here) or render directories (read
-// back). Writes DIR/report.json, DIR/report.html (self-contained), the difference images
+// dvrcompare compare A B -o DIR: A and B are spec files (rendered here), render directories (read
+// back) or image files another renderer made (read through OpenImageIO with the stated conventions:
+// --alpha, --background, --transfer, --row-order; compare/foreign_image.h). Writes DIR/report.json, DIR/report.html (self-contained), the difference images
 // (difference.png: |A - B| x magnify, difference_signed.png, difference.exr: A - B in float), the
 // A - B metric layers (layers/NAME.exr), and for each side rendered here its render directory
 // (a/, b/). DIR is written whole or not at all.
@@ -16,6 +17,7 @@
 #include <random>
 
 #include "apps/commands.h"
+#include "io/foreign_image.h"
 #include "compare/output_directory.h"
 #include "compare/render_job.h"
 #include "compare/report.h"
@@ -28,19 +30,35 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// One side: rendered from a spec file, or read from a render directory.
+// One side: rendered from a spec file, read from a render directory, or another renderer's image.
 struct Side {
     std::string source;                  // the path given on the command line
     bool rendered = false;               // true: rendered here from a spec file
+    bool foreign = false;                // true: an image file another renderer made
     std::optional<RenderResult> result;  // when rendered
     nlohmann::json resolved;
+    nlohmann::json foreign_description;  // when foreign: the file and the conventions applied
     Frame frame;
     std::string name;
 };
 
-Side load_side(const std::string &path, int threads) {
+bool is_spec_path(const std::string &path) {
+    const std::string extension = fs::path(path).extension().string();
+    return extension == ".json" || extension == ".JSON";
+}
+
+Side load_side(const std::string &path, int threads, const ForeignImageConventions &conventions) {
     Side side;
     side.source = path;
+    // Neither a directory nor a .json spec: an image file (any format OpenImageIO reads).
+    if (!fs::is_directory(path) && !is_spec_path(path)) {
+        ForeignImage image = read_foreign_image(path, conventions);
+        side.foreign = true;
+        side.frame.image = std::move(image.image);
+        side.foreign_description = std::move(image.description);
+        side.name = fs::path(path).filename().string() + " (image)";
+        return side;
+    }
     if (is_render_directory(path)) {
         RenderDirectory dir = read_render_directory(path);
         side.resolved = std::move(dir.resolved);
@@ -86,8 +104,8 @@ std::string figure(double v) {
 
 void print_summary(const Side &a, const Side &b, const FrameComparison &c) {
     auto side_line = [](const char *which, const Side &s) {
-        fmt::print("{}: {} {}, {}x{}", which, s.rendered ? "rendered" : "read", s.source, s.frame.image.width,
-                   s.frame.image.height);
+        fmt::print("{}: {} {}, {}x{}", which, s.rendered ? "rendered" : s.foreign ? "read image" : "read", s.source,
+                   s.frame.image.width, s.frame.image.height);
         if (s.rendered) fmt::print(" in {:.3f} s", s.frame.stats.seconds);
         fmt::print("\n");
     };
@@ -136,8 +154,23 @@ int compare(const CompareOptions &options) {
     }
     if (options.threads < 0) throw_input_error("--threads", "{} is not >= 0 (0: all cores)", options.threads);
     const OutputDirectoryLock lock(options.output_dir, "report.json", "comparison");  // before any rendering
-    const Side a = load_side(options.a, options.threads);
-    const Side b = load_side(options.b, options.threads);
+    ForeignImageConventions conventions;
+    conventions.alpha = parse_alpha_convention(options.alpha, "--alpha");
+    conventions.transfer = parse_transfer_curve(options.transfer, "--transfer");
+    conventions.row_order = parse_row_order(options.row_order, "--row-order");
+    if (!options.background.empty()) conventions.background = parse_background(options.background, "--background");
+    Side a = load_side(options.a, options.threads, conventions);
+    Side b = load_side(options.b, options.threads, conventions);
+    if (!a.foreign && !b.foreign &&
+        (options.alpha != "file" || options.transfer != "linear" || options.row_order != "top" ||
+         conventions.background))
+        throw_input_error("--alpha, --background, --transfer, --row-order",
+                          "apply to image files only, and neither {} nor {} is one", options.a, options.b);
+    // Over a background both sides are compared as a viewer sees them: composited over that colour.
+    if (conventions.background) {
+        for (Side *side : {&a, &b})
+            if (!side->foreign) side->frame.image = composite_over(side->frame.image, *conventions.background);
+    }
     const Image &ia = a.frame.image, &ib = b.frame.image;
     if (ia.width != ib.width || ia.height != ib.height)
         throw_input_error(options.b, "its image is {}x{} but A's ({}) is {}x{}: compare needs two images of one "
@@ -164,6 +197,11 @@ int compare(const CompareOptions &options) {
     nlohmann::json report = make_report_json(side_a, side_b, comparison, report_options);
     report["a"]["source"] = fs::absolute(a.source).string();
     report["b"]["source"] = fs::absolute(b.source).string();
+    for (const auto &[key, side] : {std::pair{"a", &a}, std::pair{"b", &b}})
+        if (side->foreign) report[key]["foreign_image"] = side->foreign_description;
+    if (conventions.background)
+        report["composited_over_background"] = {conventions.background->x, conventions.background->y,
+                                                conventions.background->z};
 
     const ImageMetrics &m = comparison.image_metrics;
     const std::int64_t pixels = static_cast<std::int64_t>(m.width) * m.height;

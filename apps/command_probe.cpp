@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <limits>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -18,6 +19,7 @@
 #include "compare/contribution_metrics.h"
 #include "compare/probe_picture.h"
 #include "compare/output_directory.h"
+#include "compare/probe_job.h"
 #include "compare/render_job.h"
 #include "core/error.h"
 #include "io/exr_file.h"
@@ -205,56 +207,36 @@ int probe(const ProbeOptions &options) {
     if (options.channel.size() != 1 || channels.find(options.channel[0]) == std::string::npos)
         throw_input_error("--channel", "\"{}\" is not one of r, g, b, a", options.channel);
     const int channel = int(channels.find(options.channel[0]));
-    const std::vector<int> pixel =
+    const std::vector<int> pixel_given =
         by_pixel ? parse_index_list(options.pixel, 2, "--pixel", "X,Y", "128,128") : std::vector<int>{};
-    const std::vector<int> cell =
+    const std::vector<int> cell_given =
         by_cell ? parse_index_list(options.cell, 3, "--cell", "I,J,K", "64,64,128") : std::vector<int>{};
     // Checked and locked before the rendering, not after: a second writer fails at once.
     const OutputDirectoryLock lock(options.output_dir, "probe.json", "probe");
-    RenderSpec spec = parse_spec_file(options.spec);
-    if (by_pixel && (pixel[0] < 0 || pixel[1] < 0 || pixel[0] >= spec.view.width || pixel[1] >= spec.view.height))
-        throw_input_error("--pixel", "{},{} is outside the image of {} ({} x {}): x in 0..{}, y in 0..{}", pixel[0],
-                          pixel[1], options.spec, spec.view.width, spec.view.height, spec.view.width - 1,
-                          spec.view.height - 1);
-    // The probe is added to whatever the spec already asks for; its results are the last entries.
-    const int pixel_index = static_cast<int>(spec.metrics.pixel_probe.size());
-    const int cell_index = static_cast<int>(spec.metrics.cell_probe.size());
-    const int data_index = static_cast<int>(spec.metrics.data_probe.size());
+    const RenderSpec spec = parse_spec_file(options.spec);
     const Volume volume = load_volume(spec.volume);
-    if (by_pixel) {
-        spec.metrics.pixel_probe.emplace_back(pixel[0], pixel[1]);
-    } else {
-        const glm::ivec3 c(cell[0], cell[1], cell[2]);
-        const bool voxels = spec.volume.data_model == DataModel::voxel;
-        const glm::ivec3 last = voxels ? volume.dims - 1 : volume.dims - 2;
-        if (glm::any(glm::lessThan(c, glm::ivec3(0))) || glm::any(glm::greaterThan(c, last)))
-            throw_input_error("--cell", "{},{},{} is outside the {} of {}'s volume: i in 0..{}, j in 0..{}, k in 0..{}",
-                              c.x, c.y, c.z, voxels ? "voxels" : "cells", options.spec, last.x, last.y, last.z);
-        spec.metrics.cell_probe.push_back(c);
-        spec.metrics.data_probe.push_back(c);
-    }
-    const RenderResult result = render_spec(std::move(spec), volume, options.threads);
+    std::optional<glm::ivec2> pixel;
+    std::optional<glm::ivec3> cell;
+    if (by_pixel)
+        pixel = glm::ivec2(pixel_given[0], pixel_given[1]);
+    else
+        cell = glm::ivec3(cell_given[0], cell_given[1], cell_given[2]);
+    const ProbeResult probe = run_probe(spec, volume, pixel, cell, options.threads);
+    const RenderResult &result = probe.render;
+    if (!probe.warning.empty()) fmt::print(stderr, "dvrcompare: warning: {}\n", probe.warning);
 
     if (by_pixel) {
-        const PixelProbeResult probe =
-            PixelProbeResult::from_json(result.frame.probes.at("pixel_probe").at(pixel_index));
-        print_pixel_probe(probe, result.frame.image.at(probe.pixel.x, probe.pixel.y));
-        if (probe.contributions.empty())
-            fmt::print(stderr, "dvrcompare: warning: pixel ({}, {}) has no contributing cell (its ray misses the "
-                               "volume or sees only transparent cells)\n", probe.pixel.x, probe.pixel.y);
-        write_directory_atomically(options.output_dir, "probe.json", "probe",
-                        [&](const fs::path &dir) { write_pixel_probe(dir, result, volume, channel, probe); });
+        print_pixel_probe(*probe.pixel, result.frame.image.at(probe.pixel->pixel.x, probe.pixel->pixel.y));
+        write_directory_atomically(options.output_dir, "probe.json", "probe", [&](const fs::path &dir) {
+            write_pixel_probe(dir, result, volume, channel, *probe.pixel);
+        });
         fmt::print("wrote {}/probe.json, probe.csv, probe_{{absolute,additive}}{{,_cells}}.{{svg,png}}\n",
                    fs::absolute(options.output_dir).string());
     } else {
-        const CellProbeResult probe =
-            CellProbeResult::from_json(result.frame.probes.at("cell_probe").at(cell_index));
-        print_cell_probe(probe);
-        // A probe that lights few or no pixels is probably not where the user meant (also in probe.json).
-        const std::string warning = result.frame.probes.at("cell_probe").at(cell_index).value("warning", "");
-        if (!warning.empty()) fmt::print(stderr, "dvrcompare: warning: {}\n", warning);
-        write_directory_atomically(options.output_dir, "probe.json", "probe",
-                        [&](const fs::path &dir) { write_cell_probe(dir, result, probe, data_index); });
+        print_cell_probe(*probe.cell);
+        write_directory_atomically(options.output_dir, "probe.json", "probe", [&](const fs::path &dir) {
+            write_cell_probe(dir, result, *probe.cell, probe.data_probe_index);
+        });
         fmt::print(
             "wrote {}/probe.json, probe.csv, data_probe_absolute.exr/.png, data_probe_additive.exr/.png\n",
             fs::absolute(options.output_dir).string());

@@ -2,7 +2,8 @@
 // GL renders the spec (backend gl; a spec naming software is rendered with egl and rgba32f, and the
 // report says so); the software base renders the same spec with the hardware's rasterization rules
 // (fill rule top_left for coherent projection and splatting; for coherent projection the triangles GL draws).
-// DIR/verify.json and DIR/verify.html (plus gl.png, software.png, difference.png) report:
+// DIR/verify.json and DIR/verify.html (plus gl.png, software.png, difference.png scaled to what it shows,
+// difference_edges.png: the differing pixels over the polygon edges) report:
 //   (a) the vertex records GL received (transform feedback) against the software's, per field;
 //   (b) the image difference binned by the distance to the nearest projected polygon edge;
 //   (c) which software polygonalization matches the GL image best (coherent projection);
@@ -24,6 +25,7 @@
 #include "apps/commands.h"
 #include "compare/image_metrics.h"
 #include "compare/base64.h"
+#include "compare/difference_pictures.h"
 #include "compare/output_directory.h"
 #include "compare/render_job.h"
 #include "compare/svg_text.h"
@@ -113,9 +115,10 @@ std::string png_base64(const Image &image) {
     return base64_encode(encode_png_rgb8(image.width, image.height, rgb8_from_image(image)));
 }
 
-// A plain self-contained page: the summary lines, the images, the verdicts and the JSON.
+// A plain self-contained page: the summary lines, the images (the difference scaled to what it
+// shows, and where it lies against the polygon edges), the verdicts, and a link to verify.json.
 std::string make_html(const json &report, const std::vector<std::string> &summary, const Image &gl,
-                      const Image &software, const Image &difference) {
+                      const Image &software, const ScaledDifference &difference, const Image *over_edges) {
     std::string h =
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>dvrcompare verify</title>\n"
         "<style>body{font-family:sans-serif;margin:2em;max-width:70em}table{border-collapse:collapse}"
@@ -135,10 +138,24 @@ std::string make_html(const json &report, const std::vector<std::string> &summar
         for (const auto &n : report["notes"]) h += "<li>" + xml_escape(n.get<std::string>()) + "</li>\n";
         h += "</ul>\n";
     }
-    h += "<h2>Images</h2><table><tr><th>GL</th><th>software base</th><th>|GL - software| x 10</th></tr><tr>";
-    for (const Image *image : {&gl, &software, &difference})
-        h += "<td><img src=\"data:image/png;base64," + png_base64(*image) + "\"></td>";
+    h += fmt::format("<h2>Images</h2><table><tr><th>GL</th><th>software base</th><th>|GL - software| x {:.3g}</th>{}"
+                     "</tr><tr>",
+                     difference.scale, over_edges ? "<th>differing pixels and polygon edges</th>" : "");
+    for (const Image *image : {&gl, &software, &difference.picture, over_edges})
+        if (image) h += "<td><img src=\"data:image/png;base64," + png_base64(*image) + "\"></td>";
     h += "</tr></table>\n";
+    if (difference.differing == 0) {
+        h += "<p>The images are identical.</p>\n";
+    } else {
+        h += fmt::format(
+            "<p>The difference is magnified {:.3g} times, so that {} (the 99th percentile of the largest channel "
+            "difference over the {} differing pixels) is white; the largest, {} at ({}, {}), is clamped. {}</p>\n",
+            difference.scale, figure(difference.shown_max), difference.differing, figure(difference.largest),
+            difference.largest_at.x, difference.largest_at.y,
+            over_edges ? "Right: every differing pixel, dark red (small) to yellow (at or above that percentile), "
+                         "over the projected polygon edges in grey."
+                       : "");
+    }
     if (report["image"].contains("edge_distance") && !report["image"]["edge_distance"].is_null()) {
         h += "<h2>(b) Difference by distance to the nearest polygon edge</h2>\n<table><tr><th>distance "
              "(pixels)</th><th>pixels</th><th>differing</th><th>max |d|</th><th>RMSE</th><th>share of "
@@ -172,7 +189,7 @@ std::string make_html(const json &report, const std::vector<std::string> &summar
                          xml_escape(v["comparison"].get<std::string>()), expected ? "good" : "bad",
                          expected ? "expected" : "UNEXPECTED", detail);
     }
-    h += "</table>\n<h2>verify.json</h2><pre>" + xml_escape(report.dump(2)) + "</pre>\n</body></html>\n";
+    h += "</table>\n<p>Every number: <a href=\"verify.json\">verify.json</a>.</p>\n</body></html>\n";
     return h;
 }
 
@@ -473,14 +490,22 @@ int verify(const VerifyOptions &options) {
                     summary.push_back("UNEXPECTED " + v.comparison + ": " + r);
     }
 
-    Image difference = difference_image(gl_frame.image, software.image, 10.0);
+    const ScaledDifference difference = scaled_difference(gl_frame.image, software.image);
+    std::optional<Image> over_edges;
+    if (distance) over_edges = differences_over_edges(gl_frame.image, software.image, *distance, difference.shown_max);
+    report["image"]["difference_picture"] = {{"magnify", difference.scale},
+                                             {"white_at", difference.shown_max},
+                                             {"rule", "|gl - software| * magnify, clamped; white at the 99th percentile "
+                                                      "of the differing pixels' largest channel difference"}};
     write_directory_atomically(options.output_dir, "verify.json", "verify", [&](const fs::path &dir) {
         write_report_json((dir / "verify.json").string(), report);
         write_text_file_atomic((dir / "verify.html").string(),
-                               make_html(report, summary, gl_frame.image, software.image, difference));
+                               make_html(report, summary, gl_frame.image, software.image, difference,
+                                         over_edges ? &*over_edges : nullptr));
         write_png((dir / "gl.png").string(), gl_frame.image);
         write_png((dir / "software.png").string(), software.image);
-        write_png((dir / "difference.png").string(), difference);
+        write_png((dir / "difference.png").string(), difference.picture);
+        if (over_edges) write_png((dir / "difference_edges.png").string(), *over_edges);
     });
 
     fmt::print("verify {}: {} on GL ({}, {}, {}) against the software base ({}{})\n", options.spec,
@@ -490,8 +515,8 @@ int verify(const VerifyOptions &options) {
                coherent ? ", " + std::string(to_string(base.algorithm.polygonalization)) : std::string());
     for (const std::string &n : notes) fmt::print("note: {}\n", n);
     for (const std::string &line : summary) fmt::print("{}\n", line);
-    fmt::print("wrote {}/verify.json, verify.html, gl.png, software.png, difference.png\n",
-               options.output_dir);
+    fmt::print("wrote {}/verify.json, verify.html, gl.png, software.png, difference.png{}\n", options.output_dir,
+               over_edges ? ", difference_edges.png" : "");
     fmt::print("{}\n", passed ? "verify: pass" : "verify: FAIL");
     return passed ? 0 : 1;
 }

@@ -26,12 +26,17 @@ struct InfoOptions {
 int info(const InfoOptions &options);
 
 struct CompareOptions {
-    std::string a, b;  // spec files or render directories
+    std::string a, b;  // spec files, render directories or image files (compare/foreign_image.h)
     std::string output_dir;
     double fail = -1.0, warn = -1.0;  // tolerances on the max absolute difference (0-1); < 0: unset
     double fail_percent = 0.0;        // share of pixels allowed above fail
     std::string magnify = "10";       // difference images: |A - B| x this, or "auto" (auto_magnify)
     int threads = 0;
+    // Conventions of an image file side (compare/foreign_image.h).
+    std::string alpha = "file";      // file, premultiplied, straight
+    std::string background;          // "R,G,B" it was composited over; empty: none (the file has alpha)
+    std::string transfer = "linear"; // linear, srgb
+    std::string row_order = "top";   // top, bottom
 };
 int compare(const CompareOptions &options);
 
@@ -52,6 +57,18 @@ struct VerifyOptions {
     std::string expected_differences;  // a list to check against instead of the compiled-in one
 };
 int verify(const VerifyOptions &options);
+
+struct MatchCommandOptions {
+    std::string spec;
+    std::string image;
+    std::string output_dir;
+    std::string alpha = "file";      // the image's conventions, as for compare
+    std::string background;
+    std::string transfer = "linear";
+    std::string row_order = "top";
+    int threads = 0;
+};
+int match(const MatchCommandOptions &options);
 
 struct StudyOptions {
     std::string file;  // a study file, or with --steps a spec file

@@ -75,7 +75,7 @@ int main(int argc, char **argv) {
 
     dvr::cli::InfoOptions info;
     auto *info_cmd = app.add_subcommand("info", "Print a volume's grid, type, spacing, range and histogram");
-    info_cmd->add_option("volume", info.volume, "Volume file: .nrrd, .nhdr, .nii, .nii.gz, or .raw with --dims and --type")
+    info_cmd->add_option("volume", info.volume, "Volume file: .nrrd, .nhdr, .nii, .nii.gz, .vti, .mha, .mhd, or .raw with --dims and --type")
         ->required();
     info_cmd->add_option("--dims", info.dims, ".raw: grid points I,J,K")->delimiter(',')->expected(3);
     info_cmd->add_option("--type", info.type, ".raw: value type")
@@ -90,9 +90,9 @@ int main(int argc, char **argv) {
     info_cmd->footer("Prints to stdout; writes no file.\nExit status: 0, or 2 on bad input.\n");
 
     dvr::cli::CompareOptions compare;
-    auto *compare_cmd = app.add_subcommand("compare", "Render two specs (or read two render directories) and compare them");
-    compare_cmd->add_option("a", compare.a, "Spec file or render directory A")->required();
-    compare_cmd->add_option("b", compare.b, "Spec file or render directory B")->required();
+    auto *compare_cmd = app.add_subcommand("compare", "Render two specs (or read render directories, or another renderer's image files) and compare them");
+    compare_cmd->add_option("a", compare.a, "Spec file, render directory or image file A (any format OpenImageIO reads)")->required();
+    compare_cmd->add_option("b", compare.b, "Spec file, render directory or image file B (any format OpenImageIO reads)")->required();
     compare_cmd->add_option("-o,--output", compare.output_dir, "Output directory (written whole or not at all)")
         ->required();
     auto *fail_opt = compare_cmd->add_option(
@@ -108,12 +108,39 @@ int main(int argc, char **argv) {
     compare_cmd->add_option("-j,--threads", compare.threads, kThreads)
         ->check(kThreadCount)
         ->capture_default_str();
+    compare_cmd->add_option("--alpha", compare.alpha, "An image file's alpha: file (what its format declares: PNG straight, EXR premultiplied), premultiplied or straight")
+        ->capture_default_str();
+    compare_cmd->add_option("--background", compare.background, "R,G,B (0-1) an image file was composited over; the rendering is composited over it too and alpha is not compared. Default: none (the image needs alpha)");
+    compare_cmd->add_option("--transfer", compare.transfer, "An image file's values: linear (intensities, as renderers write framebuffers) or srgb (decoded with the sRGB curve)")
+        ->capture_default_str();
+    compare_cmd->add_option("--row-order", compare.row_order, "Which stored row of an image file is the top: top or bottom (a glReadPixels dump)")
+        ->capture_default_str();
     compare_cmd->footer(
         "Writes DIR/report.json (every number), report.html (self-contained), difference.png (|A - B|, magnified), "
         "difference_signed.png, difference.exr (A - B, float), layers/ (the A - B metric layers, when both sides "
         "have metrics), and a/, b/: the render directory of each side rendered here.\n"
         "Exit status: without --fail, 0 when the images are identical and 1 when they differ; with --fail T, 1 "
         "when more than --failpercent % of the pixels differ by more than T, else 0; 2 on bad input.\n");
+
+    dvr::cli::MatchCommandOptions match;
+    auto *match_cmd = app.add_subcommand("match", "Which algorithm made an image: the spec's scene rendered with the Table 1 simulations and their axes, ranked by distance to the image");
+    match_cmd->add_option("spec", match.spec, "Spec file (JSON): the scene the image's renderer was given")->required();
+    match_cmd->add_option("image", match.image, "Image file (any format OpenImageIO reads)")->required();
+    match_cmd->add_option("-o,--output", match.output_dir, "Output directory (written whole or not at all)")->required();
+    match_cmd->add_option("--alpha", match.alpha, "The image's alpha: file (what its format declares), premultiplied or straight")
+        ->capture_default_str();
+    match_cmd->add_option("--background", match.background, "R,G,B (0-1) the image was composited over; candidates are composited over it too and alpha is not compared. Default: none (the image needs alpha)");
+    match_cmd->add_option("--transfer", match.transfer, "The image's values: linear or srgb")
+        ->capture_default_str();
+    match_cmd->add_option("--row-order", match.row_order, "Which stored row is the top: top or bottom")
+        ->capture_default_str();
+    match_cmd->add_option("-j,--threads", match.threads, kThreads)
+        ->check(kThreadCount)
+        ->capture_default_str();
+    match_cmd->footer(
+        "Writes DIR/match.json (every candidate with its settings and distance, ranked), report.json and "
+        "report.html (the nearest candidate against the image, as compare writes them) and nearest/ (its render "
+        "directory).\nExit status: 0, or 2 on bad input.\n");
 
     dvr::cli::ProbeOptions probe;
     auto *probe_cmd = app.add_subcommand("probe", "Pixel or cell probe: which cells contribute, and how much");
@@ -179,7 +206,7 @@ int main(int argc, char **argv) {
 
     // The cost guard's options, on every command that renders (core/cost_estimate.h).
     dvr::CostBudget budget;
-    for (CLI::App *cmd : {render_cmd, compare_cmd, probe_cmd, verify_cmd, study_cmd, tune_cmd}) {
+    for (CLI::App *cmd : {render_cmd, compare_cmd, match_cmd, probe_cmd, verify_cmd, study_cmd, tune_cmd}) {
         cmd->add_option("--budget", budget.work,
                         "Refuse a spec estimated to need more composite steps or fragments than this (default 5e9)")
             ->check(CLI::PositiveNumber);
@@ -218,6 +245,7 @@ int main(int argc, char **argv) {
         if (*info_cmd) return dvr::cli::info(info);
         if (*compare_cmd) return dvr::cli::compare(compare);
         if (*probe_cmd) return dvr::cli::probe(probe);
+        if (*match_cmd) return dvr::cli::match(match);
         if (*verify_cmd) return dvr::cli::verify(verify);
         if (*study_cmd) return dvr::cli::study(study);
         if (*tune_cmd) return dvr::cli::tune(tune);

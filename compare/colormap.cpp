@@ -83,6 +83,41 @@ ValueRange display_range(const Layer &layer, Colormap map) {
     return {lo, hi};
 }
 
+ValueRange robust_display_range(const Layer &layer, Colormap map, double quantile) {
+    std::vector<double> values;
+    values.reserve(layer.values.size());
+    for (float v : layer.values)
+        if (std::isfinite(v)) values.push_back(map == Colormap::diverging ? std::abs(static_cast<double>(v)) : v);
+    if (values.empty()) return display_range(layer, map);
+    auto at = [&](double q) {
+        const std::size_t n = static_cast<std::size_t>(std::floor(q * static_cast<double>(values.size() - 1)));
+        std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(n), values.end());
+        return values[n];
+    };
+    if (map == Colormap::diverging) {
+        const double m = at(quantile);
+        return m > 0.0 ? ValueRange{-m, m} : display_range(layer, map);
+    }
+    const double lo = at(1.0 - quantile), hi = at(quantile);
+    return hi > lo ? ValueRange{lo, hi} : display_range(layer, map);
+}
+
+LayerExtremes layer_extremes(const Layer &layer, ValueRange range) {
+    LayerExtremes e;
+    e.minimum = std::numeric_limits<double>::infinity();
+    e.maximum = -std::numeric_limits<double>::infinity();
+    for (float v : layer.values) {
+        if (!std::isfinite(v)) continue;
+        ++e.defined;
+        e.minimum = std::min(e.minimum, static_cast<double>(v));
+        e.maximum = std::max(e.maximum, static_cast<double>(v));
+        if (v < range.lo) ++e.below;
+        if (v > range.hi) ++e.above;
+    }
+    if (e.defined == 0) e.minimum = e.maximum = std::numeric_limits<double>::quiet_NaN();
+    return e;
+}
+
 std::string colorbar_svg(double lo, double hi, Colormap map, const std::string &label) {
     constexpr int kWidth = 256, kBarHeight = 14, kStops = 17;
     std::string svg = fmt::format(

@@ -29,6 +29,20 @@ struct ValueRange {
 };
 ValueRange display_range(const Layer &layer, Colormap map);
 
+// A range that shows what most pixels hold: for the diverging map [-m, m] with m the `quantile` of
+// |v| over the defined pixels (the largest |v| when that quantile is 0, 1 when all are 0); for
+// viridis [the (1 - quantile), the quantile] of v. Values beyond it are drawn at its ends, so the
+// page states the extremes beside the colour bar (LayerExtremes).
+ValueRange robust_display_range(const Layer &layer, Colormap map, double quantile = 0.99);
+
+// The smallest and largest defined values and how many defined pixels lie outside `range`.
+struct LayerExtremes {
+    double minimum = 0.0;
+    double maximum = 0.0;
+    std::size_t below = 0, above = 0, defined = 0;
+};
+LayerExtremes layer_extremes(const Layer &layer, ValueRange range);
+
 // A self-contained SVG colour bar (horizontal gradient, ticks at lo, the middle and hi, the label
 // above). The label is escaped for XML.
 std::string colorbar_svg(double lo, double hi, Colormap map, const std::string &label);

@@ -11,6 +11,7 @@
 
 #include "compare/colormap.h"
 #include "compare/base64.h"
+#include "compare/contribution_metrics.h"
 #include "io/png_file.h"
 #include "compare/svg_plot.h"
 #include "compare/svg_text.h"
@@ -162,7 +163,59 @@ figure{display:inline-block;vertical-align:top;margin:0 1em 1em 0}
 figcaption{font-size:.9em;max-width:300px}
 img.px{image-rendering:pixelated;image-rendering:crisp-edges;background:#000}
 table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}
-th{background:#f4f4f4}pre{background:#f8f8f8;padding:.5em;overflow:auto;font-size:.85em})";
+th{background:#f4f4f4}pre{background:#f8f8f8;padding:.5em;overflow:auto;font-size:.85em}
+div.pair table{display:inline-table;vertical-align:top;margin-right:1.5em}caption{font-size:.9em;text-align:left}
+p.scale{font-size:.9em;max-width:40em})";
+
+// The pixel probes both frames hold (the same pixel): for each, both sides' contributing cells.
+struct ProbePair {
+    PixelProbeResult a, b;
+};
+std::vector<ProbePair> common_pixel_probes(const Frame &fa, const Frame &fb) {
+    std::vector<ProbePair> pairs;
+    if (!fa.probes.contains("pixel_probe") || !fb.probes.contains("pixel_probe")) return pairs;
+    for (const auto &ja : fa.probes["pixel_probe"]) {
+        const PixelProbeResult a = PixelProbeResult::from_json(ja);
+        for (const auto &jb : fb.probes["pixel_probe"]) {
+            PixelProbeResult b = PixelProbeResult::from_json(jb);
+            if (b.pixel == a.pixel) {
+                pairs.push_back({a, std::move(b)});
+                break;
+            }
+        }
+    }
+    return pairs;
+}
+
+std::string rgba_text(const glm::dvec4 &v) {
+    return fmt::format("{:.4f} {:.4f} {:.4f} {:.4f}", v.x, v.y, v.z, v.w);
+}
+
+// One side of a pixel probe: its largest contributions (by additive alpha), front to back.
+std::string probe_table(const PixelProbeResult &p, const std::string &name) {
+    constexpr std::size_t kShown = 12;
+    std::vector<std::size_t> order(p.contributions.size());
+    for (std::size_t n = 0; n < order.size(); ++n) order[n] = n;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+        return p.contributions[x].additive().w > p.contributions[y].additive().w;
+    });
+    if (order.size() > kShown) order.resize(kShown);
+    std::sort(order.begin(), order.end());
+    std::string t = fmt::format(
+        "<table>\n<caption>{}: {} steps in {} cells, {} contributing; the {} largest additive "
+        "contributions, front to back</caption>\n<tr><th>#</th><th>cell</th><th>t front .. back</th>"
+        "<th>additive r g b a</th></tr>\n",
+        xml_escape(name), p.steps, p.cells_with_steps, p.contributions.size(), order.size());
+    for (std::size_t n : order) {
+        const CellContribution &c = p.contributions[n];
+        t += fmt::format("<tr><td>{}</td><td>({}, {}, {})</td><td>{:.3f} .. {:.3f}</td><td>{}</td></tr>\n", n,
+                         c.cell.x, c.cell.y, c.cell.z, c.t_front, c.t_back, rgba_text(c.additive()));
+    }
+    t += fmt::format("<tr><th colspan=\"3\">sum of additive</th><td>{}</td></tr>\n", rgba_text(p.additive_sum()));
+    t += fmt::format("<tr><th colspan=\"3\">composited pixel</th><td>{}</td></tr>\n</table>\n",
+                     rgba_text(p.composite));
+    return t;
+}
 
 }  // namespace
 
@@ -203,6 +256,16 @@ nlohmann::json make_report_json(const ReportSide &a, const ReportSide &b, const 
     const Frame &fb = frame_of(b, "B");
     nlohmann::json layers = nlohmann::json::array();
     for (const LayerComparison &lc : comparison.layers) layers.push_back(lc.to_json());
+    nlohmann::json probes = nlohmann::json::array();
+    for (const ProbePair &p : common_pixel_probes(fa, fb)) {
+        auto summary = [](const PixelProbeResult &r) {
+            return nlohmann::json{{"steps", r.steps},
+                                  {"cells_with_steps", r.cells_with_steps},
+                                  {"contributing_cells", r.contributions.size()},
+                                  {"composite", {r.composite.x, r.composite.y, r.composite.z, r.composite.w}}};
+        };
+        probes.push_back({{"pixel", {p.a.pixel.x, p.a.pixel.y}}, {"a", summary(p.a)}, {"b", summary(p.b)}});
+    }
     return {{"report", "dvrcompare comparison"},
             {"version", 1},
             {"title", options.title},
@@ -213,7 +276,8 @@ nlohmann::json make_report_json(const ReportSide &a, const ReportSide &b, const 
              {{"magnify", options.magnify}, {"rule", "|A - B| * magnify, clamped to [0, 1]"}}},
             {"layers", layers},
             {"layers_only_in_a", comparison.layers_only_in_a},
-            {"layers_only_in_b", comparison.layers_only_in_b}};
+            {"layers_only_in_b", comparison.layers_only_in_b},
+            {"pixel_probes", probes}};
 }
 
 std::string make_report_html(const ReportSide &a, const ReportSide &b, const FrameComparison &comparison,
@@ -254,13 +318,28 @@ std::string make_report_html(const ReportSide &a, const ReportSide &b, const Fra
             shared = {std::min(ra.lo, rb.lo), std::max(ra.hi, rb.hi)};
         h += layer_figure(*la, shared, Colormap::viridis, na + ": " + lc.name, lc.name);
         h += layer_figure(*lb, shared, Colormap::viridis, nb + ": " + lc.name, lc.name);
-        const ValueRange rd = display_range(lc.difference.layer, Colormap::diverging);
+        // The difference drawn on the range most pixels hold (the 99th percentile of |A - B|), the
+        // extremes stated beside it: a single outlier must not wash the picture out.
+        const ValueRange rd = robust_display_range(lc.difference.layer, Colormap::diverging);
+        const LayerExtremes extremes = layer_extremes(lc.difference.layer, rd);
         h += layer_figure(lc.difference.layer, rd, Colormap::diverging, "A \u2212 B: " + lc.name,
                           "A \u2212 B");
-        h += figure(histogram_svg(lc.difference.layer, rd.lo, rd.hi, options.histogram_bins, "A \u2212 B"),
-                    "histogram of A \u2212 B where both are defined");
+        h += fmt::format(
+            "<p class=\"scale\">Colour scale &plusmn;{} (99th percentile of |A&minus;B|); extremes {} .. {}; "
+            "{} of {} pixels beyond the scale, drawn at its ends.</p>\n",
+            number(rd.hi), number(extremes.minimum), number(extremes.maximum), extremes.below + extremes.above,
+            extremes.defined);
+        const ValueRange full = display_range(lc.difference.layer, Colormap::diverging);
+        h += figure(histogram_svg(lc.difference.layer, full.lo, full.hi, options.histogram_bins, "A \u2212 B"),
+                    "histogram of A \u2212 B where both are defined, over the full range");
         h += "<p>Black: not defined (for threshold metrics: not reached).</p>\n";
         h += statistics_table(lc, na, nb);
+    }
+    const std::vector<ProbePair> probes = common_pixel_probes(fa, fb);
+    if (!probes.empty()) h += "<h2>Pixel probes</h2>\n";
+    for (const ProbePair &p : probes) {
+        h += fmt::format("<h3>pixel ({}, {})</h3>\n", p.a.pixel.x, p.a.pixel.y);
+        h += "<div class=\"pair\">" + probe_table(p.a, na) + probe_table(p.b, nb) + "</div>\n";
     }
     if (!comparison.layers_only_in_a.empty() || !comparison.layers_only_in_b.empty()) {
         h += "<h2>Layers in one rendering only</h2>\n<ul>\n";

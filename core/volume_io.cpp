@@ -676,6 +676,32 @@ Volume load_raw(const VolumeSpec &spec, LoadReport *report) {
     return volume;
 }
 
+// ---- memory -------------------------------------------------------------------------------------
+
+Volume volume_from_memory(const std::string &where, glm::ivec3 dims, const std::string &type, const void *values,
+                          glm::dvec3 spacing, glm::dvec3 origin, NonFinitePolicy policy, LoadReport *report) {
+    if (scalar_type_size(type) == 0)
+        throw_input_error(where,
+                          "type \"{}\" is not one of uint8, int8, uint16, int16, uint32, int32, uint64, int64, "
+                          "float32, float64",
+                          type);
+    check_grid(where, dims.x, dims.y, dims.z);
+    for (int a = 0; a < 3; ++a) {
+        if (!(spacing[a] > 0.0) || !std::isfinite(spacing[a]))
+            throw_input_error(where, "spacing[{}] is {}; it must be positive", a, spacing[a]);
+        if (!std::isfinite(origin[a])) throw_input_error(where, "origin[{}] is {}; it must be finite", a, origin[a]);
+    }
+    if (report) *report = LoadReport{};
+    Volume volume;
+    volume.source = where;
+    volume.dims = dims;
+    volume.spacing = spacing;
+    volume.origin = origin;
+    convert_values(where, volume, type, static_cast<const unsigned char *>(values), false);
+    finish_values(where, volume, policy, report);
+    return volume;
+}
+
 // ---- dispatch -----------------------------------------------------------------------------------
 
 Volume load_volume(const VolumeSpec &spec, LoadReport *report) {

@@ -53,6 +53,13 @@ Volume load_metaimage(const std::string &path, NonFinitePolicy policy, LoadRepor
 // raw_header_bytes skipped at the start. The file size must be header + product(dims) * type size.
 Volume load_raw(const VolumeSpec &spec, LoadReport *report = nullptr);
 
+// A volume from values in memory (the Python module's numpy arrays): dims.x * dims.y * dims.z values of
+// `type` (uint8 ... float64) in host byte order, i fastest; the same checks and conversion as a file
+// (`where` names the source in messages), source = where.
+Volume volume_from_memory(const std::string &where, glm::ivec3 dims, const std::string &type, const void *values,
+                          glm::dvec3 spacing, glm::dvec3 origin, NonFinitePolicy policy,
+                          LoadReport *report = nullptr);
+
 // Bytes per value of a type name (uint8 ... float64), 0 for an unknown name.
 std::size_t scalar_type_size(const std::string &type);
 

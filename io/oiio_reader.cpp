@@ -4,9 +4,11 @@
 
 #include <OpenImageIO/imageio.h>
 
-extern "C" bool dvr_oiio_read_rgba(const char *path, int *width, int *height, std::vector<float> *rgba,
-                                   std::string *error) {
-    auto in = OIIO::ImageInput::open(path);
+extern "C" bool dvr_oiio_read_stored(const char *path, DvrStoredImage *image, std::string *error) {
+    // Ask for the values as stored: without this hint OpenImageIO premultiplies straight alpha itself.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path, &config);
     if (!in) {
         *error = OIIO::geterror();
         return false;
@@ -16,25 +18,23 @@ extern "C" bool dvr_oiio_read_rgba(const char *path, int *width, int *height, st
         *error = "a volume or deep image; expected a flat 2D image";
         return false;
     }
-    const int channels = spec.nchannels;
-    if (channels < 1 || channels > 4 || channels == 2) {
-        *error = std::to_string(channels) + " channels; expected grey, RGB or RGBA";
+    image->width = spec.width;
+    image->height = spec.height;
+    image->channels = spec.nchannels;
+    image->alpha_channel = spec.alpha_channel;
+    image->unassociated_alpha = spec.get_int_attribute("oiio:UnassociatedAlpha", 0) != 0;
+    image->format = in->format_name();
+    image->stored_type = spec.format.c_str();
+    image->channel_names.clear();
+    for (const std::string &n : spec.channelnames) image->channel_names += (image->channel_names.empty() ? "" : ", ") + n;
+    if (spec.nchannels < 1) {
+        *error = "no channels";
         return false;
     }
-    const std::size_t n = static_cast<std::size_t>(spec.width) * spec.height;
-    std::vector<float> stored(n * channels);
-    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, stored.data())) {
+    image->values.resize(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image->values.data())) {
         *error = in->geterror();
         return false;
     }
-    rgba->assign(n * 4, 1.0f);
-    for (std::size_t p = 0; p < n; ++p) {
-        const float *s = &stored[p * channels];
-        float *d = &(*rgba)[p * 4];
-        for (int c = 0; c < 3; ++c) d[c] = channels < 3 ? s[0] : s[c];
-        if (channels == 4) d[3] = s[3];
-    }
-    *width = spec.width;
-    *height = spec.height;
     return true;
 }

@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev python3  # the fuzzers and the sanitizer build (docs/reliability.md)
   python3-jsonschema  # the spec schema test (tests/schema/spec_schema_test.py)
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -6,6 +6,9 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh --target dvrcompare  # only what this job runs; scripts/test.sh builds the rest
 ./build/apps/dvrcompare render examples/paper/gallery_stent.json -o out/stent_raycast
-./build/apps/dvrcompare compare examples/specs/stent_raycast_cellface.json examples/specs/stent_coherent_projection.json \
+# Both with the threshold metric (cells, eye and volume distance to a >= 0.3) and a pixel probe where
+# they differ most, so report.html explains the difference as well as measuring it.
+./build/apps/dvrcompare compare examples/specs/stent_raycast_cellface_explained.json \
+    examples/specs/stent_coherent_projection_explained.json \
     -o out/stent_cellface_vs_coherent --magnify auto || [ $? -eq 1 ]  # exit 1: the images differ, as expected
 echo "images: out/stent_raycast/image.png, report: out/stent_cellface_vs_coherent/report.html"

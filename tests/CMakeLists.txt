@@ -14,7 +14,7 @@ function(dvr_add_test_binary name folder)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "EGL_LOG_LEVEL=fatal")
 endfunction()
 dvr_add_test_binary(core_tests core dvr_core)
-dvr_add_test_binary(io_tests io dvr_io dvr_core OpenEXR::OpenEXR ZLIB::ZLIB)
+dvr_add_test_binary(io_tests io dvr_io dvr_core OpenEXR::OpenEXR ZLIB::ZLIB OpenImageIO::OpenImageIO)
 dvr_add_test_binary(software_tests software dvr_software dvr_core TBB::tbb)
 if(DVR_WITH_GL)
   dvr_add_test_binary(gl_tests gl dvr_gl dvr_software dvr_core)
@@ -55,3 +55,12 @@ endif()
 add_test(NAME docs_figures_current
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_figures.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/check_figures)
 set_tests_properties(docs_figures_current PROPERTIES TIMEOUT 1500)
+
+# The Python module, end to end, with pytest (against the command's own files where they are compared).
+if(DVR_WITH_PYTHON)
+  add_test(NAME python_module
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_module PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;DVRCOMPARE_EXE=$<TARGET_FILE:dvrcompare>;DVR_SOURCE_DIR=${PROJECT_SOURCE_DIR};EGL_LOG_LEVEL=fatal"
+    TIMEOUT 600)
+endif()

@@ -224,7 +224,9 @@ TEST(ForeignImage, ReadsTheProjectsOwnFilesThroughOpenImageIo) {
     TempDir dir;
     const Image image = test_image();
     write_png(dir.file("image.png"), image);
-    const Image png = read_foreign_image(dir.file("image.png"));
+    ForeignImageConventions over_black;  // our PNG is the colour over black, without alpha
+    over_black.background = glm::dvec3(0.0);
+    const Image png = read_foreign_image(dir.file("image.png"), over_black).image;
     ASSERT_EQ(png.width, image.width);
     ASSERT_EQ(png.height, image.height);
     const std::vector<unsigned char> rgb = rgb8_from_image(image);
@@ -234,13 +236,13 @@ TEST(ForeignImage, ReadsTheProjectsOwnFilesThroughOpenImageIo) {
         EXPECT_EQ(png.pixels[n][3], 1.0f);
     }
     write_exr(dir.file("image.exr"), image);
-    const Image exr = read_foreign_image(dir.file("image.exr"));
+    const Image exr = read_foreign_image(dir.file("image.exr"), {}).image;
     ASSERT_EQ(exr.width, image.width);
     for (std::size_t n = 0; n < exr.pixels.size(); ++n)
         for (int c = 0; c < 4; ++c) EXPECT_TRUE(same_bits(exr.pixels[n][c], image.pixels[n][c])) << n;
-    expect_input_error([&] { read_foreign_image(dir.file("absent.tif")); }, {"absent.tif", "not found"});
+    expect_input_error([&] { read_foreign_image(dir.file("absent.tif"), {}); }, {"absent.tif", "not found"});
     test::write_bytes(dir.file("junk.tif"), Bytes(100, 42));
-    expect_input_error([&] { read_foreign_image(dir.file("junk.tif")); }, {"junk.tif", "cannot read"});
+    expect_input_error([&] { read_foreign_image(dir.file("junk.tif"), {}); }, {"junk.tif", "cannot read"});
 }
 
 }  // namespace
