@@ -2,7 +2,7 @@
 // (.NAME.tmp-PID-RANDOM) that is swapped into place by one atomic rename at the end, so a failure, a
 // signal or a kill never leaves a half-written directory where the target was. An existing directory
 // is replaced only when it is empty or holds the marker file of its kind (render.json, report.json,
-// probe.json, verify.json, study.json), so a user's other folder is never removed. A lock beside the
+// probe.json, verify.json, study.json, match.json), so a user's other folder is never removed. A lock beside the
 // target (.NAME.lock, flock(2)) makes a second process writing the same directory fail at once
 // instead of mixing files; temporaries left by killed processes are removed by the next write.
 #pragma once

@@ -318,14 +318,15 @@ std::string make_report_html(const ReportSide &a, const ReportSide &b, const Fra
             shared = {std::min(ra.lo, rb.lo), std::max(ra.hi, rb.hi)};
         h += layer_figure(*la, shared, Colormap::viridis, na + ": " + lc.name, lc.name);
         h += layer_figure(*lb, shared, Colormap::viridis, nb + ": " + lc.name, lc.name);
-        // The difference drawn on the range most pixels hold (the 99th percentile of |A - B|), the
-        // extremes stated beside it: a single outlier must not wash the picture out.
-        const ValueRange rd = robust_display_range(lc.difference.layer, Colormap::diverging);
+        // The difference drawn on the range most pixels hold (the 90th percentile of |A - B|), the
+        // extremes stated beside it: the tail (threshold differences run to 100 cells where most are
+        // a few) must not wash the picture out.
+        const ValueRange rd = robust_display_range(lc.difference.layer, Colormap::diverging, 0.9);
         const LayerExtremes extremes = layer_extremes(lc.difference.layer, rd);
         h += layer_figure(lc.difference.layer, rd, Colormap::diverging, "A \u2212 B: " + lc.name,
                           "A \u2212 B");
         h += fmt::format(
-            "<p class=\"scale\">Colour scale &plusmn;{} (99th percentile of |A&minus;B|); extremes {} .. {}; "
+            "<p class=\"scale\">Colour scale &plusmn;{} (90th percentile of |A&minus;B|); extremes {} .. {}; "
             "{} of {} pixels beyond the scale, drawn at its ends.</p>\n",
             number(rd.hi), number(extremes.minimum), number(extremes.maximum), extremes.below + extremes.above,
             extremes.defined);
