@@ -203,6 +203,30 @@ ForeignImage read_foreign_image(const std::string &path, const ForeignImageConve
     return result;
 }
 
+Image read_foreign_image(const std::string &path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw_input_error(path, "file not found");
+    const DvrStoredImage stored = read_stored(path);
+    const int channels = stored.channels;
+    if (channels < 1 || channels > 4)
+        throw_input_error(path, "cannot read the image: {} channels; expected grey, RGB or RGBA", channels);
+    const int alpha_channel =
+        stored.alpha_channel >= 0 ? stored.alpha_channel : (channels == 2 || channels == 4 ? channels - 1 : -1);
+    std::vector<int> colour;
+    for (int c = 0; c < channels; ++c)
+        if (c != alpha_channel) colour.push_back(c);
+    Image image(stored.width, stored.height);
+    for (std::size_t n = 0; n < image.pixels.size(); ++n) {
+        const float *p = stored.values.data() + n * static_cast<std::size_t>(channels);
+        glm::vec4 rgba(1.0f);
+        for (int c = 0; c < 3; ++c) rgba[c] = p[colour[std::min<std::size_t>(c, colour.size() - 1)]];
+        if (alpha_channel >= 0) rgba.a = p[alpha_channel];
+        if (stored.unassociated_alpha && alpha_channel >= 0) rgba = glm::vec4(glm::vec3(rgba) * rgba.a, rgba.a);
+        image.pixels[n] = rgba;
+    }
+    return image;
+}
+
 Image composite_over(const Image &image, const glm::dvec3 &background) {
     Image out(image.width, image.height);
     const glm::vec3 bg(background);

@@ -57,6 +57,11 @@ struct ForeignImage {
 // when no background is given.
 ForeignImage read_foreign_image(const std::string &path, const ForeignImageConventions &conventions);
 
+// The reading the study's peers use (they state their conventions in the peers file): values as
+// stored, 8- and 16-bit integers scaled to [0, 1], straight alpha multiplied in (as OpenImageIO
+// delivers it by default), grey becomes r = g = b, a missing alpha is 1.
+Image read_foreign_image(const std::string &path);
+
 // C + (1 - a) * background with alpha 1: the picture a viewer shows over that colour.
 Image composite_over(const Image &image, const glm::dvec3 &background);
 

@@ -17,6 +17,9 @@
 #include "compare/match.h"
 #include "compare/probe_job.h"
 #include "compare/render_job.h"
+#include "compare/study.h"
+#include "compare/study_file.h"
+#include "compare/tune.h"
 #include "compare/report.h"
 #include "core/error.h"
 #include "core/spec.h"
@@ -396,6 +399,59 @@ py::dict match(const py::object &spec, const py::object &image, const std::strin
     return to_python(j);
 }
 
+// ---- study and tune -----------------------------------------------------------------------------
+
+std::string path_text(const py::object &object, const char *what) {
+    if (py::isinstance<py::str>(object)) return object.cast<std::string>();
+    if (py::hasattr(object, "__fspath__")) return py::str(object.attr("__fspath__")()).cast<std::string>();
+    throw InputError(std::string(what) + ": expected a path");
+}
+
+py::dict study(const py::object &study, const std::vector<double> &steps, double tolerance, int repetitions,
+               const py::object &threads) {
+    dvr::StudyFile file;
+    if (!steps.empty()) {
+        // The command's shorthand `study SPEC --steps ...`, with its checks.
+        if (!(tolerance > 0.0) || !(tolerance < 1.0))
+            dvr::throw_input_error("tolerance", "{} is not in (0, 1)", tolerance);
+        if (repetitions < 1) dvr::throw_input_error("repetitions", "{} is not at least 1", repetitions);
+        file = dvr::step_study(path_text(study, "study"), steps, tolerance, repetitions,
+                               threads.is_none() ? 0 : threads.cast<int>());
+    } else if (py::isinstance<py::dict>(study)) {
+        file = dvr::parse_study(from_python(study, "study"), "study", fs::current_path().string());
+    } else {
+        file = dvr::parse_study_file(path_text(study, "study"));
+    }
+    if (!threads.is_none() && steps.empty()) file.threads = threads.cast<int>();
+    dvr::StudyResult result;
+    {
+        py::gil_scoped_release release;
+        result = dvr::run_study(file);
+    }
+    return to_python(result.to_json());
+}
+
+py::dict tune(const py::object &spec, const py::object &max_rmse, const py::object &max_abs,
+              const std::vector<std::string> &algorithms, double tolerance, int repetitions, int threads) {
+    dvr::TuneRequest request;
+    request.spec_path = path_text(spec, "spec");
+    if (max_rmse.is_none() && max_abs.is_none())
+        throw InputError("tune: give the bound: max_rmse=E and/or max_abs=E (0-1 scale)");
+    if (!max_rmse.is_none()) request.max_rmse = max_rmse.cast<double>();
+    if (!max_abs.is_none()) request.max_abs = max_abs.cast<double>();
+    request.algorithms = algorithms;
+    request.tolerance = tolerance;
+    request.repetitions = repetitions;
+    request.threads = threads;
+    dvr::check_tune_request(request);
+    dvr::TuneResult result;
+    {
+        py::gil_scoped_release release;
+        result = dvr::run_tune(request);
+    }
+    return to_python(result.to_json());
+}
+
 }  // namespace
 
 PYBIND11_MODULE(dvrcompare, m) {
@@ -431,4 +487,13 @@ PYBIND11_MODULE(dvrcompare, m) {
           py::arg("threads") = 0,
           "Which algorithm made this image: renders the spec's scene with the Table 1 simulations and the axes that "
           "distinguish them, ranked by RMSE to the image (match.json's content).");
+    m.def("study", &study, py::arg("study"), py::kw_only(), py::arg("steps") = std::vector<double>{},
+          py::arg("tolerance") = 1e-6, py::arg("repetitions") = 3, py::arg("threads") = py::none(),
+          "The speed/accuracy study of the study command: a study file (path or dict), or a spec path with "
+          "steps=[...] (the command's --steps shorthand). Returns study.json's content.");
+    m.def("tune", &tune, py::arg("spec"), py::kw_only(), py::arg("max_rmse") = py::none(),
+          py::arg("max_abs") = py::none(), py::arg("algorithms") = std::vector<std::string>{},
+          py::arg("tolerance") = 1e-6, py::arg("repetitions") = 3, py::arg("threads") = 0,
+          "The cheapest setting of the spec's algorithm (or of algorithms=[presets]) within the bound, as the tune "
+          "command finds it. Returns tune.json's content.");
 }

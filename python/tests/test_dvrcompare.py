@@ -202,3 +202,18 @@ def test_match_recovers_a_hidden_setting(tmp_path, hidden, expect):
     assert expect in nearest["label"], [c["label"] for c in found["candidates"][:4]]
     assert nearest["rmse"] == 0.0  # the same rendering, bit for bit
     assert found["candidates"][1]["rmse"] > 0.0
+
+
+def test_study_and_tune_follow_their_commands(tmp_path):
+    spec = write_json(tmp_path / "s.json", {"base": os.path.join(SOURCE, "examples", "specs", "paper_fig3.json"),
+                                            "view": {"width": 24, "height": 20},
+                                            "algorithm": {"preset": "raycast", "step": 0.2}})
+    result = dvrcompare.study(str(spec), steps=[0.2, 0.1], tolerance=1e-4, repetitions=1)
+    errors = [p["error"]["rmse"] for p in result["points"]]
+    assert len(errors) == 2 and errors[1] < errors[0]  # a finer step is nearer the reference
+    with pytest.raises(ValueError, match="give the bound"):
+        dvrcompare.tune(str(spec))
+    done = run("study", spec, "--steps", "0,0.1", "-o", tmp_path / "never")
+    with pytest.raises(ValueError) as error:
+        dvrcompare.study(str(spec), steps=[0, 0.1])
+    assert str(error.value) == done.stderr.strip().removeprefix("dvrcompare: ")
