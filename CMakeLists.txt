@@ -46,6 +46,11 @@ if(DVR_BUILD_FUZZERS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(DVR_WITH_PYTHON AND (CMAKE_BUILD_TYPE STREQUAL "Sanitize" OR DVR_BUILD_FUZZERS))
+  # A sanitized module would need the sanitizer runtime preloaded into the interpreter.
+  message(STATUS "Sanitizer or fuzzer build: the Python module is not built")
+  set(DVR_WITH_PYTHON OFF)
+endif()
 if(DVR_WITH_PYTHON)
   # Debian's interpreter, which has python3-numpy and python3-pytest (an earlier python3 on PATH, e.g.
   # pyenv's, may lack them). Give -DPython_EXECUTABLE=... to use another.
@@ -58,6 +63,11 @@ if(DVR_WITH_PYTHON)
   if(pybind11_FOUND AND Python_FOUND)
     # The libraries go into a shared module: position-independent code throughout.
     set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    # Without it GCC treats every global function of -fPIC code as interposable and inlines none of
+    # them within their translation unit; the executables would pay for the module.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      add_compile_options(-fno-semantic-interposition)
+    endif()
   else()
     message(STATUS "pybind11 or Python not found: the Python module is not built (apt-get install pybind11-dev)")
     set(DVR_WITH_PYTHON OFF)
