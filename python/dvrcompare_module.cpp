@@ -8,9 +8,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "io/foreign_image.h"
@@ -20,6 +22,7 @@
 #include "compare/study.h"
 #include "compare/study_file.h"
 #include "compare/tune.h"
+#include "compare/verify_job.h"
 #include "compare/report.h"
 #include "core/error.h"
 #include "core/spec.h"
@@ -452,6 +455,46 @@ py::dict tune(const py::object &spec, const py::object &max_rmse, const py::obje
     return to_python(result.to_json());
 }
 
+// ---- verify -------------------------------------------------------------------------------------
+
+// The dvrcompare executable that renders OSMesa's second driver: the argument, else $DVRCOMPARE_EXE,
+// else the one this module was built beside (when it is still there).
+std::string verify_executable(const py::object &given) {
+    if (!given.is_none()) return given.cast<std::string>();
+    if (const char *env = std::getenv("DVRCOMPARE_EXE"); env && *env) return env;
+#ifdef DVR_BUILT_EXECUTABLE
+    if (fs::exists(DVR_BUILT_EXECUTABLE)) return DVR_BUILT_EXECUTABLE;
+#endif
+    return {};
+}
+
+py::dict verify(const py::object &spec, const py::object &volume, const py::object &spacing, const py::object &origin,
+                const py::object &expected_differences, const py::object &dvrcompare_executable) {
+    dvr::VerifyJobOptions job;
+    if (!expected_differences.is_none()) {
+        const std::string path = expected_differences.cast<std::string>();
+        std::ifstream in(path);
+        if (!in) throw InputError(path + ": cannot read the list of expected differences");
+        std::stringstream text;
+        text << in.rdbuf();
+        job.expected_differences_text = text.str();
+        job.expected_differences_name = path;
+    }
+    job.render_executable = verify_executable(dvrcompare_executable);
+    SpecInput input = read_spec(spec, volume, spacing, origin);
+    dvr::VerifyResult result;
+    {
+        py::gil_scoped_release release;
+        result = dvr::run_verify(std::move(input.spec), input.volume, job);
+    }
+    // verify.json's content, the summary the command prints, and the two images.
+    py::dict out = to_python(result.report);
+    out["summary"] = py::cast(result.summary);
+    out["gl_image"] = image_array(std::move(result.gl));
+    out["software_image"] = image_array(std::move(result.software));
+    return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(dvrcompare, m) {
@@ -487,6 +530,15 @@ PYBIND11_MODULE(dvrcompare, m) {
           py::arg("threads") = 0,
           "Which algorithm made this image: renders the spec's scene with the Table 1 simulations and the axes that "
           "distinguish them, ranked by RMSE to the image (match.json's content).");
+    m.def("verify", &verify, py::arg("spec"), py::kw_only(), py::arg("volume") = py::none(),
+          py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0), py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0),
+          py::arg("expected_differences") = py::none(), py::arg("dvrcompare_executable") = py::none(),
+          "The GL hardware path against the software base for one spec, as the verify command runs it: "
+          "verify.json's content as a dict (passed, vertex_records, image, triangulation, framebuffer, "
+          "gallium_driver, expected_differences, unexpected, notes), plus summary (the lines the command "
+          "prints) and gl_image, software_image ((H, W, 4) float32). expected_differences: a list file in "
+          "place of the compiled-in one. dvrcompare_executable renders OSMesa's second driver in a subprocess "
+          "(default: $DVRCOMPARE_EXE, else the one built beside this module).");
     m.def("study", &study, py::arg("study"), py::kw_only(), py::arg("steps") = std::vector<double>{},
           py::arg("tolerance") = 1e-6, py::arg("repetitions") = 3, py::arg("threads") = py::none(),
           "The speed/accuracy study of the study command: a study file (path or dict), or a spec path with "

@@ -217,3 +217,27 @@ def test_study_and_tune_follow_their_commands(tmp_path):
     with pytest.raises(ValueError) as error:
         dvrcompare.study(str(spec), steps=[0, 0.1])
     assert str(error.value) == done.stderr.strip().removeprefix("dvrcompare: ")
+
+
+def test_verify_equals_the_commands_verify_json(tmp_path):
+    # Coherent projection on EGL (llvmpipe): every part (a) to (e) is measured.
+    spec = write_json(tmp_path / "cp.json", scene({"preset": "coherent_projection"}, {"generator": "ramp"},
+                                                  size=(24, 20)))
+    spec_doc = json.loads(spec.read_text())
+    spec_doc["backend"] = {"name": "gl", "context": "egl", "framebuffer": "rgba32f"}
+    spec.write_text(json.dumps(spec_doc))
+    done = run("verify", spec, "-o", tmp_path / "v")
+    assert done.returncode in (0, 1), done.stderr
+    command = json.loads((tmp_path / "v" / "verify.json").read_text())
+    module = dvrcompare.verify(str(spec))
+    # The same procedure on the same scene: the same measurements and verdicts, bit for bit (both
+    # render with the same driver in a fresh context).
+    for key in ("passed", "vertex_records", "image", "triangulation", "framebuffer", "expected_differences",
+                "unexpected", "notes"):
+        assert module[key] == command[key], key
+    assert module["gl_image"].shape == (20, 24, 4) and module["software_image"].dtype == np.float32
+    assert (done.returncode == 0) == module["passed"]
+    assert module["summary"] == [line for line in done.stdout.splitlines()
+                                 if line.startswith("(") or line.startswith("UNEXPECTED") or line.startswith("every ")]
+    with pytest.raises(ValueError, match="algorithm.preset"):
+        dvrcompare.verify(scene({"preset": "shear_warp"}, {"generator": "ramp"}))
