@@ -41,9 +41,6 @@ void write_text(const fs::path &path, const std::string &text) {
 
 std::string number(double v) { return std::isnan(v) ? "nan" : fmt::format("{:.9g}", v); }
 
-std::string rgba_columns(const glm::dvec4 &v) {
-    return fmt::format("{},{},{},{}", number(v.x), number(v.y), number(v.z), number(v.w));
-}
 
 const Layer &find_layer(const Frame &frame, const std::string &name) {
     for (const Layer &layer : frame.layers) {
@@ -53,19 +50,6 @@ const Layer &find_layer(const Frame &frame, const std::string &name) {
 }
 
 // ---- pixel probe --------------------------------------------------------------------------------
-
-std::string pixel_probe_csv(const PixelProbeResult &probe) {
-    std::string out =
-        "order,cell_i,cell_j,cell_k,t_front,t_back,steps,absolute_r,absolute_g,absolute_b,absolute_a,"
-        "additive_r,additive_g,additive_b,additive_a\n";
-    int order = 0;
-    for (const CellContribution &c : probe.contributions) {
-        out += fmt::format("{},{},{},{},{},{},{},{},{}\n", order++, c.cell.x, c.cell.y, c.cell.z,
-                           number(c.t_front), number(c.t_back), c.steps, rgba_columns(c.absolute),
-                           rgba_columns(c.additive()));
-    }
-    return out;
-}
 
 void print_pixel_probe(const PixelProbeResult &probe, const glm::vec4 &pixel) {
     fmt::print("pixel ({}, {}): {} steps in {} cells, {} contributing (front to back)\n", probe.pixel.x,
@@ -93,7 +77,7 @@ void write_pixel_probe(const fs::path &dir, const RenderResult &result, const Vo
                            {"pixel_probe", probe.to_json()},
                            {"rendered_pixel", {pixel.x, pixel.y, pixel.z, pixel.w}}};
     write_text(dir / "probe.json", json.dump(2) + "\n");
-    write_text(dir / "probe.csv", pixel_probe_csv(probe));
+    write_text(dir / "probe.csv", pixel_probe_csv({probe}));
     const ProbeGeometry geometry = probe_geometry(result.spec.view, volume, result.spec.volume.data_model);
     for (ContributionKind kind : {ContributionKind::absolute, ContributionKind::additive}) {
         for (bool frame_cells : {false, true}) {

@@ -36,6 +36,24 @@ glm::dvec4 PixelProbeResult::additive_sum() const {
     return sum;
 }
 
+std::string pixel_probe_csv(const std::vector<PixelProbeResult> &probes) {
+    const auto number = [](double v) { return std::isnan(v) ? std::string("nan") : fmt::format("{:.17g}", v); };
+    const auto rgba = [&](const glm::dvec4 &v) {
+        return fmt::format("{},{},{},{}", number(v.x), number(v.y), number(v.z), number(v.w));
+    };
+    std::string out =
+        "pixel_x,pixel_y,order,cell_i,cell_j,cell_k,t_front,t_back,steps,absolute_r,absolute_g,absolute_b,"
+        "absolute_a,additive_r,additive_g,additive_b,additive_a\n";
+    for (const PixelProbeResult &probe : probes) {
+        int order = 0;
+        for (const CellContribution &c : probe.contributions)
+            out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", probe.pixel.x, probe.pixel.y, order++, c.cell.x,
+                               c.cell.y, c.cell.z, number(c.t_front), number(c.t_back), c.steps, rgba(c.absolute),
+                               rgba(c.additive()));
+    }
+    return out;
+}
+
 nlohmann::json PixelProbeResult::to_json() const {
     nlohmann::json cells = nlohmann::json::array();
     for (const CellContribution &c : contributions) {

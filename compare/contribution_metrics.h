@@ -13,6 +13,7 @@
 #include <glm/glm.hpp>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "core/image.h"
@@ -50,6 +51,11 @@ struct PixelProbeResult {
     // Reads to_json()'s output back (e.g. from probes.json); to_json(from_json(j)) == j.
     static PixelProbeResult from_json(const nlohmann::json &json);
 };
+
+// probes.csv and probe.csv: a row per contributing cell of each probe, front to back: pixel_x,
+// pixel_y, order, cell_i, cell_j, cell_k, t_front, t_back, steps, absolute_r..a, additive_r..a
+// (numbers to 17 significant digits, so they read back exactly; nan where undefined).
+std::string pixel_probe_csv(const std::vector<PixelProbeResult> &probes);
 
 // The pixel probe for a list of pixels (all inside the image; the caller checks). Repeated pixels
 // share one record.

@@ -1,6 +1,7 @@
 #include "compare/render_job.h"
 
 #include "compare/collectors.h"
+#include "compare/contribution_metrics.h"
 #include "compare/output_directory.h"
 #include "compare/probe_layer_picture.h"
 #include "compare/colormap.h"
@@ -74,23 +75,12 @@ void write_text(const fs::path &path, const std::string &text) {
 
 std::string vec_csv(const glm::dvec4 &v) { return fmt::format("{},{},{},{}", v.x, v.y, v.z, v.w); }
 
-std::string pixel_probe_csv(const nlohmann::json &probes) {
-    std::ostringstream out;
-    out << "pixel_x,pixel_y,order,cell_i,cell_j,cell_k,t_front,t_back,absolute_r,absolute_g,absolute_b,absolute_a,"
-           "additive_r,additive_g,additive_b,additive_a\n";
-    if (!probes.contains("pixel_probe")) return out.str();
-    for (const auto &probe : probes["pixel_probe"]) {
-        int order = 0;
-        for (const auto &c : probe.value("cells", nlohmann::json::array())) {
-            auto num = [](const nlohmann::json &v) { return v.is_null() ? std::string("nan") : v.dump(); };
-            out << probe["pixel"][0] << ',' << probe["pixel"][1] << ',' << order++ << ',' << c["cell"][0] << ','
-                << c["cell"][1] << ',' << c["cell"][2] << ',' << num(c["t_front"]) << ',' << num(c["t_back"]);
-            for (const char *key : {"absolute", "additive"})
-                for (int k = 0; k < 4; ++k) out << ',' << num(c[key][k]);
-            out << '\n';
-        }
-    }
-    return out.str();
+// The pixel probes of probes.json, typed.
+std::vector<PixelProbeResult> pixel_probes(const nlohmann::json &probes) {
+    std::vector<PixelProbeResult> out;
+    if (probes.contains("pixel_probe"))
+        for (const auto &probe : probes["pixel_probe"]) out.push_back(PixelProbeResult::from_json(probe));
+    return out;
 }
 
 std::string vertex_records_csv(const std::vector<VertexRecord> &records) {
@@ -144,7 +134,7 @@ void write_render_directory(const std::string &dir, const RenderResult &result) 
         render["layers"] = layer_names;
         if (!f.probes.empty()) {
             write_text(temp / "probes.json", f.probes.dump(2) + "\n");
-            write_text(temp / "probes.csv", pixel_probe_csv(f.probes));
+            write_text(temp / "probes.csv", pixel_probe_csv(pixel_probes(f.probes)));
         }
         if (!f.vertex_records.empty()) write_text(temp / "vertex_records.csv", vertex_records_csv(f.vertex_records));
         write_text(temp / "render.json", render.dump(2) + "\n");

@@ -93,18 +93,18 @@ thumbnail() {
 probe_summary() {
   awk -F, -v te="$2" -v ch="$3" '
     FNR == 1 { next }
-    NR == FNR { if ($(8 + ch) > max_abs) max_abs = $(8 + ch); next }
+    NR == FNR { if ($(10 + ch) > max_abs) max_abs = $(10 + ch); next }
     {
-      absolute = $(8 + ch); additive = $(12 + ch); ++n
+      absolute = $(10 + ch); additive = $(14 + ch); ++n
       if (absolute == max_abs && cell_abs == "") {
-        cell_abs = "(" $2 ", " $3 ", " $4 ")"; depth_abs = $5 - te; add_abs = additive; before_abs = acc
+        cell_abs = "(" $4 ", " $5 ", " $6 ")"; depth_abs = $7 - te; add_abs = additive; before_abs = acc
       }
       if (absolute >= max_abs / 2) {
-        if (entry == "") { entry = $5 - te; before_entry = acc }
+        if (entry == "") { entry = $7 - te; before_entry = acc }
         feature += pending + additive; pending = 0
       } else if (entry != "") pending += additive
-      if (n == 1 || additive > max_add) { max_add = additive; cell_add = "(" $2 ", " $3 ", " $4 ")"; depth_add = $5 - te }
-      acc += $15; sum += additive
+      if (n == 1 || additive > max_add) { max_add = additive; cell_add = "(" $4 ", " $5 ", " $6 ")"; depth_add = $7 - te }
+      acc += $17; sum += additive
     }
     END {
       printf "%d|%s|%.1f|%.4f|%.4f|%.4f|%.1f|%.4f|%.4f|%s|%.1f|%.4f|%.4f\n", n, cell_abs, depth_abs, max_abs,

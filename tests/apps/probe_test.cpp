@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -46,6 +48,27 @@ TEST_F(ProbeCommand, PixelProbeWithChannel) {
         for (const auto &cell : cells) sum += cell["additive"][c].get<double>();
         EXPECT_NEAR(sum, probe["rendered_pixel"][c].get<double>(), 1e-5) << "channel " << c;
     }
+}
+
+std::string read_text(const fs::path &path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// One writer for both files: the probe command's probe.csv holds exactly the rows that render's
+// probes.csv holds for the same pixel (the same spec with the pixel probe in its metrics).
+TEST_F(ProbeCommand, ProbeCsvEqualsTheRendersProbesCsv) {
+    std::ofstream(dir_ / "with_probe.json") << R"({ "base": "spec.json", "metrics": { "pixel_probe": [[12, 12]] } })";
+    auto p = dvr::test::run_dvrcompare("probe '" + (dir_ / "spec.json").string() + "' --pixel 12,12 -o '" +
+                                       (dir_ / "probe").string() + "'");
+    ASSERT_EQ(p.status, 0) << p.output;
+    auto r = dvr::test::run_dvrcompare("render '" + (dir_ / "with_probe.json").string() + "' -o '" +
+                                       (dir_ / "render").string() + "'");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string from_probe = read_text(dir_ / "probe" / "probe.csv");
+    EXPECT_EQ(from_probe.rfind("pixel_x,pixel_y,order,cell_i,cell_j,cell_k,t_front,t_back,steps,", 0), 0u) << from_probe;
+    EXPECT_GT(std::count(from_probe.begin(), from_probe.end(), '\n'), 3);
+    EXPECT_EQ(from_probe, read_text(dir_ / "render" / "probes.csv"));
 }
 
 TEST_F(ProbeCommand, BadChannelIsStatus2AndWritesNothing) {
