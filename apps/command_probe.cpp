@@ -2,7 +2,7 @@
 // its metrics, prints the probe as a table and writes DIR/probe.json, DIR/probe.csv and pictures:
 // for a pixel, the contributing cells seen from the side (the paper's Fig. 5 d/e), absolute and
 // additive alpha, as SVG and PNG, framing the whole volume and (*_cells) zoomed onto the cells; for a cell,
-// its data probe (its contribution on every pixel) as EXR layers and colormapped PNGs. DIR is written whole
+// its data probe (its contribution on every pixel) as EXR layers and framed, colormapped PNGs. DIR is written whole
 // or not at all.
 #include <fmt/format.h>
 
@@ -17,6 +17,7 @@
 #include "apps/commands.h"
 #include "compare/colormap.h"
 #include "compare/contribution_metrics.h"
+#include "compare/probe_layer_picture.h"
 #include "compare/probe_picture.h"
 #include "compare/output_directory.h"
 #include "compare/probe_job.h"
@@ -76,6 +77,8 @@ void write_pixel_probe(const fs::path &dir, const RenderResult &result, const Vo
                            {"preset", to_string(result.spec.algorithm.preset)},
                            {"pixel_probe", probe.to_json()},
                            {"rendered_pixel", {pixel.x, pixel.y, pixel.z, pixel.w}}};
+    const std::string warning = no_contribution_warning(probe);  // as on stderr
+    if (!warning.empty()) json["warning"] = warning;
     write_text(dir / "probe.json", json.dump(2) + "\n");
     write_text(dir / "probe.csv", pixel_probe_csv({probe}));
     const ProbeGeometry geometry = probe_geometry(result.spec.view, volume, result.spec.volume.data_model);
@@ -145,9 +148,13 @@ void write_cell_probe(const fs::path &dir, const RenderResult &result, const Cel
     for (const char *kind : {"absolute", "additive"}) {
         const Layer &layer = find_layer(result.frame, fmt::format("data_probe{}_{}", data_index, kind));
         write_layer_exr((dir / fmt::format("data_probe_{}.exr", kind)).string(), layer);
+        // Framed by its title, warning, colour bar and viewing direction (compare/probe_layer_picture.h).
         const ValueRange range = display_range(layer, Colormap::viridis);
-        write_rgb8_png((dir / fmt::format("data_probe_{}.png", kind)).string(), layer.width, layer.height,
-                       colormap_rgb(layer, range.lo, range.hi, Colormap::viridis));
+        const auto text = data_probe_layer_text(layer.name, result.frame.probes);
+        const ProbeLayerPicture picture =
+            probe_layer_picture(layer, range.lo, range.hi, Colormap::viridis, result.spec.view, text.value());
+        write_rgb8_png((dir / fmt::format("data_probe_{}.png", kind)).string(), picture.width, picture.height,
+                       picture.rgb);
     }
 }
 

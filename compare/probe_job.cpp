@@ -36,9 +36,7 @@ ProbeResult run_probe(RenderSpec spec, const Volume &volume, std::optional<glm::
     const nlohmann::json &probes = result.render.frame.probes;
     if (pixel) {
         result.pixel = PixelProbeResult::from_json(probes.at("pixel_probe").at(pixel_index));
-        if (result.pixel->contributions.empty())
-            result.warning = fmt::format("pixel ({}, {}) has no contributing cell (its ray misses the volume or "
-                                         "sees only transparent cells)", pixel->x, pixel->y);
+        result.warning = probes.at("pixel_probe").at(pixel_index).value("warning", "");
     } else {
         result.cell = CellProbeResult::from_json(probes.at("cell_probe").at(cell_index));
         result.warning = probes.at("cell_probe").at(cell_index).value("warning", "");

@@ -71,6 +71,30 @@ TEST_F(ProbeCommand, ProbeCsvEqualsTheRendersProbesCsv) {
     EXPECT_EQ(from_probe, read_text(dir_ / "render" / "probes.csv"));
 }
 
+// The view looks at a point far from the 12^3 volume: no ray meets it. Both probes say so on stderr
+// and in probe.json, and still write their files.
+TEST_F(ProbeCommand, ProbesThatLightNothingSaySo) {
+    std::ofstream(dir_ / "away.json") << R"({ "base": "spec.json",
+      "view": { "eye": [130, 120, 140], "target": [105.5, 105.5, 105.5] } })";
+    const std::string spec = "'" + (dir_ / "away.json").string() + "'";
+    auto pixel = dvr::test::run_dvrcompare("probe " + spec + " --pixel 12,12 -o '" + (dir_ / "pixel").string() + "'");
+    ASSERT_EQ(pixel.status, 0) << pixel.output;
+    const std::string pixel_warning =
+        "pixel (12, 12) has no contributing cell (its ray misses the volume or sees only transparent cells)";
+    EXPECT_NE(pixel.output.find("dvrcompare: warning: " + pixel_warning), std::string::npos) << pixel.output;
+    EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir_ / "pixel" / "probe.json"))["warning"], pixel_warning);
+    EXPECT_TRUE(fs::exists(dir_ / "pixel" / "probe_additive_cells.png"));
+
+    auto cell = dvr::test::run_dvrcompare("probe " + spec + " --cell 1,1,1 -o '" + (dir_ / "cell").string() + "'");
+    ASSERT_EQ(cell.status, 0) << cell.output;
+    const std::string cell_warning =
+        "cell (1, 1, 1) lights no pixel of the image (it is transparent, hidden or outside the view)";
+    EXPECT_NE(cell.output.find("dvrcompare: warning: " + cell_warning), std::string::npos) << cell.output;
+    EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir_ / "cell" / "probe.json"))["warning"], cell_warning);
+    for (const char *name : {"data_probe_absolute.exr", "data_probe_absolute.png", "data_probe_additive.png"})
+        EXPECT_TRUE(fs::exists(dir_ / "cell" / name)) << name;
+}
+
 TEST_F(ProbeCommand, BadChannelIsStatus2AndWritesNothing) {
     auto r = dvr::test::run_dvrcompare("probe '" + (dir_ / "spec.json").string() + "' --pixel 12,12 --channel q -o '" +
                                        (dir_ / "out").string() + "'");
