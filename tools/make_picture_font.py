@@ -2,9 +2,10 @@
 """Writes compare/picture_font_data.h: the glyph coverage of the pictures' one font.
 
 Each glyph of printable ASCII and a few symbols is rendered with oiiotool (OpenImageIO's command-line
-tool, from openimageio-tools) from DejaVu Sans Mono at 13 pixels into an 8 x 16 cell, baseline at row
-12, and stored as 8-bit coverage. The pictures then carry text without a font file or a font library
-at run time. DejaVu fonts: Bitstream Vera Fonts Copyright (c) 2003 Bitstream, Inc.; DejaVu changes are
+tool, from openimageio-tools) from DejaVu Sans Mono (fonts-dejavu-core, needed only to run this
+script) at 13 pixels into an 8 x 16 cell, baseline at row 12, and stored as 8-bit coverage. The
+pictures then carry text without a font file or a font library at run time. --wildcardoff keeps
+oiiotool from reading '#' and '@' as frame-number wildcards. DejaVu fonts: Bitstream Vera Fonts Copyright (c) 2003 Bitstream, Inc.; DejaVu changes are
 in the public domain. Run from the repository root: python3 tools/make_picture_font.py
 """
 import pathlib
