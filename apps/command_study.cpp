@@ -51,7 +51,8 @@ int study(const StudyOptions &options) {
             throw_input_error("--peers", "\"{}\" is not a file", options.peers);
         file.peers_file = fs::absolute(options.peers).string();
     }
-    check_output_directory(options.output_dir, "study.json", "study");
+    // Checked and locked before the renderings, not after: a second study into DIR fails at once.
+    const OutputDirectoryLock lock(options.output_dir, "study.json", "study");
 
     // A bar with the point being rendered and the time left, on a terminal only (core/progress.h).
     Progress progress("study");

@@ -26,7 +26,8 @@ int tune(const TuneOptions &options) {
     request.repetitions = options.repetitions;
     request.threads = options.threads;
     check_tune_request(request);
-    check_output_directory(options.output_dir, "tune.json", "tune");
+    // Checked and locked before the renderings, not after: a second tune into DIR fails at once.
+    const OutputDirectoryLock lock(options.output_dir, "tune.json", "tune");
     // The number of candidates is not known ahead: the bar shows what is rendered (core/progress.h).
     Progress progress("tune");
     std::unique_ptr<Progress::Phase> phase;

@@ -148,6 +148,45 @@ TEST(Faults, TwoRendersIntoOneDirectoryOneWinsWholeTheOtherFails) {
     }
 }
 
+// Every command that writes a directory takes its lock before it renders anything, so a second
+// writer fails at once instead of after minutes of work. The lock is held here by this process, and
+// the scene asks for far more work than the cost guard's budget: a command that checked the lock only
+// when writing would stop at the guard, before any rendering, with the guard's message instead.
+TEST(Faults, EveryCommandTakesTheLockBeforeRendering) {
+    const fs::path dir = fs::path(DVR_BINARY_DIR) / "faults_test" / "lock_first";
+    fs::remove_all(dir);
+    fs::create_directories(dir / "specs");
+    const fs::path spec = dir / "specs" / "huge.json";
+    std::ofstream(spec) << R"({ "volume": { "generator": "molecule", "size": [16, 16, 16] },
+      "transfer_function": { "points": [[-2, 0.1, 0.2, 1, 0.5], [2, 1, 0.2, 0.1, 0.5]] },
+      "view": { "eye": [40, 30, -25], "target": [7.5, 7.5, 7.5], "width": 64, "height": 64 },
+      "algorithm": { "preset": "raycast", "step": 1e-7 } })";
+    std::ofstream(dir / "specs" / "study.json")
+        << R"({ "scene": "huge.json", "variants": [ { "preset": "raycast", "grid": { "step": [2e-7, 1e-7] } } ] })";
+    const dvr::test::CommandResult guard = dvr::test::run_dvrcompare("render '" + spec.string() + "' -o '" +
+                                                                     (dir / "unlocked").string() + "'");
+    ASSERT_EQ(guard.status, 2) << guard.output;
+    ASSERT_EQ(guard.output.find("another process"), std::string::npos) << "the scene must trip the guard: " << guard.output;
+
+    const fs::path out = dir / "out";
+    const int fd = open((dir / ".out.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+    const std::string s = "'" + spec.string() + "'", o = " -o '" + out.string() + "'";
+    for (const std::string &command :
+         {"render " + s + o, "compare " + s + " " + s + o, "probe " + s + " --pixel 3,3" + o,
+          "study '" + (dir / "specs" / "study.json").string() + "'" + o, "tune " + s + " --max-rmse 0.01" + o,
+          "verify " + s + o}) {
+        const dvr::test::CommandResult r = dvr::test::run_dvrcompare(command);
+        EXPECT_EQ(r.status, 2) << command << "\n" << r.output;
+        EXPECT_NE(r.output.find(out.string() + ": another process is writing this directory"), std::string::npos)
+            << command << "\n" << r.output;
+        EXPECT_FALSE(fs::exists(out)) << command;
+    }
+    flock(fd, LOCK_UN);
+    close(fd);
+}
+
 TEST(Faults, ARenderKilledAtAnyPointLeavesTheTargetWhole) {
     const fs::path dir = fs::path(DVR_BINARY_DIR) / "faults_killed";
     fs::remove_all(dir);
