@@ -16,6 +16,68 @@ BrickGrid::BrickGrid(const Volume &volume, Margin margin, int brick_shift)
     transparent_.assign(n, 0);
 }
 
+namespace {
+// A scalar range with NaN kept apart (a brick with a NaN is never transparent).
+struct Range {
+    float lo = INFINITY, hi = -INFINITY;
+    bool nan = false;
+    void add(float f) {
+        if (std::isnan(f)) {
+            nan = true;
+            return;
+        }
+        lo = std::min(lo, f);
+        hi = std::max(hi, f);
+    }
+    void add(const Range &r) {
+        lo = std::min(lo, r.lo);
+        hi = std::max(hi, r.hi);
+        nan = nan || r.nan;
+    }
+};
+}  // namespace
+
+void BrickGrid::compute_by_range(const TransferFunction &tf) {
+    const Volume &v = *volume_;
+    const glm::ivec3 cells = v.cell_dims(), points = v.dims;
+    const int m = margin_.points, B = brick_cells();
+    auto first = [&](int b) { return std::max(b * B - m, 0); };
+    auto last = [&](int b, int n) { return std::min(std::min((b + 1) * B, n) + m, n); };
+    const glm::ivec3 n = bricks_;
+    // Along x, then y, per plane of points: the range of each (brick column, point plane).
+    std::vector<Range> by_plane(static_cast<std::size_t>(points.z) * n.y * n.x);
+    std::vector<Range> row(static_cast<std::size_t>(points.y) * n.x);
+    for (int k = 0; k < points.z; ++k) {
+        for (int j = 0; j < points.y; ++j)
+            for (int bi = 0; bi < n.x; ++bi) {
+                Range r;
+                for (int i = first(bi), i1 = last(bi, cells.x); i <= i1; ++i) r.add(v.at(i, j, k));
+                row[static_cast<std::size_t>(j) * n.x + bi] = r;
+            }
+        for (int bj = 0; bj < n.y; ++bj)
+            for (int bi = 0; bi < n.x; ++bi) {
+                Range r;
+                for (int j = first(bj), j1 = last(bj, cells.y); j <= j1; ++j)
+                    r.add(row[static_cast<std::size_t>(j) * n.x + bi]);
+                by_plane[(static_cast<std::size_t>(k) * n.y + bj) * n.x + bi] = r;
+            }
+    }
+    for (int bk = 0; bk < n.z; ++bk)
+        for (int bj = 0; bj < n.y; ++bj)
+            for (int bi = 0; bi < n.x; ++bi) {
+                Range r;
+                for (int k = first(bk), k1 = last(bk, cells.z); k <= k1; ++k)
+                    r.add(by_plane[(static_cast<std::size_t>(k) * n.y + bj) * n.x + bi]);
+                bool transparent = false;
+                if (!r.nan && r.lo <= r.hi) {
+                    const double widen = margin_.value * std::max(std::abs(double(r.lo)), std::abs(double(r.hi))) +
+                                         (margin_.value > 0 ? 1e-30 : 0);
+                    transparent = tf.transparent_over(r.lo - widen, r.hi + widen);
+                }
+                transparent_[brick_index(bi, bj, bk)] = transparent;
+            }
+}
+
 void BrickGrid::compute_slab(int bk, const TransferFunction &tf, Interpolation interpolation) {
     const Volume &v = *volume_;
     const glm::ivec3 cells = v.cell_dims();

@@ -44,6 +44,12 @@ class BrickGrid {
     // grid point of the brick classifies to opacity 0. A brick with a NaN is never transparent
     // (the per-cell test decides there).
     void compute_slab(int bk, const TransferFunction &tf, Interpolation interpolation);
+    // Decides every brick by its grid points' range alone (with the margin), under either
+    // interpolation: the minimum and maximum taken axis by axis (each point read about
+    // (B + 1 + 2 margin) / B times instead of that cubed over B^3). Under colour interpolation the
+    // range test is the stricter one (points in two separate zero intervals leave the brick
+    // undecided), so a brick marked transparent is one compute_slab would mark too.
+    void compute_by_range(const TransferFunction &tf);
     int slabs() const { return bricks_.z; }
 
     glm::ivec3 bricks() const { return bricks_; }

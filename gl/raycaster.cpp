@@ -5,8 +5,6 @@
 #include <shaders/shader_sources.h>
 
 #include <fmt/format.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <optional>
 #include <string>
@@ -65,10 +63,7 @@ Occupancy classify_occupancy(const RenderSpec &spec, const Volume &volume, long 
     };
     while (bytes(shift) > max_bytes) ++shift;
     Occupancy o{shift, BrickGrid(volume, BrickGrid::Margin{1, kOccupancyValueMargin}, shift), {}, 0};
-    tbb::parallel_for(tbb::blocked_range<int>(0, o.grid.slabs()), [&](const tbb::blocked_range<int> &r) {
-        for (int bk = r.begin(); bk < r.end(); ++bk)
-            o.grid.compute_slab(bk, spec.transfer_function, spec.algorithm.interpolation);
-    });
+    o.grid.compute_by_range(spec.transfer_function);
     const std::vector<std::uint8_t> &t = o.grid.transparent();
     o.bits.assign((t.size() + 127) / 128 * 4, 0u);
     for (std::size_t i = 0; i < t.size(); ++i)

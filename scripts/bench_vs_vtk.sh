@@ -3,28 +3,56 @@
 # seen from the top and the molecule, each setting's median render time, spread (max - min) and RMSE
 # (0-255 scale) against the converged reference (`dvrcompare study --steps`), with VTK 9.1's
 # fixed-point and GPU ray cast mappers beside them when python3-vtk9, xvfb and xauth are installed
-# (scripts/vtk/vtk_peers.sh), and the ratio of target 1: the fastest software setting within
-# 0.1/255 over VTK fixed-point's time (<= 1 is the target).
-# Usage: scripts/bench_vs_vtk.sh [BUILD_DIR] [REPETITIONS]   (environment STEPS, default 1,0.5,0.25,0.125)
+# (scripts/vtk/vtk_peers.sh), and the ratios of the two targets: the fastest software setting within
+# 0.1/255 over VTK fixed-point's time (<= 1 is the target), and the fastest GL ray caster setting
+# at or under VTK GPU's error over VTK GPU's time (<= 0.5 is the target). The GL ray caster runs at
+# each of GL_STEPS with empty-space skipping off and on, and with early termination at 1 - 1/255
+# (VTK GPU's threshold; the image then stays within 1/255 per channel of the full composite).
+# Usage: scripts/bench_vs_vtk.sh [BUILD_DIR] [REPETITIONS]
+#   (environment STEPS, default 1,0.5,0.25,0.125; GL_STEPS, default 0.5; SPECS, default the three)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 repetitions=${2:-3}
 steps=${STEPS:-1,0.5,0.25,0.125}
+gl_steps=${GL_STEPS:-0.5}
+specs=${SPECS:-examples/specs/stent_bench.json examples/specs/mri_head_top.json examples/specs/imide_raycast.json}
+have_gl=0
+if "$build/apps/dvrcompare" schema spec | grep -q empty_space_skipping; then have_gl=1; fi
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 have_vtk=0
 if /usr/bin/python3 -c "import vtk" 2>/dev/null && command -v xvfb-run >/dev/null; then have_vtk=1; fi
 echo "load average $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores; VTK: $([ $have_vtk = 1 ] && echo yes || echo 'not installed (python3-vtk9 xvfb xauth)')"
-for spec in examples/specs/stent_bench.json examples/specs/mri_head_top.json examples/specs/imide_raycast.json; do
+for spec in $specs; do
     name=$(basename "$spec" .json)
     peers=()
     if [ $have_vtk = 1 ]; then
         scripts/vtk/vtk_peers.sh "$spec" "$out/$name/vtk" "$repetitions" "$build" >/dev/null
         peers=(--peers "$out/$name/vtk/peers.json")
     fi
-    "$build/apps/dvrcompare" study "$spec" --steps "$steps" --repetitions "$repetitions" \
-        -o "$out/$name/study" "${peers[@]}" >/dev/null 2>&1
+    # The study file: the spec's own algorithm at STEPS on the software base, and the GL ray caster.
+    mkdir -p "$out/$name"
+    /usr/bin/python3 - "$spec" "$steps" "$gl_steps" "$repetitions" "$have_gl" > "$out/$name/study_file.json" <<'PY'
+import json, os, sys
+spec, steps, gl_steps, repetitions, have_gl = sys.argv[1:]
+steps = [float(s) for s in steps.split(",")]
+gl_steps = [float(s) for s in gl_steps.split(",")]
+algorithm = json.load(open(spec)).get("algorithm", {})
+preset = algorithm.pop("preset", "raycast")
+algorithm.pop("step", None)
+variants = [{"preset": preset, "grid": {"step": steps}}]
+if algorithm: variants[0]["algorithm"] = algorithm
+if have_gl == "1" and preset == "raycast":
+    variants.append({"name": "raycast gl", "preset": "raycast", "algorithm": dict(algorithm), "backend": "gl",
+                     "grid": {"step": gl_steps, "empty_space_skipping": [False, True]}})
+    variants.append({"name": "raycast gl, early termination 1 - 1/255", "preset": "raycast",
+                     "algorithm": dict(algorithm, early_termination=1 - 1 / 255), "backend": "gl",
+                     "grid": {"step": gl_steps}})
+print(json.dumps({"scene": os.path.abspath(spec), "reference": {"tolerance": 1e-6},
+                  "repetitions": int(repetitions), "threads": 0, "variants": variants}, indent=2))
+PY
+    "$build/apps/dvrcompare" study "$out/$name/study_file.json" -o "$out/$name/study" "${peers[@]}" >/dev/null 2>&1
     /usr/bin/python3 - "$spec" "$out/$name/study/study.json" <<'PY'
 import json, sys
 spec, path = sys.argv[1], sys.argv[2]
@@ -34,7 +62,8 @@ print(f"  {'renderer':44s} {'median s':>9s} {'spread s':>9s} {'RMSE/255':>9s}")
 rows = []
 for p in d["points"]:
     t = p["render_seconds"]
-    rows.append((p["label"], t["median"], t["max"] - t["min"], p["error"]["rmse_255"], "software"))
+    kind = "gl" if "gl" in p["label"] else "software"
+    rows.append((p["label"], t["median"], t["max"] - t["min"], p["error"]["rmse_255"], kind))
 for p in d.get("peers", []):
     t = p["render_seconds"]
     kind = "fixed_point" if "fixed-point" in p["name"] else "gpu" if "GPU" in p["name"] else "peer"
@@ -51,5 +80,16 @@ elif not good:
     print("  target 1: no setting of these steps within 0.1/255")
 else:
     print("  target 1: VTK not measured")
+gpu = [r for r in rows if r[4] == "gpu"]
+gl = [r for r in rows if r[4] == "gl"]
+if gpu and gl:
+    fair = [r for r in gl if r[3] <= gpu[0][3]]
+    if fair:
+        best = min(fair, key=lambda r: r[1])
+        print(f"  target 2: fastest GL ray caster setting at or under VTK GPU's error ({best[0]}, {best[1]:.3f} s "
+              f"at {best[3]:.2f}/255) / VTK GPU ({gpu[0][1]:.3f} s at {gpu[0][3]:.2f}/255) = "
+              f"{best[1] / gpu[0][1]:.2f} (target <= 0.5)")
+    else:
+        print("  target 2: no GL setting at or under VTK GPU's error")
 PY
 done

@@ -74,5 +74,47 @@ TEST(BrickGrid, TransparentBricksHoldOnlyTransparentCells) {
     }
 }
 
+// With a margin and other brick sizes (the GL ray caster's occupancy grid): the range computed
+// axis by axis marks exactly the bricks that compute_slab marks under data interpolation, and
+// under colour interpolation a subset of them; every marked brick's grown point box is
+// transparent point by point, so a sample whose footprint rounds one point beyond the brick is
+// transparent too (a NaN would fail that: the NaN's brick stays unmarked).
+TEST(BrickGrid, RangeByAxesMatchesThePerBrickTestWithMargins) {
+    Volume volume = sparse_volume();
+    volume.values[volume.index(2, 27, 2)] = std::numeric_limits<float>::quiet_NaN();
+    const TransferFunction tf = transfer_function();
+    for (int shift : {1, 2, 3})
+        for (int margin : {0, 1}) {
+            const BrickGrid::Margin m{margin, margin ? 1e-5 : 0.0};
+            BrickGrid by_range(volume, m, shift);
+            by_range.compute_by_range(tf);
+            int marked = 0;
+            for (Interpolation interpolation : {Interpolation::data, Interpolation::color}) {
+                BrickGrid by_slab(volume, m, shift);
+                for (int bk = 0; bk < by_slab.slabs(); ++bk) by_slab.compute_slab(bk, tf, interpolation);
+                for (std::size_t b = 0; b < by_range.transparent().size(); ++b) {
+                    if (interpolation == Interpolation::data)
+                        EXPECT_EQ(by_range.transparent()[b], by_slab.transparent()[b]) << "shift " << shift << " brick " << b;
+                    else if (by_range.transparent()[b])
+                        EXPECT_TRUE(by_slab.transparent()[b]) << "shift " << shift << " brick " << b;
+                }
+            }
+            const int B = 1 << shift;
+            const glm::ivec3 n = by_range.bricks(), cells = volume.cell_dims();
+            for (int bk = 0; bk < n.z; ++bk)
+                for (int bj = 0; bj < n.y; ++bj)
+                    for (int bi = 0; bi < n.x; ++bi) {
+                        if (!by_range.transparent()[(static_cast<std::size_t>(bk) * n.y + bj) * n.x + bi]) continue;
+                        ++marked;
+                        for (int k = std::max(bk * B - margin, 0); k <= std::min(std::min((bk + 1) * B, cells.z) + margin, cells.z); ++k)
+                            for (int j = std::max(bj * B - margin, 0); j <= std::min(std::min((bj + 1) * B, cells.y) + margin, cells.y); ++j)
+                                for (int i = std::max(bi * B - margin, 0); i <= std::min(std::min((bi + 1) * B, cells.x) + margin, cells.x); ++i)
+                                    ASSERT_EQ(tf.evaluate(volume.at(i, j, k)).a, 0.0f) << i << "," << j << "," << k;
+                    }
+            EXPECT_FALSE(by_range.transparent_cell(2, 26, 2));
+            EXPECT_GT(marked, 0) << "shift " << shift;
+        }
+}
+
 }  // namespace
 }  // namespace dvr
