@@ -277,6 +277,29 @@ TEST(Extremes, Float32AgainstFloat64AccumulationOver1e5Steps) {
     std::printf("float32 - float64 over %.0f steps: %.3g (bound %.3g)\n", n, difference, n * std::ldexp(1.0, -24));
 }
 
+TEST(Extremes, EarlyTerminationStaysWithinOneMinusTheThreshold) {
+    // Once a pixel's opacity reaches tau, the rest of its fragments add at most (1 - a_acc) times
+    // the largest colour (<= 1: the spec keeps colours in [0, 1]) to a channel, so the image
+    // differs from the full composite by at most 1 - tau; 1e-6 covers the float rounding of the
+    // remaining sum. Every preset with a per-pixel accumulation; and the bound is not vacuous.
+    Volume volume = test::random_volume({9, 8, 10}, {1.0, 0.8, 1.3}, {-1.0, 0.5, 2.0}, 11);
+    for (Preset preset : {Preset::raycast, Preset::raycast_cellface, Preset::volume_texture, Preset::shear_warp,
+                          Preset::splatting}) {
+        RenderSpec spec = preset_spec(preset, volume, test::ramp_tf(), kOblique);
+        const Frame plain = render_software(spec, volume);
+        for (double tau : {0.3, 0.6}) {
+            spec.algorithm.early_termination = tau;
+            const Frame stopped = render_software(spec, volume);
+            double worst = 0;
+            for (size_t n = 0; n < plain.image.pixels.size(); ++n)
+                for (int c = 0; c < 4; ++c)
+                    worst = std::max(worst, double(std::abs(plain.image.pixels[n][c] - stopped.image.pixels[n][c])));
+            EXPECT_LE(worst, 1.0 - tau + 1e-6) << to_string(preset) << " tau " << tau;
+            EXPECT_GT(worst, 0.0) << to_string(preset) << " tau " << tau;
+        }
+    }
+}
+
 TEST(Extremes, EarlyTerminationAtExactlyOne) {
     // early_termination 1 stops a pixel only once alpha is exactly 1: with opacities below 1 the
     // image is the same bits as without; with opacity 1 every covered pixel stops after its first
