@@ -18,7 +18,8 @@ steps=${STEPS:-1,0.5,0.25,0.125}
 gl_steps=${GL_STEPS:-0.5}
 specs=${SPECS:-examples/specs/stent_bench.json examples/specs/mri_head_top.json examples/specs/imide_raycast.json}
 have_gl=0
-if "$build/apps/dvrcompare" schema spec | grep -q empty_space_skipping; then have_gl=1; fi
+# (grep reads the whole schema: with -q it could stop early and fail the pipe under pipefail)
+if "$build/apps/dvrcompare" schema spec 2>/dev/null | grep empty_space_skipping >/dev/null; then have_gl=1; fi
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 have_vtk=0
