@@ -68,6 +68,7 @@ Side load_side(const std::string &path, int threads, const ForeignImageConventio
             throw_input_error(path, "is a directory but not a render directory (no render.json)");
         side.rendered = true;
         side.result = render_spec_file(path, threads);
+        print_spec_warnings(side.result->spec.warnings);
         side.resolved = side.result->resolved;
         side.frame = side.result->frame;
     }

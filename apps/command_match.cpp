@@ -31,6 +31,7 @@ int match(const MatchCommandOptions &options) {
     const OutputDirectoryLock lock(options.output_dir, "match.json", "match");
     ForeignImage image = read_foreign_image(options.image, conventions);
     const RenderSpec spec = parse_spec_file(options.spec);
+    print_spec_warnings(spec.warnings);
     const Volume volume = load_volume(spec.volume);
     MatchOptions match_options;
     match_options.background = conventions.background;

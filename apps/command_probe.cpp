@@ -205,6 +205,7 @@ int probe(const ProbeOptions &options) {
     // Checked and locked before the rendering, not after: a second writer fails at once.
     const OutputDirectoryLock lock(options.output_dir, "probe.json", "probe");
     const RenderSpec spec = parse_spec_file(options.spec);
+    print_spec_warnings(spec.warnings);
     const Volume volume = load_volume(spec.volume);
     std::optional<glm::ivec2> pixel;
     std::optional<glm::ivec3> cell;

@@ -21,6 +21,7 @@ int render(const RenderOptions &options) {
     // Checked and locked before the rendering: a second render into the same directory fails at once.
     const OutputDirectoryLock lock(options.output_dir, "render.json", "render");
     RenderSpec spec = parse_spec_file(options.spec);
+    print_spec_warnings(spec.warnings);
     const Volume volume = load_volume(spec.volume);
     const auto loaded = clock::now();
     RenderResult result = render_spec(std::move(spec), volume, options.threads);

@@ -46,6 +46,7 @@ int study(const StudyOptions &options) {
         file = parse_study_file(options.file);
         if (options.threads) file.threads = *options.threads;
     }
+    print_spec_warnings(file.scene_warnings);
     if (!options.peers.empty()) {
         if (!std::filesystem::is_regular_file(options.peers))
             throw_input_error("--peers", "\"{}\" is not a file", options.peers);

@@ -5,6 +5,7 @@
 #include "compare/tune.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/spec.h"
 
 #include <fmt/format.h>
 
@@ -26,6 +27,7 @@ int tune(const TuneOptions &options) {
     request.repetitions = options.repetitions;
     request.threads = options.threads;
     check_tune_request(request);
+    print_spec_warnings(parse_spec_file(options.spec).warnings);
     // Checked and locked before the renderings, not after: a second tune into DIR fails at once.
     const OutputDirectoryLock lock(options.output_dir, "tune.json", "tune");
     // The number of candidates is not known ahead: the bar shows what is rendered (core/progress.h).

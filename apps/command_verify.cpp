@@ -34,6 +34,7 @@ int verify(const VerifyOptions &options) {
     // OSMesa loads one driver per process: the other is rendered by this program in a subprocess.
     job.render_executable = fs::read_symlink("/proc/self/exe").string();
     RenderSpec spec = parse_spec_file(options.spec);
+    print_spec_warnings(spec.warnings);
     const Volume volume = load_volume(spec.volume);
     const VerifyResult result = run_verify(std::move(spec), volume, job);
     write_directory_atomically(options.output_dir, "verify.json", "verify",

@@ -8,6 +8,10 @@
 
 namespace dvr::cli {
 
+// Prints each warning of a parsed spec (RenderSpec::warnings) on stderr as "dvrcompare: warning: ...",
+// each line once per process however many specs repeat it (apps/spec_warnings.cpp).
+void print_spec_warnings(const std::vector<std::string> &warnings);
+
 struct RenderOptions {
     std::string spec;
     std::string output_dir;

@@ -157,7 +157,7 @@ StudyFile parse_resolved(const SpecDocument &document, const std::string &direct
         top.fail_type("scene", "a spec file name or a spec object");
     }
     // The scene must be a valid spec on its own (its messages name its file).
-    (void)parse_spec(study.scene, study.scene_where, study.scene_directory);
+    study.scene_warnings = parse_spec(study.scene, study.scene_where, study.scene_directory).warnings;
 
     KeyReader ref = top.object("reference", study_description().root.member("reference").member_names());
     ref.check_unknown();

@@ -42,6 +42,7 @@ struct StudyFile {
     std::string scene_where;     // where the scene came from (its spec file, or "<study>: scene")
     std::string scene_directory;
     nlohmann::json scene;        // the scene's spec document, `base` resolved, paths absolute
+    std::vector<std::string> scene_warnings;  // the scene's keys that do not apply (RenderSpec::warnings)
     StudyReferenceSettings reference;
     int warmup = 1;              // untimed renders before the timed ones, per point
     int repetitions = 3;         // timed renders per point

@@ -385,6 +385,11 @@ std::string meaning_text(const KeyDescription &key) {
     std::string out = key.meaning;
     for (const AppliesWhen &when : key.applies_when) out += " Only with " + when.text + ".";
     for (const std::string &other : key.excluded_by) out += " Not with " + code(other) + ".";
+    if (!key.used_only_when.empty()) {
+        std::string cases;
+        for (const UsedOnlyWhen &when : key.used_only_when) cases += (cases.empty() ? "" : " and ") + when.text;
+        out += " Used only with " + cases + "; elsewhere a value other than the default is ignored, with a warning.";
+    }
     if (!key.exactly_one_of.empty()) {
         std::string names;
         for (const std::string &n : key.exactly_one_of) names += (names.empty() ? "" : " or ") + code(n);

@@ -61,6 +61,17 @@ struct AppliesWhen {
     std::string text;
 };
 
+// A key that does something only when another key of the document (a dotted path from the root, read
+// at its resolved value) holds one of `values`, e.g. view.extent only with view.projection
+// orthographic. Elsewhere it is accepted (a resolved document lists every key) but ignored: given
+// with a value other than its default, the reader warns. `text` names the case in words ("an
+// orthographic view").
+struct UsedOnlyWhen {
+    std::string key;
+    std::vector<std::string> values;
+    std::string text;
+};
+
 struct KeyDescription {
     std::string name;
     KeyType type = KeyType::object;
@@ -74,6 +85,7 @@ struct KeyDescription {
     bool required = false;             // in a complete document (the file or one of its bases)
     std::vector<AppliesWhen> applies_when;  // all must hold (empty: always applies)
     std::vector<std::string> excluded_by;   // siblings whose presence makes this key an error
+    std::vector<UsedOnlyWhen> used_only_when;  // all must hold for the key to be used (empty: always)
     std::string shorthand;   // object: may also be given as a string, the value of this member
     std::string grammar;     // string: the grammar its text follows, for the reference page
     std::vector<KeyDescription> members;  // object, object_list

@@ -641,7 +641,7 @@ MetricsSpec parse_metrics(const KeyReader &top) {
     return m;
 }
 
-RenderSpec parse_document(const SpecDocument &document, const std::string &base_directory) {
+RenderSpec parse_keys(const SpecDocument &document, const std::string &base_directory) {
     KeyReader top(document.json, "", document.origins, spec_description().root.member_names());
     top.check_unknown();
     RenderSpec spec;
@@ -653,6 +653,68 @@ RenderSpec parse_document(const SpecDocument &document, const std::string &base_
     spec.view = parse_view(top);
     spec.backend = parse_backend(top);
     spec.metrics = parse_metrics(top);
+    return spec;
+}
+
+// The value at a dotted key path ("view.projection"), or nullptr.
+const json *at_path(const json &document, const std::string &dotted) {
+    const json *at = &document;
+    for (std::size_t start = 0;;) {
+        std::size_t dot = dotted.find('.', start);
+        std::string part = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (!at->is_object() || !at->contains(part)) return nullptr;
+        at = &(*at)[part];
+        if (dot == std::string::npos) return at;
+        start = dot + 1;
+    }
+}
+
+// A key the document gives, away from its default, where the spec does not use it
+// (KeyDescription::used_only_when), and the warning that says so.
+struct IgnoredKey {
+    std::string object, key, warning;
+};
+
+std::vector<IgnoredKey> ignored_keys(const SpecDocument &document, const RenderSpec &spec) {
+    const json resolved = to_json(spec);  // what decides whether a key is used, at its resolved value
+    std::vector<IgnoredKey> ignored;
+    for (const KeyDescription &object : spec_description().root.members) {
+        auto given = document.json.find(object.name);
+        if (given == document.json.end() || !given->is_object()) continue;
+        for (const KeyDescription &k : object.members) {
+            auto value = given->find(k.name);
+            if (k.used_only_when.empty() || value == given->end() || value->is_null() || *value == k.default_value)
+                continue;
+            for (const UsedOnlyWhen &when : k.used_only_when) {
+                const json *decides = at_path(resolved, when.key);
+                std::string held = decides && decides->is_string() ? decides->get<std::string>() : "";
+                if (contains(when.values, held)) continue;
+                std::string text = when.text;
+                text.erase(std::remove(text.begin(), text.end(), '`'), text.end());
+                const std::string path = object.name + "." + k.name;
+                ignored.push_back(IgnoredKey{
+                    object.name, k.name,
+                    fmt::format("{}: {} ({}) does not apply with {} {} (it is used only with {}); it is ignored",
+                                document.origins.file_of(path), path, describe_value(*value), when.key, held,
+                                text)});
+                break;
+            }
+        }
+    }
+    return ignored;
+}
+
+// Parses the document, warning of the keys it gives where they are not used. Those keys are read
+// at their defaults, so the resolved spec names what the rendering uses and reads back without
+// warnings.
+RenderSpec parse_document(const SpecDocument &document, const std::string &base_directory) {
+    RenderSpec spec = parse_keys(document, base_directory);
+    std::vector<IgnoredKey> ignored = ignored_keys(document, spec);
+    if (ignored.empty()) return spec;
+    SpecDocument used = document;
+    for (const IgnoredKey &i : ignored) used.json[i.object].erase(i.key);
+    spec = parse_keys(used, base_directory);
+    for (IgnoredKey &i : ignored) spec.warnings.push_back(std::move(i.warning));
     return spec;
 }
 
@@ -798,7 +860,9 @@ json to_json(const RenderSpec &spec) {
                  {"up", array_of(v.up)},
                  {"width", v.width},
                  {"height", v.height},
-                 {"extent", zero_as_null(v.extent)},
+                 // A perspective view does not use extent: null, so the resolved spec reads back
+                 // without a warning that it is ignored.
+                 {"extent", v.projection == Projection::perspective ? json(nullptr) : zero_as_null(v.extent)},
                  {"fov_y", v.fov_y_degrees},
                  {"pixel_center", v.pixel_center}};
 

@@ -146,6 +146,11 @@ struct RenderSpec {
     AlgorithmSpec algorithm;
     BackendSpec backend;
     MetricsSpec metrics;
+    // Keys the spec file gave away from their defaults where they do nothing (view.extent with a
+    // perspective view, ...: docs/spec.md says where each is used), one line each naming the file, the
+    // key, its value and why; they are ignored (held at their defaults here), and the commands print
+    // these lines on stderr. Not part of the resolved spec.
+    std::vector<std::string> warnings;
 };
 
 // The inverse of to_string, for every enum above and DataModel, Projection: the value named `text`.
@@ -162,7 +167,7 @@ DataModel preset_data_model(Preset preset);
 AlgorithmSpec preset_defaults(Preset preset);
 
 // Reads, merges `base` chains, validates and resolves a spec file. Throws InputError naming the
-// file and key. Values that depend on the volume (default extent and step) are resolved by
+// file and key; records a warning for each key given where it is not used (RenderSpec::warnings). Values that depend on the volume (default extent and step) are resolved by
 // resolve_with_volume once the volume is loaded.
 RenderSpec parse_spec_file(const std::string &path);
 // The same from an in-memory JSON document; relative paths resolve against base_directory.

@@ -62,6 +62,26 @@ KeyDescription rows(std::string name, std::vector<RowColumn> columns, std::strin
     return k;
 }
 
+// The key is used only when the spec's `key` holds one of `values` (core/document_description.h).
+KeyDescription used_only_when(KeyDescription k, std::string key, std::vector<std::string> values, std::string text) {
+    k.used_only_when.push_back(UsedOnlyWhen{std::move(key), std::move(values), std::move(text)});
+    return k;
+}
+
+KeyDescription only_orthographic(KeyDescription k) {
+    return used_only_when(std::move(k), "view.projection", {"orthographic"}, "an orthographic view");
+}
+KeyDescription only_perspective(KeyDescription k) {
+    return used_only_when(std::move(k), "view.projection", {"perspective"}, "a perspective view");
+}
+KeyDescription only_preset(KeyDescription k, Preset preset) {
+    return used_only_when(std::move(k), "algorithm.preset", {to_string(preset)},
+                          "preset `" + std::string(to_string(preset)) + "`");
+}
+KeyDescription only_gl(KeyDescription k) {
+    return used_only_when(std::move(k), "backend.name", {"gl"}, "backend `gl`");
+}
+
 RowColumn index_column(std::string name) { return RowColumn{std::move(name), NumberRange::at_least(0), true}; }
 
 AppliesWhen to_generators(std::vector<std::string> generators) {
@@ -226,16 +246,18 @@ KeyDescription view_description() {
                    NumberRange::between(1, 16384, "pixels")),
         with_range(with_default(key("height", KeyType::integer, "Image height."), defaults.height),
                    NumberRange::between(1, 16384, "pixels")),
-        with_range(with_default_text(key("extent", KeyType::number,
-                                         "Orthographic: the height of the view on the image plane."),
-                                     "the diameter of the volume box's bounding sphere"),
-                   NumberRange::above(0, "world units")),
+        only_orthographic(with_range(with_default_text(key("extent", KeyType::number,
+                                                           "Orthographic: the height of the view on the image "
+                                                           "plane."),
+                                                       "the diameter of the volume box's bounding sphere"),
+                                     NumberRange::above(0, "world units"))),
         [&] {
             NumberRange r = NumberRange::between(0, 180, "degrees");
             r.minimum_exclusive = r.maximum_exclusive = true;
-            return with_range(with_default(key("fov_y", KeyType::number, "Perspective: the vertical field of view."),
-                                           defaults.fov_y_degrees),
-                              r);
+            return only_perspective(with_range(
+                with_default(key("fov_y", KeyType::number, "Perspective: the vertical field of view."),
+                             defaults.fov_y_degrees),
+                r));
         }(),
         [&] {
             NumberRange r = NumberRange::between(0, 1);
@@ -290,33 +312,45 @@ KeyDescription algorithm_description() {
         choice<OpacityCorrection>("opacity_correction", defaults.opacity_correction,
                                   "`per_ray`: opacity corrected for the sample spacing along each ray "
                                   "(step / cos(theta) for perspective slices); `none`: not corrected."),
-        choice<Polygonalization>("polygonalization", defaults.polygonalization,
-                                 "Coherent projection: how a projected polygon is cut into Gouraud triangles "
-                                 "(`quad` interpolates along the edges and spans of the whole polygon; "
-                                 "`hardware` as GL draws a triangle fan)."),
+        only_preset(choice<Polygonalization>("polygonalization", defaults.polygonalization,
+                                             "Coherent projection: how a projected polygon is cut into Gouraud "
+                                             "triangles (`quad` interpolates along the edges and spans of the "
+                                             "whole polygon; `hardware` as GL draws a triangle fan)."),
+                    Preset::coherent_projection),
         with_default_text(choice<FillRule>("fill_rule",
                                            "Which pixels a polygon covers: `top_left` snaps vertices to "
                                            "1/256 pixel like the hardware; `exact` uses unsnapped positions."),
                           "`exact` for volume scan conversion, `top_left` for polygon"),
-        with_range(with_default(key("kernel_radius", KeyType::number, "Splatting: the kernel's radius (voxels)."),
-                                defaults.kernel_radius),
-                   NumberRange::above(0)),
-        with_range(with_default(key("kernel_sigma", KeyType::number,
-                                    "Splatting: the Gaussian kernel's standard deviation (voxels)."),
-                                defaults.kernel_sigma),
-                   NumberRange::above(0)),
-        choice<Footprint>("footprint", defaults.footprint,
-                          "Splatting: the footprint read from Westover's radial `table` or evaluated `exact`."),
-        with_range(with_default(key("footprint_table_size", KeyType::integer,
-                                    "Splatting: radial samples of the footprint table."),
-                                defaults.footprint_table_size),
-                   NumberRange::between(8, 1 << 20)),
-        choice<SplatOrder>("splat_order", defaults.splat_order,
-                           "Splatting: each `voxel` composited in depth order, or a `sheet` buffer per grid "
-                           "plane (Westover)."),
-        with_default(key("intermediate_image", KeyType::boolean,
-                         "Shear-warp: render the sheared intermediate image and warp it onto the screen."),
-                     defaults.intermediate_image),
+        only_preset(with_range(with_default(key("kernel_radius", KeyType::number,
+                                                "Splatting: the kernel's radius (voxels)."),
+                                            defaults.kernel_radius),
+                               NumberRange::above(0)),
+                    Preset::splatting),
+        only_preset(with_range(with_default(key("kernel_sigma", KeyType::number,
+                                                "Splatting: the Gaussian kernel's standard deviation (voxels)."),
+                                            defaults.kernel_sigma),
+                               NumberRange::above(0)),
+                    Preset::splatting),
+        only_preset(choice<Footprint>("footprint", defaults.footprint,
+                                      "Splatting: the footprint read from Westover's radial `table` or "
+                                      "evaluated `exact`."),
+                    Preset::splatting),
+        used_only_when(only_preset(with_range(with_default(key("footprint_table_size", KeyType::integer,
+                                                               "Splatting: radial samples of the footprint "
+                                                               "table."),
+                                                           defaults.footprint_table_size),
+                                              NumberRange::between(8, 1 << 20)),
+                                   Preset::splatting),
+                       "algorithm.footprint", {"table"}, "`footprint: table`"),
+        only_preset(choice<SplatOrder>("splat_order", defaults.splat_order,
+                                       "Splatting: each `voxel` composited in depth order, or a `sheet` buffer "
+                                       "per grid plane (Westover)."),
+                    Preset::splatting),
+        only_preset(with_default(key("intermediate_image", KeyType::boolean,
+                                     "Shear-warp: render the sheared intermediate image and warp it onto the "
+                                     "screen."),
+                                 defaults.intermediate_image),
+                    Preset::shear_warp),
         with_default_text(choice<Accumulator>("accumulator", "Precision of the compositing sums."), kPreset),
         [] {
             NumberRange r = NumberRange::between(0, 1);
@@ -329,10 +363,11 @@ KeyDescription algorithm_description() {
                                                 "off (null)"),
                               r);
         }(),
-        with_range(with_default(key("tolerance", KeyType::number,
-                                    "Reference: the bound on the absolute error per channel."),
-                                defaults.tolerance),
-                   NumberRange::above(0)),
+        only_preset(with_range(with_default(key("tolerance", KeyType::number,
+                                                "Reference: the bound on the absolute error per channel."),
+                                            defaults.tolerance),
+                               NumberRange::above(0)),
+                    Preset::reference),
     };
     return a;
 }
@@ -346,21 +381,23 @@ KeyDescription backend_description() {
     b.default_text = "`\"software\"`";
     b.members = {
         required(choice<BackendName>("name", defaults.name, "`software` or `gl`.")),
-        choice<GlContext>("context", defaults.context, "gl: the context, EGL surfaceless or OSMesa."),
-        choice<Framebuffer>("framebuffer", defaults.framebuffer,
-                            "gl: the colour buffer's format, float32 or 8 bits per channel."),
+        only_gl(choice<GlContext>("context", defaults.context, "gl: the context, EGL surfaceless or OSMesa.")),
+        only_gl(choice<Framebuffer>("framebuffer", defaults.framebuffer,
+                                    "gl: the colour buffer's format, float32 or 8 bits per channel.")),
         [] {
             KeyDescription d = key("gallium_driver", KeyType::choice,
                                    "gl: Mesa's software rasterizer; \"\" leaves Mesa's default.");
             d.values = {"", "llvmpipe", "softpipe"};
             d.default_value = "";
-            return d;
+            return only_gl(d);
         }(),
-        with_default(key("empty_space_skipping", KeyType::boolean,
-                         "gl ray caster: rays advance across bricks of 4^3 cells that the transfer function "
-                         "makes transparent. Exact: the same samples are composited, so the image is the "
-                         "same bit for bit (docs/gl.md); `false` samples every step."),
-                     defaults.empty_space_skipping),
+        only_preset(only_gl(with_default(key("empty_space_skipping", KeyType::boolean,
+                                             "gl ray caster: rays advance across bricks of 4^3 cells that the "
+                                             "transfer function makes transparent. Exact: the same samples are "
+                                             "composited, so the image is the same bit for bit (docs/gl.md); "
+                                             "`false` samples every step."),
+                                         defaults.empty_space_skipping)),
+                    Preset::raycast),
     };
     return b;
 }
@@ -395,9 +432,11 @@ KeyDescription metrics_description() {
              "each must lie in the grid."),
         rows("data_probe", {index_column("i"), index_column("j"), index_column("k")},
              "Cells whose contribution on every pixel is recorded as an image layer."),
-        with_default(key("vertex_records", KeyType::boolean,
-                         "Coherent projection: keep every projected vertex's record (vertex_records.csv)."),
-                     false),
+        only_preset(with_default(key("vertex_records", KeyType::boolean,
+                                     "Coherent projection: keep every projected vertex's record "
+                                     "(vertex_records.csv)."),
+                                 false),
+                    Preset::coherent_projection),
     };
     return m;
 }
