@@ -74,18 +74,25 @@ DocumentDescription describe_study() {
     KeyDescription variant = key("variants", KeyType::object_list, "The variants: each a preset, fixed keys and a grid.");
     variant.minimum_rows = 1;
     KeyDescription algorithm = key("algorithm", KeyType::object, "Algorithm keys fixed for every point of the variant.");
+    // A variant's keys where they do not apply are not warned of (only the scene's are), so its
+    // reference says nothing of warnings.
+    auto unwarned = [](KeyDescription k) {
+        k.used_only_when.clear();
+        for (KeyDescription &m : k.members) m.used_only_when.clear();
+        return k;
+    };
     for (const KeyDescription &m : spec.member("algorithm").members)
-        if (m.name != "preset") algorithm.members.push_back(m);
+        if (m.name != "preset") algorithm.members.push_back(unwarned(m));
     KeyDescription grid = key("grid", KeyType::object,
                               "Keys swept, each a non-empty list of values; the points are the Cartesian product "
                               "(the last key fastest).");
     for (const KeyDescription &m : algorithm.members) grid.members.push_back(axis(m));
     for (const KeyDescription &m : spec.member("backend").members)
         grid.members.push_back(axis(m.name == "name" ? [&] {
-            KeyDescription b = m;
+            KeyDescription b = unwarned(m);
             b.name = "backend";
             return b;
-        }() : m));
+        }() : unwarned(m)));
     {
         KeyDescription threads = key("threads", KeyType::integer, "");
         grid.members.push_back(axis(threads));
@@ -94,7 +101,7 @@ DocumentDescription describe_study() {
     preset.required = true;
     preset.default_value = nullptr;
     preset.meaning = "The variant's algorithm.";
-    KeyDescription backend = spec.member("backend");
+    KeyDescription backend = unwarned(spec.member("backend"));
     backend.default_text = "the scene's";
     KeyDescription threads = key("threads", KeyType::integer, "Threads for this variant; -1: the study's.");
     threads.range = NumberRange::at_least(-1);
