@@ -132,8 +132,25 @@ nlohmann::json spec_document(const py::object &spec, std::string &where, std::st
     return nullptr;
 }
 
+// The spec's warnings (keys given where they do not apply) as Python warnings, the lines the
+// commands print on stderr.
+void warn_spec(const dvr::RenderSpec &spec) {
+    for (const std::string &w : spec.warnings)
+        if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
+}
+
+SpecInput read_spec_unwarned(const py::object &spec, const py::object &volume, const py::object &spacing,
+                             const py::object &origin);
+
 SpecInput read_spec(const py::object &spec, const py::object &volume, const py::object &spacing,
                     const py::object &origin) {
+    SpecInput input = read_spec_unwarned(spec, volume, spacing, origin);
+    warn_spec(input.spec);
+    return input;
+}
+
+SpecInput read_spec_unwarned(const py::object &spec, const py::object &volume, const py::object &spacing,
+                             const py::object &origin) {
     SpecInput input;
     std::string where, base_directory;
     nlohmann::json document = spec_document(spec, where, base_directory);

@@ -241,3 +241,11 @@ def test_verify_equals_the_commands_verify_json(tmp_path):
                                  if line.startswith("(") or line.startswith("UNEXPECTED") or line.startswith("every ")]
     with pytest.raises(ValueError, match="algorithm.preset"):
         dvrcompare.verify(scene({"preset": "shear_warp"}, {"generator": "ramp"}))
+
+
+def test_a_key_that_does_not_apply_is_a_python_warning(tmp_path):
+    # The spec reader's warning line, as the command prints it after "dvrcompare: warning: ".
+    spec = scene({"preset": "raycast"}, {"generator": "ramp"})
+    spec["view"]["fov_y"] = 20  # an orthographic view has no field of view
+    with pytest.warns(UserWarning, match=r"view\.fov_y \(20\) does not apply"):
+        dvrcompare.render(spec)
