@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "gl/gl_api.h"
+#include "gl/leak_check_pinning.h"
 #include "gl/osmesa_library.h"
 
 // After glad (GL/osmesa.h would otherwise pull in the system GL/gl.h).
@@ -167,6 +168,7 @@ bool try_egl_display(EGLDisplay display, const std::string &name, GlContext::Imp
         failures.push_back(fmt::format("{}: eglInitialize failed: {}", name, egl_error()));
         return false;
     }
+    pin_loaded_libraries_for_leak_checks();  // eglInitialize has loaded the DRI driver
     acquire_display(display);
     const char *extensions = eglQueryString(display, EGL_EXTENSIONS);
     if (!has_extension(extensions, "EGL_KHR_surfaceless_context")) {
@@ -301,6 +303,7 @@ std::unique_ptr<GlContext> GlContext::create(GlContextKind kind, int width, int 
         info.major = created.major;
         info.minor = created.minor;
         result->make_current();  // inside the scope: OSMesa loads the driver at its first MakeCurrent
+        pin_loaded_libraries_for_leak_checks();
     }
     info.renderer = gl_string(GL_RENDERER);
     info.version = gl_string(GL_VERSION);

@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev python3  # the fuzzers and the sanitizer build (docs/reliability.md)
+  llvm-14  # llvm-symbolizer: function names and lines in sanitizer reports
   python3-jsonschema  # the spec schema test (tests/schema/spec_schema_test.py)
   pybind11-dev python3-dev python3-numpy python3-pytest
 )

@@ -54,6 +54,25 @@ struct Finished {
     double seconds = 0.0;
 };
 
+// Kills (SIGKILL) and reaps a spawned process that is still running when the guard goes out of scope,
+// so that a test which fails before it waits for its child leaves no render running behind it.
+class KillOnExit {
+  public:
+    explicit KillOnExit(pid_t pid) : pid_(pid) {}
+    KillOnExit(const KillOnExit &) = delete;
+    KillOnExit &operator=(const KillOnExit &) = delete;
+    ~KillOnExit() {
+        if (pid_ <= 0) return;
+        int status = 0;
+        if (waitpid(pid_, &status, WNOHANG) != 0) return;  // already reaped (wait_for) or gone
+        kill(pid_, SIGKILL);
+        waitpid(pid_, &status, 0);
+    }
+
+  private:
+    pid_t pid_;
+};
+
 // Waits up to `timeout_seconds` until the file at `path` holds `text`; false if it never does.
 inline bool wait_for_text(const std::string &path, const std::string &text, double timeout_seconds) {
     const auto start = std::chrono::steady_clock::now();

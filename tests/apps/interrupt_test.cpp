@@ -21,11 +21,14 @@ std::string read_text(const fs::path &path) {
     return s.str();
 }
 
-// A render of many seconds (the MRI head, step 0.05: about 4.5e7 samples); the tests stop it early.
+// A render of many seconds spent compositing (the imide molecule at step 0.0005: 1.4e8 samples, 8 s
+// in a Release build here); the tests stop it early. Its volume is small (23 x 43 x 48), so
+// compositing starts within a second even in the sanitizer build, where loading and binning the MRI
+// head took over a minute.
 fs::path slow_spec(const fs::path &dir) {
     fs::create_directories(dir);
     std::ofstream(dir / "slow.json") << R"({ "base": ")" << DVR_SOURCE_DIR
-                                     << R"(/examples/specs/mri_head_raycast.json", "algorithm": { "step": 0.05 } })";
+                                     << R"(/examples/specs/imide_raycast.json", "algorithm": { "step": 0.0005 } })";
     return dir / "slow.json";
 }
 
@@ -49,6 +52,7 @@ void interrupt_render(int signal_number, int expected_status, const char *signal
                                                   (dir / "stdout").string(), (dir / "stderr").string(),
                                                   "DVRCOMPARE_PROGRESS=always DVRCOMPARE_PROGRESS_DELAY=0");
     ASSERT_GT(pid, 0);
+    const dvr::test::KillOnExit kill_on_exit(pid);
     ASSERT_TRUE(dvr::test::wait_for_text((dir / "stderr").string(), "compositing", 60.0));
     const auto signalled = std::chrono::steady_clock::now();
     ASSERT_EQ(kill(pid, signal_number), 0);
@@ -82,6 +86,8 @@ TEST(Interrupt, AnInterruptedRenderKeepsThePreviousOutput) {
     const pid_t pid = dvr::test::spawn_dvrcompare("render '" + spec.string() + "' -o '" + (dir / "out").string() + "'",
                                                   (dir / "stdout").string(), (dir / "stderr").string(),
                                                   "DVRCOMPARE_PROGRESS=always DVRCOMPARE_PROGRESS_DELAY=0");
+    ASSERT_GT(pid, 0);
+    const dvr::test::KillOnExit kill_on_exit(pid);
     ASSERT_TRUE(dvr::test::wait_for_text((dir / "stderr").string(), "compositing", 60.0));
     kill(pid, SIGINT);
     dvr::test::Finished f = dvr::test::wait_for(pid, 60.0);
