@@ -11,20 +11,11 @@
 #include "compare/render_job.h"
 #include "compare/svg_text.h"
 #include "core/error.h"
+#include "io/foreign_image.h"
 
 namespace dvr {
 
 namespace {
-
-Image over_background(const Image &image, const glm::dvec3 &background) {
-    Image out(image.width, image.height);
-    const glm::vec3 bg(background);
-    for (std::size_t n = 0; n < image.pixels.size(); ++n) {
-        const glm::vec4 &c = image.pixels[n];
-        out.pixels[n] = glm::vec4(glm::vec3(c) + (1.0f - c.a) * bg, 1.0f);
-    }
-    return out;
-}
 
 // RMSE per channel and over the compared channels; sums in double, batched (compare/batched_sum.h).
 void measure(const Image &candidate, const Image &target, bool alpha, MatchCandidate &out) {
@@ -161,7 +152,7 @@ MatchResult match_image(const RenderSpec &spec, const Volume &volume, const Imag
         const auto start = std::chrono::steady_clock::now();
         RenderResult r = render_spec(candidate, volume, options.threads);
         c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const Image shown = options.background ? over_background(r.frame.image, *options.background) : r.frame.image;
+        const Image shown = options.background ? composite_over(r.frame.image, *options.background) : r.frame.image;
         measure(shown, target, result.alpha_compared, c);
         c.spec = std::move(r.spec);
         all.push_back(std::move(c));

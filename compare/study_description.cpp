@@ -9,13 +9,8 @@ using nlohmann::json;
 
 namespace {
 
-KeyDescription key(std::string name, KeyType type, std::string meaning) {
-    KeyDescription k;
-    k.name = std::move(name);
-    k.type = type;
-    k.meaning = std::move(meaning);
-    return k;
-}
+// Every key starts as its name, type and meaning.
+constexpr auto key = &KeyDescription::make;
 
 KeyDescription counted(std::string name, std::string meaning, int fallback, int low, int high) {
     KeyDescription k = key(std::move(name), KeyType::integer, std::move(meaning));

@@ -9,6 +9,14 @@
 
 namespace dvr {
 
+KeyDescription KeyDescription::make(std::string name, KeyType type, std::string meaning) {
+    KeyDescription k;
+    k.name = std::move(name);
+    k.type = type;
+    k.meaning = std::move(meaning);
+    return k;
+}
+
 using nlohmann::json;
 
 const char *to_string(KeyType type) {

@@ -98,6 +98,9 @@ struct KeyDescription {
 
     // The member called `name`; a name not described is a programming error (std::logic_error).
     const KeyDescription &member(std::string_view name) const;
+
+    // A key with its name, type and meaning; the rest is set by the describing code.
+    static KeyDescription make(std::string name, KeyType type, std::string meaning);
     std::vector<std::string> member_names() const;
 };
 

@@ -14,13 +14,8 @@ using nlohmann::json;
 
 namespace {
 
-KeyDescription key(std::string name, KeyType type, std::string meaning) {
-    KeyDescription k;
-    k.name = std::move(name);
-    k.type = type;
-    k.meaning = std::move(meaning);
-    return k;
-}
+// Every key starts as its name, type and meaning.
+constexpr auto key = &KeyDescription::make;
 
 KeyDescription with_default(KeyDescription k, json value) {
     k.default_value = std::move(value);
