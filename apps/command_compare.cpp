@@ -155,16 +155,10 @@ int compare(const CompareOptions &options) {
     }
     if (options.threads < 0) throw_input_error("--threads", "{} is not >= 0 (0: all cores)", options.threads);
     const OutputDirectoryLock lock(options.output_dir, "report.json", "comparison");  // before any rendering
-    ForeignImageConventions conventions;
-    conventions.alpha = parse_alpha_convention(options.alpha, "--alpha");
-    conventions.transfer = parse_transfer_curve(options.transfer, "--transfer");
-    conventions.row_order = parse_row_order(options.row_order, "--row-order");
-    if (!options.background.empty()) conventions.background = parse_background(options.background, "--background");
+    const ForeignImageConventions conventions = parse_image_conventions(options.conventions);
     Side a = load_side(options.a, options.threads, conventions);
     Side b = load_side(options.b, options.threads, conventions);
-    if (!a.foreign && !b.foreign &&
-        (options.alpha != "file" || options.transfer != "linear" || options.row_order != "top" ||
-         conventions.background))
+    if (!a.foreign && !b.foreign && options.conventions.any_given())
         throw_input_error("--alpha, --background, --transfer, --row-order",
                           "apply to image files only, and neither {} nor {} is one", options.a, options.b);
     // Over a background both sides are compared as a viewer sees them: composited over that colour.

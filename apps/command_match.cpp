@@ -22,11 +22,7 @@ namespace dvr::cli {
 namespace fs = std::filesystem;
 
 int match(const MatchCommandOptions &options) {
-    ForeignImageConventions conventions;
-    conventions.alpha = parse_alpha_convention(options.alpha, "--alpha");
-    conventions.transfer = parse_transfer_curve(options.transfer, "--transfer");
-    conventions.row_order = parse_row_order(options.row_order, "--row-order");
-    if (!options.background.empty()) conventions.background = parse_background(options.background, "--background");
+    const ForeignImageConventions conventions = parse_image_conventions(options.conventions);
     // Checked and locked before the renderings, not after: a second writer fails at once.
     const OutputDirectoryLock lock(options.output_dir, "match.json", "match");
     ForeignImage image = read_foreign_image(options.image, conventions);

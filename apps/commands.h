@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+namespace dvr {
+struct ForeignImageConventions;
+}
+
 namespace dvr::cli {
 
 // Prints each warning of a parsed spec (RenderSpec::warnings) on stderr as "dvrcompare: warning: ...",
@@ -29,6 +33,19 @@ struct InfoOptions {
 };
 int info(const InfoOptions &options);
 
+// How to read another renderer's image file (io/foreign_image.h): compare's and match's options.
+struct ImageConventionOptions {
+    std::string alpha = "file";       // file, premultiplied, straight
+    std::string background;           // "R,G,B" it was composited over; empty: none (the file has alpha)
+    std::string transfer = "linear";  // linear, srgb
+    std::string row_order = "top";    // top, bottom
+    bool any_given() const {          // some option differs from its default
+        return alpha != "file" || !background.empty() || transfer != "linear" || row_order != "top";
+    }
+};
+// InputError naming the option (--alpha, --background, --transfer, --row-order) whose value is bad.
+ForeignImageConventions parse_image_conventions(const ImageConventionOptions &options);
+
 struct CompareOptions {
     std::string a, b;  // spec files, render directories or image files (compare/foreign_image.h)
     std::string output_dir;
@@ -36,11 +53,7 @@ struct CompareOptions {
     double fail_percent = 0.0;        // share of pixels allowed above fail
     std::string magnify = "10";       // difference images: |A - B| x this, or "auto" (auto_magnify)
     int threads = 0;
-    // Conventions of an image file side (compare/foreign_image.h).
-    std::string alpha = "file";      // file, premultiplied, straight
-    std::string background;          // "R,G,B" it was composited over; empty: none (the file has alpha)
-    std::string transfer = "linear"; // linear, srgb
-    std::string row_order = "top";   // top, bottom
+    ImageConventionOptions conventions;  // of an image file side
 };
 int compare(const CompareOptions &options);
 
@@ -66,10 +79,7 @@ struct MatchCommandOptions {
     std::string spec;
     std::string image;
     std::string output_dir;
-    std::string alpha = "file";      // the image's conventions, as for compare
-    std::string background;
-    std::string transfer = "linear";
-    std::string row_order = "top";
+    ImageConventionOptions conventions;  // the image's, as for compare
     int threads = 0;
 };
 int match(const MatchCommandOptions &options);

@@ -35,6 +35,23 @@ const CLI::Validator kThreadCount(
     },
     "0..4096");
 
+// --alpha, --background, --transfer, --row-order: how `which` (an image file, the image) is read.
+void add_image_convention_options(CLI::App *command, dvr::cli::ImageConventionOptions &options,
+                                  const std::string &which) {
+    command->add_option("--alpha", options.alpha, "The alpha of " + which + ": file (what its format declares: PNG "
+                        "straight, EXR premultiplied), premultiplied or straight")
+        ->capture_default_str();
+    command->add_option("--background", options.background, "R,G,B (0-1) " + which + " was composited over; what it is "
+                        "compared with is composited over it too and alpha is not compared. Default: none (the image "
+                        "needs alpha)");
+    command->add_option("--transfer", options.transfer, "The values of " + which + ": linear (intensities, as "
+                        "renderers write framebuffers) or srgb (decoded with the sRGB curve)")
+        ->capture_default_str();
+    command->add_option("--row-order", options.row_order, "Which stored row of " + which + " is the top: top or "
+                        "bottom (a glReadPixels dump)")
+        ->capture_default_str();
+}
+
 // An unknown first word is a misspelt command more often than anything else: name the closest.
 int unknown_command(const CLI::App &app, const std::string &word) {
     std::vector<std::string> names;
@@ -108,13 +125,7 @@ int main(int argc, char **argv) {
     compare_cmd->add_option("-j,--threads", compare.threads, kThreads)
         ->check(kThreadCount)
         ->capture_default_str();
-    compare_cmd->add_option("--alpha", compare.alpha, "An image file's alpha: file (what its format declares: PNG straight, EXR premultiplied), premultiplied or straight")
-        ->capture_default_str();
-    compare_cmd->add_option("--background", compare.background, "R,G,B (0-1) an image file was composited over; the rendering is composited over it too and alpha is not compared. Default: none (the image needs alpha)");
-    compare_cmd->add_option("--transfer", compare.transfer, "An image file's values: linear (intensities, as renderers write framebuffers) or srgb (decoded with the sRGB curve)")
-        ->capture_default_str();
-    compare_cmd->add_option("--row-order", compare.row_order, "Which stored row of an image file is the top: top or bottom (a glReadPixels dump)")
-        ->capture_default_str();
+    add_image_convention_options(compare_cmd, compare.conventions, "an image file");
     compare_cmd->footer(
         "Writes DIR/report.json (every number), report.html (self-contained), difference.png (|A - B|, magnified), "
         "difference_signed.png, difference.exr (A - B, float), layers/ (the A - B metric layers, when both sides "
@@ -127,13 +138,7 @@ int main(int argc, char **argv) {
     match_cmd->add_option("spec", match.spec, "Spec file (JSON): the scene the image's renderer was given")->required();
     match_cmd->add_option("image", match.image, "Image file (any format OpenImageIO reads)")->required();
     match_cmd->add_option("-o,--output", match.output_dir, "Output directory (written whole or not at all)")->required();
-    match_cmd->add_option("--alpha", match.alpha, "The image's alpha: file (what its format declares), premultiplied or straight")
-        ->capture_default_str();
-    match_cmd->add_option("--background", match.background, "R,G,B (0-1) the image was composited over; candidates are composited over it too and alpha is not compared. Default: none (the image needs alpha)");
-    match_cmd->add_option("--transfer", match.transfer, "The image's values: linear or srgb")
-        ->capture_default_str();
-    match_cmd->add_option("--row-order", match.row_order, "Which stored row is the top: top or bottom")
-        ->capture_default_str();
+    add_image_convention_options(match_cmd, match.conventions, "the image");
     match_cmd->add_option("-j,--threads", match.threads, kThreads)
         ->check(kThreadCount)
         ->capture_default_str();
