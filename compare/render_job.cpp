@@ -17,6 +17,7 @@
 #endif
 
 #include <fmt/format.h>
+#include <tbb/task_arena.h>
 
 #include <chrono>
 #include <filesystem>
@@ -41,7 +42,13 @@ RenderResult render_spec(RenderSpec spec, const Volume &volume, int threads) {
             throw_input_error(spec.source_file + ": metrics",
                               "the data-level metrics are collected by the software base; render this spec "
                               "with backend \"software\" (dvrcompare verify compares the two)");
-        result.frame = render_gl(spec, volume);
+        // The GL renderers' CPU work (the coherent projection's cell walk) runs on `threads`.
+        if (threads > 0) {
+            tbb::task_arena arena(threads);
+            result.frame = arena.execute([&] { return render_gl(spec, volume); });
+        } else {
+            result.frame = render_gl(spec, volume);
+        }
 #else
         throw_input_error(spec.source_file + ": backend", "this build has no OpenGL path (DVR_WITH_GL=OFF)");
 #endif
@@ -51,7 +58,7 @@ RenderResult render_spec(RenderSpec spec, const Volume &volume, int threads) {
     if (collectors) collectors->finish(result.frame);
     result.resolved = to_json(spec);
     result.spec = std::move(spec);
-    result.threads = result.spec.backend.name == BackendName::gl ? 1 : software_threads_used(threads);
+    result.threads = software_threads_used(threads);
     return result;
 }
 

@@ -118,13 +118,13 @@ TimedFrames render_gl_point(RenderSpec spec, const Volume &volume, int warmup, i
 #endif
 
 // Refuses a swept key whose values all give the same bits, for every combination of the other keys:
-// it does not change the rendering (threads and empty-space skipping must not, and contexts may
-// not: these are exempt).
+// it does not change the rendering (threads, empty-space skipping and culling must not, and
+// contexts may not: these are exempt).
 void check_swept_keys(const StudyVariant &variant, const std::vector<const StudyPointResult *> &points) {
     for (std::size_t a = 0; a < variant.grid.size(); ++a) {
         const StudyAxis &axis = variant.grid[a];
         if (axis.values.size() < 2 || axis.section == StudyAxis::Section::threads || axis.key == "context" ||
-            axis.key == "empty_space_skipping")
+            axis.key == "empty_space_skipping" || axis.key == "culling")
             continue;
         std::map<std::string, std::vector<const StudyPointResult *>> groups;
         for (const StudyPointResult *p : points) {

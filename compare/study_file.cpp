@@ -27,7 +27,7 @@ std::vector<std::string> variant_keys() { return study_description().root.member
 // mistyped grid from expanding for hours.
 constexpr std::size_t kMaxStudyPoints = 10000;
 const std::vector<std::string> kBackendKeys = {"backend", "context", "framebuffer", "gallium_driver",
-                                                "empty_space_skipping"};
+                                                "empty_space_skipping", "culling"};
 
 // The algorithm keys a variant may fix or sweep: every key of the resolved spec's `algorithm`
 // object but the preset, which names the variant. Taken from to_json so the list cannot drift

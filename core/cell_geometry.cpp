@@ -52,37 +52,60 @@ double orient(const glm::dvec2 &a, const glm::dvec2 &b, const glm::dvec2 &c) {
     return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
 }
 
-double signed_area(const std::vector<glm::dvec2> &poly) {
+// A polygon of at most kMaxPoints points, without the heap. Clipping a convex polygon against a
+// line adds at most one point, 4 + 4 for a quad against a quad; with rounding the signs along a
+// nearly collinear outline may alternate, and one clip turns n points into at most 3n/2 (n/2
+// inside, n sign changes): 4, 6, 9, 13, 19 after four edges, under 24.
+template <typename Point>
+struct SmallPolygon {
+    static constexpr int kMaxPoints = 24;
+    Point points[kMaxPoints];
+    int size = 0;
+    void push_back(const Point &p) {
+        DVR_CHECK_LT(size, kMaxPoints);
+        points[size++] = p;
+    }
+    const Point &operator[](int n) const { return points[n]; }
+};
+const glm::dvec2 &position(const glm::dvec2 &p) { return p; }
+const glm::dvec2 &position(const LabelledPoint &p) { return p.p; }
+
+template <typename Point>
+double signed_area(const SmallPolygon<Point> &poly) {
     double area = 0.0;
-    for (size_t n = 0; n < poly.size(); ++n) {
-        const glm::dvec2 &a = poly[n], &b = poly[(n + 1) % poly.size()];
+    for (int n = 0; n < poly.size; ++n) {
+        const glm::dvec2 &a = position(poly[n]), &b = position(poly[(n + 1) % poly.size]);
         area += a.x * b.y - a.y * b.x;
     }
     return 0.5 * area;
 }
 
-// Sutherland-Hodgman: clips a convex polygon against the convex polygon `clip`. Points exactly on
-// a clip edge (shared corners give exact zeros) count as inside.
-std::vector<LabelledPoint> clip_convex(std::vector<LabelledPoint> subject, const std::vector<glm::dvec2> &clip) {
+// Sutherland-Hodgman: clips a convex polygon (in place) against the convex polygon `clip`. Points
+// exactly on a clip edge (shared corners give exact zeros) count as inside.
+void clip_convex(SmallPolygon<LabelledPoint> &subject, const SmallPolygon<glm::dvec2> &clip) {
     double orientation = signed_area(clip) >= 0.0 ? 1.0 : -1.0;
-    for (size_t e = 0; e < clip.size() && !subject.empty(); ++e) {
-        const glm::dvec2 &q0 = clip[e], &q1 = clip[(e + 1) % clip.size()];
-        std::vector<LabelledPoint> out;
-        out.reserve(subject.size() + 2);
-        for (size_t n = 0; n < subject.size(); ++n) {
-            const LabelledPoint &s = subject[n];
-            const LabelledPoint &t = subject[(n + 1) % subject.size()];
+    SmallPolygon<LabelledPoint> scratch;
+    SmallPolygon<LabelledPoint> *in = &subject, *out = &scratch;
+    for (int e = 0; e < clip.size && in->size > 0; ++e) {
+        const glm::dvec2 &q0 = clip[e], &q1 = clip[e + 1 == clip.size ? 0 : e + 1];
+        out->size = 0;
+        for (int n = 0; n < in->size; ++n) {
+            const LabelledPoint &s = (*in)[n];
+            const LabelledPoint &t = (*in)[n + 1 == in->size ? 0 : n + 1];
             double ds = orientation * orient(q0, q1, s.p), dt = orientation * orient(q0, q1, t.p);
             bool s_in = ds >= 0.0, t_in = dt >= 0.0;
-            if (s_in) out.push_back(s);
+            if (s_in) out->push_back(s);
             if (s_in != t_in) {
                 double w = ds / (ds - dt);
-                out.push_back({s.p + w * (t.p - s.p), -1});
+                out->push_back({s.p + w * (t.p - s.p), -1});
             }
         }
-        subject = std::move(out);
+        std::swap(in, out);
     }
-    return subject;
+    if (in != &subject) {
+        std::copy_n(in->points, in->size, subject.points);
+        subject.size = in->size;
+    }
 }
 
 }  // namespace
@@ -116,12 +139,12 @@ CellProjection decompose_cell(const std::array<glm::dvec2, kCellCorners> &corner
     // centre of a cell larger than a thousandth of a pixel except by ties on its edges.
     const double min_area = 1e-12 * scale * scale;
 
-    std::vector<int> front, back;
+    int front[kCellFaces], back[kCellFaces], fronts = 0, backs = 0;
     for (int f = 0; f < kCellFaces; ++f) {
-        if (faces[f] == FaceClass::front) front.push_back(f);
-        if (faces[f] == FaceClass::back) back.push_back(f);
+        if (faces[f] == FaceClass::front) front[fronts++] = f;
+        if (faces[f] == FaceClass::back) back[backs++] = f;
     }
-    cp.front_face_count = static_cast<int>(front.size());
+    cp.front_face_count = fronts;
     // A box shows at most three faces to any eye (at most one per axis); it can have up to six back
     // faces (a perspective eye between a pair of face planes sees both from behind).
     DVR_DCHECK_LE(cp.front_face_count, 3);
@@ -138,35 +161,40 @@ CellProjection decompose_cell(const std::array<glm::dvec2, kCellCorners> &corner
         return kCellCorners + static_cast<int>(cp.crossings.size()) - 1;
     };
 
-    for (int f : front) {
+    for (int fi = 0; fi < fronts; ++fi) {
+        const int f = front[fi];
         std::array<int, 4> fc = face_corners(f);
-        for (int b : back) {
+        for (int bi = 0; bi < backs; ++bi) {
+            const int b = back[bi];
             std::array<int, 4> bc = face_corners(b);
-            std::vector<LabelledPoint> subject;
+            SmallPolygon<LabelledPoint> subject;
             for (int c : fc) subject.push_back({corners[c], c});
-            std::vector<glm::dvec2> clip;
+            SmallPolygon<glm::dvec2> clip;
             for (int c : bc) clip.push_back(corners[c]);
-            std::vector<LabelledPoint> clipped = clip_convex(std::move(subject), clip);
-            if (clipped.size() < 3) continue;
+            clip_convex(subject, clip);
+            const SmallPolygon<LabelledPoint> &clipped = subject;
+            if (clipped.size < 3) continue;
 
+            // The clipped points' ids, consecutive repeats (welded points) merged.
+            SmallPolygon<int> ids;
+            for (int n = 0; n < clipped.size; ++n) {
+                int id = weld_point(clipped[n], fc);
+                if (ids.size == 0 || ids[ids.size - 1] != id) ids.push_back(id);
+            }
+            while (ids.size > 1 && ids[0] == ids[ids.size - 1]) --ids.size;
+            // Drop repeated ids (a polygon pinched at a welded point) and degenerate slivers.
+            SmallPolygon<int> unique;
+            for (int n = 0; n < ids.size; ++n)
+                if (std::find(unique.points, unique.points + unique.size, ids[n]) == unique.points + unique.size)
+                    unique.push_back(ids[n]);
+            if (unique.size < 3) continue;
+            SmallPolygon<glm::dvec2> pts;
+            for (int n = 0; n < unique.size; ++n) pts.push_back(cp.vertex(unique[n]));
+            if (std::abs(signed_area(pts)) <= min_area) continue;
             ProjectedPolygon poly;
             poly.front_face = f;
             poly.back_face = b;
-            for (const LabelledPoint &q : clipped) {
-                int id = weld_point(q, fc);
-                if (poly.vertices.empty() || poly.vertices.back() != id) poly.vertices.push_back(id);
-            }
-            while (poly.vertices.size() > 1 && poly.vertices.front() == poly.vertices.back())
-                poly.vertices.pop_back();
-            // Drop repeated ids (a polygon pinched at a welded point) and degenerate slivers.
-            std::vector<int> unique;
-            for (int id : poly.vertices)
-                if (std::find(unique.begin(), unique.end(), id) == unique.end()) unique.push_back(id);
-            poly.vertices = std::move(unique);
-            if (poly.vertices.size() < 3) continue;
-            std::vector<glm::dvec2> pts;
-            for (int id : poly.vertices) pts.push_back(cp.vertex(id));
-            if (std::abs(signed_area(pts)) <= min_area) continue;
+            poly.vertices.assign(unique.points, unique.points + unique.size);
             // Every ray through the polygon enters through a front face and leaves through a back one.
             DVR_DCHECK(faces[poly.front_face] == FaceClass::front && faces[poly.back_face] == FaceClass::back);
             cp.polygons.push_back(std::move(poly));

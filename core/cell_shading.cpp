@@ -4,46 +4,52 @@
 
 namespace dvr {
 
+ShadedPolygon shade_polygon(const CellProjection &projection, const ProjectedPolygon &poly, const View &view,
+                            const CellBox &box, const CellCorners &corners, const Classifier &classifier,
+                            CellFaceRule rule) {
+    double v[8];
+    for (int n = 0; n < 8; ++n) v[n] = corners.values[n];
+    ShadedPolygon sp;
+    sp.front_face = poly.front_face;
+    sp.back_face = poly.back_face;
+    sp.vertices.reserve(poly.vertices.size());
+    const std::array<int, 4> fc = face_corners(poly.front_face), bc = face_corners(poly.back_face);
+    for (int id : poly.vertices) {
+        ShadedVertex sv;
+        sv.id = id;
+        sv.screen = projection.vertex(id);
+        Ray ray = view.ray_at(sv.screen.x, sv.screen.y);
+        FrontBack fb = front_back(ray, poly.front_face, poly.back_face, box);
+        bool silhouette = id < kCellCorners && std::find(fc.begin(), fc.end(), id) != fc.end() &&
+                          std::find(bc.begin(), bc.end(), id) != bc.end();
+        if (silhouette) {
+            // The corner itself: front and back coincide.
+            fb.t_back = fb.t_front;
+            glm::dvec3 corner(id & 1, (id >> 1) & 1, (id >> 2) & 1);
+            fb.local_front = fb.local_back = corner;
+        }
+        sv.t_front = fb.t_front;
+        sv.t_back = fb.t_back;
+        sv.thickness = std::max(0.0, fb.t_back - fb.t_front);
+        sv.data_front = trilinear(v, fb.local_front);
+        sv.data_back = trilinear(v, fb.local_back);
+        SegmentEnds ends;
+        ends.data_front = sv.data_front;
+        ends.data_back = sv.data_back;
+        ends.front = classifier.at(corners, fb.local_front);
+        ends.back = classifier.at(corners, fb.local_back);
+        sv.rgba = cell_face_segment(rule, classifier, ends, sv.thickness);
+        sp.vertices.push_back(sv);
+    }
+    return sp;
+}
+
 std::vector<ShadedPolygon> shade_cell(const CellProjection &projection, const View &view, const CellBox &box,
                                       const CellCorners &corners, const Classifier &classifier, CellFaceRule rule) {
     std::vector<ShadedPolygon> out;
     out.reserve(projection.polygons.size());
-    double v[8];
-    for (int n = 0; n < 8; ++n) v[n] = corners.values[n];
-    for (const ProjectedPolygon &poly : projection.polygons) {
-        ShadedPolygon sp;
-        sp.front_face = poly.front_face;
-        sp.back_face = poly.back_face;
-        const std::array<int, 4> fc = face_corners(poly.front_face), bc = face_corners(poly.back_face);
-        for (int id : poly.vertices) {
-            ShadedVertex sv;
-            sv.id = id;
-            sv.screen = projection.vertex(id);
-            Ray ray = view.ray_at(sv.screen.x, sv.screen.y);
-            FrontBack fb = front_back(ray, poly.front_face, poly.back_face, box);
-            bool silhouette = id < kCellCorners && std::find(fc.begin(), fc.end(), id) != fc.end() &&
-                              std::find(bc.begin(), bc.end(), id) != bc.end();
-            if (silhouette) {
-                // The corner itself: front and back coincide.
-                fb.t_back = fb.t_front;
-                glm::dvec3 corner(id & 1, (id >> 1) & 1, (id >> 2) & 1);
-                fb.local_front = fb.local_back = corner;
-            }
-            sv.t_front = fb.t_front;
-            sv.t_back = fb.t_back;
-            sv.thickness = std::max(0.0, fb.t_back - fb.t_front);
-            sv.data_front = trilinear(v, fb.local_front);
-            sv.data_back = trilinear(v, fb.local_back);
-            SegmentEnds ends;
-            ends.data_front = sv.data_front;
-            ends.data_back = sv.data_back;
-            ends.front = classifier.at(corners, fb.local_front);
-            ends.back = classifier.at(corners, fb.local_back);
-            sv.rgba = cell_face_segment(rule, classifier, ends, sv.thickness);
-            sp.vertices.push_back(sv);
-        }
-        out.push_back(std::move(sp));
-    }
+    for (const ProjectedPolygon &poly : projection.polygons)
+        out.push_back(shade_polygon(projection, poly, view, box, corners, classifier, rule));
     return out;
 }
 

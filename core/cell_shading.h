@@ -29,6 +29,10 @@ struct ShadedPolygon {
     std::vector<ShadedVertex> vertices;
 };
 
+// Shades one polygon of a cell's projection (each polygon's shading depends on that polygon alone).
+ShadedPolygon shade_polygon(const CellProjection &projection, const ProjectedPolygon &polygon, const View &view,
+                            const CellBox &box, const CellCorners &corners, const Classifier &classifier,
+                            CellFaceRule rule);
 // Shades every polygon of a cell's projection.
 std::vector<ShadedPolygon> shade_cell(const CellProjection &projection, const View &view, const CellBox &box,
                                       const CellCorners &corners, const Classifier &classifier, CellFaceRule rule);

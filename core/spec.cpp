@@ -584,6 +584,7 @@ BackendSpec parse_backend(const KeyReader &top) {
     b.framebuffer = described_default<Framebuffer>(d, "framebuffer");
     b.gallium_driver = d.member("gallium_driver").default_value.get<std::string>();
     b.empty_space_skipping = d.member("empty_space_skipping").default_value.get<bool>();
+    b.culling = d.member("culling").default_value.get<bool>();
     const json *value = top.find("backend");
     if (!value) return b;
     if (value->is_string()) {
@@ -593,7 +594,7 @@ BackendSpec parse_backend(const KeyReader &top) {
     if (!value->is_object())
         top.fail_type("backend",
                       "\"software\", \"gl\" or an object {name, context, framebuffer, gallium_driver, "
-                      "empty_space_skipping}");
+                      "empty_space_skipping, culling}");
     KeyReader r = described_object(top, d);
     if (!r.has("name")) r.fail_missing("name");
     b.name = enum_key<BackendName>(r, d, "name");
@@ -605,6 +606,7 @@ BackendSpec parse_backend(const KeyReader &top) {
                           "\"{}\" is not one of llvmpipe, softpipe (or \"\" for Mesa's default)",
                           b.gallium_driver);
     b.empty_space_skipping = r.boolean("empty_space_skipping", b.empty_space_skipping);
+    b.culling = r.boolean("culling", b.culling);
     return b;
 }
 
@@ -873,7 +875,8 @@ json to_json(const RenderSpec &spec) {
                     {"context", to_string(b.context)},
                     {"framebuffer", to_string(b.framebuffer)},
                     {"gallium_driver", b.gallium_driver},
-                    {"empty_space_skipping", b.empty_space_skipping}};
+                    {"empty_space_skipping", b.empty_space_skipping},
+                    {"culling", b.culling}};
 
     const MetricsSpec &m = spec.metrics;
     json metrics = json::object();

@@ -115,6 +115,7 @@ struct BackendSpec {
     Framebuffer framebuffer = Framebuffer::rgba32f;
     std::string gallium_driver;  // "" (Mesa's default), "llvmpipe" or "softpipe"
     bool empty_space_skipping = true;  // gl ray caster; exact (the same bits as without)
+    bool culling = true;  // gl coherent projection: no triangle that covers no pixel centre; exact
 };
 
 // ---- metrics ------------------------------------------------------------------------------------

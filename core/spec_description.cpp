@@ -393,6 +393,13 @@ KeyDescription backend_description() {
                                              "`false` samples every step."),
                                          defaults.empty_space_skipping)),
                     Preset::raycast),
+        only_preset(only_gl(with_default(key("culling", KeyType::boolean,
+                                             "gl coherent projection: cells, polygons and triangles that cover "
+                                             "no pixel centre (with a margin for the rasterizer's snapping) are "
+                                             "not sent to GL. Exact: they draw nothing, so the image is the same "
+                                             "bit for bit (docs/gl.md); `false` sends every triangle."),
+                                         defaults.culling)),
+                    Preset::coherent_projection),
     };
     return b;
 }

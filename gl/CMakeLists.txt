@@ -12,7 +12,8 @@ file(GLOB DVR_GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(dvr_gl STATIC ${DVR_GL_SOURCES})
 # glad is public: gl/objects.h (and tests that issue GL calls) include <glad/gl.h>. Splatting uses
 # the software base's kernel, footprint table and splat order (software/splat_kernel.h, splatting.h).
-target_link_libraries(dvr_gl PUBLIC dvr_core dvr_software dvr_glad PRIVATE dvr_shaders PkgConfig::EGL ${CMAKE_DL_LIBS})
+# The coherent projection walks its cells on TBB's threads.
+target_link_libraries(dvr_gl PUBLIC dvr_core dvr_software dvr_glad PRIVATE dvr_shaders TBB::tbb PkgConfig::EGL ${CMAKE_DL_LIBS})
 # libOSMesa is opened on first use (gl/osmesa_library.h), not linked: it pulls in LLVM.
 target_include_directories(dvr_gl PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_compile_definitions(dvr_gl PRIVATE EGL_NO_X11)
