@@ -3,7 +3,9 @@
 // image size (128^2 .. 4096^2 on N = 128), with the exponents of power laws fitted by least squares on
 // log-log axes: time against N, time against contributing fragments, time against pixels. Prints a
 // table (a command that prints figures, not a timed test). Peak memory is the process's resident high
-// water mark, reset before each render through /proc/self/clear_refs. Usage: scale_bench [MAX_N]
+// water mark, reset before each render through /proc/self/clear_refs (it includes the volume), also
+// printed as a multiple of the volume's size. Usage: scale_bench [MAX_N] [MIN_N] [--volumes]
+// (--volumes: the volume series alone, without the image series).
 #include "bench/convergence_scene.h"
 #include "compare/render_job.h"
 #include "core/generators.h"
@@ -68,27 +70,36 @@ Row measure(int n, int image) {
 }  // namespace
 
 int main(int argc, char **argv) {
-    const int max_n = argc > 1 ? std::atoi(argv[1]) : 512;
-    std::vector<Row> by_volume, by_image;
-    fmt::print("{:>6} {:>10} {:>10} {:>12} {:>14} {:>10} {:>10}\n", "N", "image", "seconds", "fragments",
-               "fragments/s", "volume MB", "peak MB");
-    for (int n = 32; n <= max_n; n *= 2) {
-        Row r = measure(n, 512);
-        by_volume.push_back(r);
-        fmt::print("{:>6} {:>10} {:>10.3f} {:>12.0f} {:>14.3e} {:>10.1f} {:>10.1f}\n", r.n, "512^2", r.seconds,
-                   r.fragments, r.fragments / r.seconds, r.volume_mb, r.peak_mb);
+    int max_n = 512, min_n = 32;
+    bool image_series = true;
+    for (int a = 1, position = 0; a < argc; ++a) {
+        const std::string arg = argv[a];
+        if (arg == "--volumes") image_series = false;
+        else if (position++ == 0) max_n = std::atoi(argv[a]);
+        else min_n = std::atoi(argv[a]);
     }
-    for (int image = 128; image <= 4096; image *= 2) {
-        Row r = measure(128, image);
-        by_image.push_back(r);
-        fmt::print("{:>6} {:>10} {:>10.3f} {:>12.0f} {:>14.3e} {:>10.1f} {:>10.1f}\n", r.n,
-                   fmt::format("{}^2", image), r.seconds, r.fragments, r.fragments / r.seconds, r.volume_mb, r.peak_mb);
+    std::vector<Row> by_volume, by_image;
+    auto print = [](const Row &r, const std::string &image) {
+        fmt::print("{:>6} {:>10} {:>10.3f} {:>12.0f} {:>14.3e} {:>10.1f} {:>10.1f} {:>8.2f}\n", r.n, image, r.seconds,
+                   r.fragments, r.fragments / r.seconds, r.volume_mb, r.peak_mb, r.peak_mb / r.volume_mb);
+        std::fflush(stdout);
+    };
+    fmt::print("{:>6} {:>10} {:>10} {:>12} {:>14} {:>10} {:>10} {:>8}\n", "N", "image", "seconds", "fragments",
+               "fragments/s", "volume MB", "peak MB", "peak/vol");
+    for (int n = min_n; n <= max_n; n *= 2) {
+        by_volume.push_back(measure(n, 512));
+        print(by_volume.back(), "512^2");
+    }
+    for (int image = 128; image_series && image <= 4096; image *= 2) {
+        by_image.push_back(measure(128, image));
+        print(by_image.back(), fmt::format("{}^2", image));
     }
     std::vector<double> n, t, f, p, ti;
     for (const Row &r : by_volume) n.push_back(r.n), t.push_back(r.seconds), f.push_back(r.fragments);
     for (const Row &r : by_image) p.push_back(r.pixels), ti.push_back(r.seconds);
-    fmt::print("fitted exponents: time ~ N^{:.2f}, time ~ fragments^{:.2f} (over N = 32..{}), time ~ pixels^{:.2f} "
-               "(128^2..4096^2)\n",
-               fitted_exponent(n, t), fitted_exponent(f, t), max_n, fitted_exponent(p, ti));
+    if (by_volume.size() >= 2)
+        fmt::print("fitted exponents: time ~ N^{:.2f}, time ~ fragments^{:.2f} (over N = {}..{})\n", fitted_exponent(n, t),
+                   fitted_exponent(f, t), min_n, max_n);
+    if (by_image.size() >= 2) fmt::print("fitted exponent: time ~ pixels^{:.2f} (128^2..4096^2)\n", fitted_exponent(p, ti));
     return 0;
 }

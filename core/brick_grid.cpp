@@ -14,6 +14,7 @@ BrickGrid::BrickGrid(const Volume &volume, Margin margin, int brick_shift)
     bricks_ = (cells + (b - 1)) / b;
     const std::size_t n = static_cast<std::size_t>(bricks_.x) * bricks_.y * bricks_.z;
     transparent_.assign(n, 0);
+    opaque_.assign(n, 0);
 }
 
 namespace {
@@ -101,13 +102,16 @@ void BrickGrid::compute_slab(int bk, const TransferFunction &tf, Interpolation i
                         lo = std::min(lo, f);
                         hi = std::max(hi, f);
                     }
-            bool transparent = false;
+            bool transparent = false, opaque = false;
             if (nan) {
                 transparent = false;  // the per-cell test decides
             } else if (interpolation == Interpolation::data) {
                 const double widen =
                     margin_.value * std::max(std::abs(double(lo)), std::abs(double(hi))) + (margin_.value > 0 ? 1e-30 : 0);
                 transparent = tf.transparent_over(lo - widen, hi + widen);
+                // A cell's corner range [l, h] lies in [lo, hi]; were it transparent_over, the
+                // zero-opacity interval holding it would meet [lo, hi].
+                opaque = !tf.meets_zero_opacity(lo - widen, hi + widen);
             } else {
                 // Colour interpolation tests each corner's classified opacity: so does the brick.
                 transparent = true;
@@ -117,6 +121,7 @@ void BrickGrid::compute_slab(int bk, const TransferFunction &tf, Interpolation i
                             transparent = !(tf.evaluate(v.at(i, j, k)).a > 0.0f);
             }
             transparent_[brick_index(bi, bj, bk)] = transparent;
+            opaque_[brick_index(bi, bj, bk)] = opaque;
         }
 }
 

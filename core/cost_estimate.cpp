@@ -99,7 +99,11 @@ class Estimator {
         } else if (volume_.dims.x >= 2 && volume_.dims.y >= 2 && volume_.dims.z >= 2) {
             rays(e);
             const double visible = visible_cells();
-            volume_bytes = 8.0 * visible * bands_per_item() + double(kBandRows) * view.width * 64.0 * threads_;
+            // The software base bins cells only under perspective (4 bytes per visible cell and
+            // band; orthographic bands list theirs from the grid projection as they go).
+            double bin_bytes = 8.0;
+            if (!gl_) bin_bytes = view.projection == Projection::orthographic ? 0.0 : 4.0;
+            volume_bytes = bin_bytes * visible * bands_per_item() + double(kBandRows) * view.width * 64.0 * threads_;
             if (gl_ && alg_.preset == Preset::coherent_projection) volume_bytes += 1024.0 * visible;
         }
         if (gl_) volume_bytes += double(volume_.point_count()) * (4.0 + 16.0) + pixels * 16.0 * 2.0;

@@ -53,6 +53,12 @@ bool TransferFunction::transparent_over(double lo, double hi) const {
     return false;
 }
 
+bool TransferFunction::meets_zero_opacity(double lo, double hi) const {
+    for (const ZeroInterval &z : zero_intervals_)
+        if (hi >= z.lo && (z.hi_open ? lo < z.hi : lo <= z.hi)) return true;
+    return false;
+}
+
 namespace {
 
 // Index of the last control point with scalar <= f (-1 when f is below the first).

@@ -56,6 +56,9 @@ class TransferFunction {
     // Whether opacity is 0 for every scalar in [lo, hi] (the same answer as max_opacity == 0, from
     // precomputed zero-opacity intervals: the renderers ask once per cell).
     bool transparent_over(double lo, double hi) const;
+    // Whether some scalar in [lo, hi] has opacity 0 (the range meets a zero-opacity interval). When
+    // it does not, no sub-range is transparent_over: a brick of such a range holds no transparent cell.
+    bool meets_zero_opacity(double lo, double hi) const;
 
   private:
     void prepare();

@@ -33,6 +33,10 @@ namespace dvr {
 
 namespace {
 
+// The margin of the bounding-box tests: the top-left rule covers pixels by the snapped corners,
+// each moved by at most 1/512 pixel (half of a 1/256 step) per coordinate; four times that.
+constexpr double kSnapMargin = 1.0 / 128.0;
+
 struct GouraudValue {
     glm::dvec4 rgba{0.0};
     double t_front = 0.0, t_back = 0.0;
@@ -41,7 +45,34 @@ struct GouraudValue {
 struct BandStats {
     std::int64_t fragments = 0;
     std::int64_t steps = 0;
+    std::int64_t cells_visited = 0;  // orthographic: the cells whose first band this is
 };
+
+// Indices [begin, end) of t in [0, n) where an object spanning [c + t slope + lo, c + t slope + hi]
+// may meet (low, high): a superset (one index wider on each side, for the rounding of the affine
+// map against the grid projection's own sums); the caller tests each index exactly.
+struct IndexRange {
+    int begin = 0, end = 0;
+};
+IndexRange affine_candidates(double c, double slope, double lo, double hi, double low, double high, int n) {
+    // c + t slope + lo < high and c + t slope + hi > low
+    const double p = high - lo - c, q = low - hi - c;
+    double t0, t1;
+    if (slope > 0.0) {
+        t0 = q / slope, t1 = p / slope;
+    } else if (slope < 0.0) {
+        t0 = p / slope, t1 = q / slope;
+    } else {
+        return 0.0 < p && 0.0 > q ? IndexRange{0, n} : IndexRange{0, 0};
+    }
+    t0 = std::floor(t0) - 1.0;
+    t1 = std::ceil(t1) + 2.0;
+    IndexRange r{0, n};
+    if (t0 > 0.0) r.begin = t0 < double(n) ? int(t0) : n;  // NaN keeps the whole range
+    if (t1 < double(n)) r.end = t1 > 0.0 ? int(t1) : 0;
+    if (r.end < r.begin) r.end = r.begin;
+    return r;
+}
 
 // The "integrator" of polygon scan conversion: colours come from the vertices.
 struct PolygonShading {
@@ -60,6 +91,7 @@ class VolumeScanConversion {
         compositor_.observer = options.observer;
         compositor_.early_termination = spec.algorithm.early_termination;
         need_cells_ = options.observer && options.observer->needs_cells_entered();
+        listed_ = grid_.orthographic() && !options.bin_orthographic;
     }
 
     Frame render() {
@@ -69,16 +101,28 @@ class VolumeScanConversion {
         const int bands = (H + rows - 1) / rows;
 
         Progress progress(fmt::format("render {}", to_string(spec_.algorithm.preset)));
+        std::int64_t units = 0;
         {
             Progress::Phase phase(progress, "ordering and binning cells");
-            if (grid_.orthographic()) make_template();
-            bin_cells(bands, rows);
+            order_ = cell_visibility_order(view_, volume_);
+            decide_bricks();
+            if (listed_) {
+                // No bins: each band lists its cells from the grid projection's affine map.
+                make_template();
+                count_skipped();
+                units = std::int64_t(bands) * std::int64_t(order_.axis[2].size());
+            } else {
+                if (grid_.orthographic()) make_template();
+                bin_cells(bands, rows);
+                // Progress counts (cell, band) pairs: the units the bands work through.
+                for (const auto &slab : bins_.narrow)
+                    for (const auto &bin : slab) units += std::int64_t(bin.size());
+                for (const auto &slab : bins_.wide)
+                    for (const auto &bin : slab) units += std::int64_t(bin.size());
+            }
         }
         throw_if_cancelled();
 
-        // Progress counts (cell, band) pairs: the units the bands work through.
-        std::int64_t units = 0;
-        for (const auto &bin : bins_) units += std::int64_t(bin.size());
         progress.set_total(units);
         Progress::Phase phase(progress, "compositing");
         Frame frame;
@@ -92,6 +136,7 @@ class VolumeScanConversion {
         for (const BandStats &s : stats) {
             frame.stats.fragments += s.fragments;
             frame.stats.steps += s.steps;
+            if (listed_) cells_visited_ += s.cells_visited;
         }
         frame.stats.cells_visited = cells_visited_;
         frame.stats.cells_skipped = cells_skipped_;
@@ -130,20 +175,23 @@ class VolumeScanConversion {
         for (int n = 0; n < 8; ++n) v[n] = volume_.at(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
     }
 
-    // Rows [begin, end) a cell's projection may cover, or begin >= end if none. A cell wholly
-    // behind the eye plane covers none; one reaching behind it under perspective ("near cell":
-    // its projection is unbounded) covers the whole image. Orthographic projections of cut cells
-    // stay bounded: they are binned as any cell and clipped at t = 0 per pixel.
-    void cell_rows(const glm::ivec3 &c, int &begin, int &end, bool &near) const {
+    // Screen positions and view depths of cell c's corners (corner n at c + (n & 1, n >> 1 & 1, n >> 2)).
+    void project_corners(const glm::ivec3 &c, std::array<glm::dvec3, kCellCorners> &s) const {
+        for (int n = 0; n < kCellCorners; ++n) s[n] = grid_(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
+    }
+
+    // Rows [begin, end) a cell's projection may cover, or begin >= end if none, from its projected
+    // corners. A cell wholly behind the eye plane covers none; one reaching behind it under
+    // perspective ("near cell": its projection is unbounded) covers the whole image. Orthographic
+    // projections of cut cells stay bounded: they are binned as any cell and clipped at t = 0 per pixel.
+    void cell_rows(const std::array<glm::dvec3, kCellCorners> &s, int &begin, int &end) const {
         double ymin = 1e300, ymax = -1e300;
-        bool behind = true;
-        near = false;
+        bool behind = true, near = false;
         for (int n = 0; n < kCellCorners; ++n) {
-            glm::dvec3 s = grid_(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
-            if (!(s.z > 0.0)) near = true;
+            if (!(s[n].z > 0.0)) near = true;
             else behind = false;
-            ymin = std::min(ymin, s.y);
-            ymax = std::max(ymax, s.y);
+            ymin = std::min(ymin, s[n].y);
+            ymax = std::max(ymax, s[n].y);
         }
         if (behind) {
             begin = end = 0;
@@ -158,74 +206,203 @@ class VolumeScanConversion {
         // the top-left rule covers pixels by the snapped ones, each moved by at most 1/512 pixel
         // (half of a 1/256 step) per coordinate: a margin of 1/128 (four times that) keeps every
         // row the snapped polygon may cover, at the cost of at most one empty row per side.
-        const double pc = view_.pixel_center, margin = 1.0 / 128.0;
+        const double pc = view_.pixel_center, margin = kSnapMargin;
         begin = int(std::clamp(std::ceil(ymin - pc - margin), 0.0, double(view_.height)));
         end = int(std::clamp(std::ceil(ymax - pc + margin), 0.0, double(view_.height)));
     }
 
-    // Procedure project, step 1: the cells in visibility order, binned per band. The outer axis is
-    // split into chunks binned in parallel, then concatenated in order.
-    void bin_cells(int bands, int rows) {
-        order_ = cell_visibility_order(view_, volume_);
-        const auto &ok = order_.axis[2], &oj = order_.axis[1], &oi = order_.axis[0];
-        const int nk = int(ok.size());
-        std::vector<std::vector<std::vector<std::uint32_t>>> chunk_bins(nk);
-        std::atomic<std::int64_t> visited{0}, skipped{0};
-        // The transparency test once per brick of 8^3 cells; the cells of a brick it cannot skip
-        // are tested one by one as before (the same cells skipped, the same bins).
-        BrickGrid bricks(volume_);
-        tbb::parallel_for(tbb::blocked_range<int>(0, bricks.slabs()), [&](const tbb::blocked_range<int> &r) {
-            for (int bk = r.begin(); bk < r.end(); ++bk)
-                bricks.compute_slab(bk, classifier_.transfer_function(), classifier_.interpolation());
-        });
-        tbb::parallel_for(tbb::blocked_range<int>(0, nk), [&](const tbb::blocked_range<int> &r) {
-            std::int64_t v_local = 0, s_local = 0;
-            for (int kk = r.begin(); kk < r.end(); ++kk) {
-                if (cancellation_requested()) break;
-                auto &bins = chunk_bins[kk];
-                bins.resize(bands);
-                for (int j : oj)
-                    for (int i : oi) {
-                        glm::ivec3 c(i, j, ok[kk]);
-                        if (bricks.transparent_cell(i, j, c.z)) {
-                            ++s_local;
-                            continue;
-                        }
-                        float v[8];
-                        load_corners(c, v);
-                        if (transparent(v)) {
-                            ++s_local;
-                            continue;
-                        }
-                        int rb, re;
-                        bool near;
-                        cell_rows(c, rb, re, near);
-                        if (rb >= re) continue;
-                        ++v_local;
-                        std::uint32_t linear = std::uint32_t(volume_.index(i, j, c.z));
-                        for (int b = rb / rows; b <= (re - 1) / rows; ++b) bins[b].push_back(linear);
-                    }
-            }
-            visited += v_local;
-            skipped += s_local;
-        });
-        cells_visited_ = visited;
-        cells_skipped_ = skipped;
-        bins_.assign(bands, {});
-        if (cancellation_requested()) return;
-        for (int b = 0; b < bands; ++b) {
-            size_t total = 0;
-            for (auto &cb : chunk_bins) total += cb.empty() ? 0 : cb[b].size();
-            bins_[b].reserve(total);
-            for (auto &cb : chunk_bins)
-                if (!cb.empty()) bins_[b].insert(bins_[b].end(), cb[b].begin(), cb[b].end());
+    // Whether a pixel centre's column may lie inside the corners' bounding box (the margin of
+    // cell_rows: snapping moves a corner by at most 1/512 pixel).
+    bool covers_a_column(const std::array<glm::dvec3, kCellCorners> &s) const {
+        double xmin = s[0].x, xmax = s[0].x;
+        for (const glm::dvec3 &p : s) {
+            xmin = std::min(xmin, p.x);
+            xmax = std::max(xmax, p.x);
         }
+        const double pc = view_.pixel_center, margin = kSnapMargin;
+        return std::ceil(xmin - pc - margin) < std::ceil(xmax - pc + margin);
     }
 
-    glm::ivec3 cell_of(std::uint32_t linear) const {
-        int nx = volume_.dims.x, ny = volume_.dims.y;
-        int i = int(linear % nx), j = int((linear / nx) % ny), k = int(linear / (std::uint64_t(nx) * ny));
-        return {i, j, k};
+    // The bricks' transparency (and, under data interpolation, opacity: no transparent cell), so
+    // that the per-cell test runs only in bricks holding both kinds of cell.
+    void decide_bricks() {
+        tbb::parallel_for(tbb::blocked_range<int>(0, bricks_.slabs()), [&](const tbb::blocked_range<int> &r) {
+            for (int bk = r.begin(); bk < r.end(); ++bk)
+                bricks_.compute_slab(bk, classifier_.transfer_function(), classifier_.interpolation());
+        });
+    }
+
+    // Whether cell c is transparent, by its brick where that decides, else by its corners (loaded
+    // into v when they are read; loaded tells).
+    bool transparent_cell(const glm::ivec3 &c, float (&v)[8], bool &loaded) const {
+        if (bricks_.transparent_cell(c.x, c.y, c.z)) return true;
+        if (bricks_.opaque_cell(c.x, c.y, c.z)) return false;
+        load_corners(c, v);
+        loaded = true;
+        return transparent(v);
+    }
+
+    // cells_skipped: the transparent cells of the whole volume, brick by brick.
+    void count_skipped() {
+        const glm::ivec3 nb = bricks_.bricks(), cells = volume_.cell_dims();
+        const int B = bricks_.brick_cells();
+        std::atomic<std::int64_t> skipped{0};
+        tbb::parallel_for(tbb::blocked_range<int>(0, nb.z), [&](const tbb::blocked_range<int> &r) {
+            std::int64_t local = 0;
+            for (int bk = r.begin(); bk < r.end(); ++bk)
+                for (int bj = 0; bj < nb.y; ++bj)
+                    for (int bi = 0; bi < nb.x; ++bi) {
+                        const glm::ivec3 lo(bi * B, bj * B, bk * B);
+                        const glm::ivec3 hi = glm::min(lo + B, cells);
+                        if (bricks_.transparent_brick(bi, bj, bk)) {
+                            local += std::int64_t(hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+                            continue;
+                        }
+                        if (bricks_.opaque_brick(bi, bj, bk)) continue;
+                        for (int k = lo.z; k < hi.z; ++k)
+                            for (int j = lo.y; j < hi.y; ++j)
+                                for (int i = lo.x; i < hi.x; ++i) {
+                                    float v[8];
+                                    load_corners({i, j, k}, v);
+                                    if (transparent(v)) ++local;
+                                }
+                    }
+            skipped += local;
+        });
+        cells_skipped_ = skipped;
+    }
+
+    // Procedure project, step 1, under perspective (or when asked to bin): the cells in visibility order, binned per band.
+    // Each slab of the outer axis is binned in parallel into its own bins (by the cell's index within
+    // the slab), which the bands read slab after slab, in order.
+    void bin_cells(int bands, int rows) {
+        const auto &ok = order_.axis[2], &oj = order_.axis[1], &oi = order_.axis[0];
+        const int nk = int(ok.size());
+        const glm::ivec3 cells = volume_.cell_dims();
+        bins_.wide_index = std::uint64_t(cells.x) * std::uint64_t(cells.y) > std::uint64_t(UINT32_MAX);
+        auto bin = [&](auto &slabs) {
+            slabs.resize(nk);
+            std::atomic<std::int64_t> visited{0};
+            tbb::parallel_for(tbb::blocked_range<int>(0, nk), [&](const tbb::blocked_range<int> &r) {
+                std::int64_t v_local = 0;
+                using Index = typename std::decay_t<decltype(slabs)>::value_type::value_type::value_type;
+                for (int kk = r.begin(); kk < r.end(); ++kk) {
+                    if (cancellation_requested()) break;
+                    auto &slab = slabs[kk];
+                    slab.resize(bands);
+                    for (int j : oj)
+                        for (int i : oi) {
+                            glm::ivec3 c(i, j, ok[kk]);
+                            float v[8];
+                            bool loaded = false;
+                            if (transparent_cell(c, v, loaded)) continue;
+                            std::array<glm::dvec3, kCellCorners> s;
+                            project_corners(c, s);
+                            int rb, re;
+                            cell_rows(s, rb, re);
+                            if (rb >= re) continue;
+                            ++v_local;
+                            const Index in_slab = Index(j) * Index(cells.x) + Index(i);
+                            for (int b = rb / rows; b <= (re - 1) / rows; ++b) slab[b].push_back(in_slab);
+                        }
+                }
+                visited += v_local;
+            });
+            cells_visited_ = visited;
+        };
+        if (bins_.wide_index) bin(bins_.wide);
+        else bin(bins_.narrow);
+        count_skipped();
+    }
+
+    // What one band works with: its rows, its pixels' state and rays, its statistics.
+    struct BandContext {
+        PixelRect clip;
+        std::vector<Ray> &rays;
+        std::vector<PixelState<Acc>> &pixels;
+        BandStats &stats;
+        CellCorners corners;
+        CellProjection projection;
+        CellProjection covering;  // the polygons of projection that may cover a pixel centre
+    };
+
+    // Orthographic views: the cells of a band, in visibility order, listed from the grid
+    // projection's affine map: for each slab (k) the rows (j) and in each row the cells (i) whose
+    // projection may reach the band's rows, each then tested exactly as bin_cells would bin it. The
+    // same cells in the same order as binning gives, without bins; neighbouring cells of a row
+    // share their projected corners.
+    void render_band_orthographic(int band, int rows, BandContext &ctx, Progress &progress) const {
+        const auto &ok = order_.axis[2], &oj = order_.axis[1], &oi = order_.axis[0];
+        const glm::ivec3 cells = volume_.cell_dims();
+        if (cells.x <= 0 || cells.y <= 0 || cells.z <= 0) return;
+        const int y0 = band * rows, y1 = std::min(view_.height, (band + 1) * rows);
+        // The affine map of screen y, approximately (the exact test below decides).
+        const glm::dvec3 base = grid_(0, 0, 0);
+        const double ay[3] = {grid_(1, 0, 0).y - base.y, grid_(0, 1, 0).y - base.y, grid_(0, 0, 1).y - base.y};
+        double cell_lo = 0.0, cell_hi = 0.0, magnitude = std::abs(base.y);
+        for (int a = 0; a < 3; ++a) {
+            cell_lo += std::min(0.0, ay[a]);
+            cell_hi += std::max(0.0, ay[a]);
+            magnitude += std::abs(ay[a]) * (cells[a] + 1);
+        }
+        // A cell may reach the band when ymin - pc - margin < y1 and ymax - pc + margin > y0; the
+        // slack covers the rounding of the affine map against the grid projection's sums.
+        const double pc = view_.pixel_center, slack = 1e-3 + 1e-9 * magnitude;
+        const double low = y0 + pc - kSnapMargin - slack, high = y1 + pc + kSnapMargin + slack;
+        // Extents of a row of cells along i, and of a slab's rows along j.
+        const double row_lo = cell_lo + std::min(0.0, ay[0] * (cells.x - 1)),
+                     row_hi = cell_hi + std::max(0.0, ay[0] * (cells.x - 1));
+        const double slab_lo = row_lo + std::min(0.0, ay[1] * (cells.y - 1)),
+                     slab_hi = row_hi + std::max(0.0, ay[1] * (cells.y - 1));
+        const IndexRange kr = affine_candidates(base.y, ay[2], slab_lo, slab_hi, low, high, cells.z);
+        const bool i_up = oi.front() <= oi.back(), j_up = oj.front() <= oj.back();
+        float v[8];
+        std::array<glm::dvec3, kCellCorners> s;
+        for (int k : ok) {
+            progress.advance(1);
+            if (k < kr.begin || k >= kr.end) continue;
+            if (cancellation_requested()) return;  // render() throws Cancelled
+            const IndexRange jr = affine_candidates(base.y + k * ay[2], ay[1], row_lo, row_hi, low, high, cells.y);
+            for (int jn = 0; jn < jr.end - jr.begin; ++jn) {
+                const int j = j_up ? jr.begin + jn : jr.end - 1 - jn;
+                const IndexRange ir =
+                    affine_candidates(base.y + k * ay[2] + j * ay[1], ay[0], cell_lo, cell_hi, low, high, cells.x);
+                bool have_previous = false;  // s holds the corners of the previous cell of the row
+                for (int in = 0; in < ir.end - ir.begin; ++in) {
+                    const int i = i_up ? ir.begin + in : ir.end - 1 - in;
+                    const glm::ivec3 c(i, j, k);
+                    if (bricks_.transparent_cell(i, j, k)) {
+                        have_previous = false;
+                        continue;
+                    }
+                    // The corners on the shared face come from the previous cell: the same bits,
+                    // as the grid projection is a function of the grid index alone.
+                    const int fresh = i_up ? 1 : 0;
+                    if (have_previous) {
+                        for (int n = 0; n < kCellCorners; ++n)
+                            if ((n & 1) != fresh) s[n] = s[n ^ 1];
+                        for (int n = 0; n < kCellCorners; ++n)
+                            if ((n & 1) == fresh) s[n] = grid_(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+                    } else {
+                        project_corners(c, s);
+                    }
+                    have_previous = true;
+                    int rb, re;
+                    cell_rows(s, rb, re);
+                    if (!(rb < re && rb < y1 && re > y0)) continue;
+                    const bool first_band = rb >= y0;  // the band that counts the cell as visited
+                    const bool columns = covers_a_column(s);
+                    if (!first_band && !columns) continue;
+                    bool loaded = false;
+                    if (transparent_cell(c, v, loaded)) continue;
+                    if (first_band) ++ctx.stats.cells_visited;
+                    if (!columns) continue;
+                    if (!loaded) load_corners(c, v);
+                    std::copy(std::begin(v), std::end(v), ctx.corners.values);
+                    render_cell(c, s, ctx);
+                }
+            }
+        }
     }
 
     void render_band(int band, int rows, Image &image, BandStats &stats, Progress &progress) const {
@@ -239,86 +416,143 @@ class VolumeScanConversion {
             for (int y = clip.y0; y < clip.y1; ++y)
                 for (int x = 0; x < W; ++x) rays[size_t(y - clip.y0) * W + x] = view_.pixel_ray(x, y);
         }
-        CellCorners corners;
-        CellProjection projection;
-        // Progress in batches of cells: one atomic add per batch, not per cell.
-        constexpr std::int64_t kProgressBatch = 64;
-        std::int64_t pending = 0;
-        const bool data_interpolation = classifier_.interpolation() == Interpolation::data;
-
-        for (std::uint32_t linear : bins_[band]) {
-            if (cancellation_requested()) return;  // render() throws Cancelled
-            if (++pending == kProgressBatch) {
+        BandContext ctx{clip, rays, pixels, stats, {}, {}, {}};
+        if (listed_) {
+            render_band_orthographic(band, rows, ctx, progress);
+        } else {
+            auto render_bins = [&](const auto &slabs) {
+                const glm::ivec3 cells = volume_.cell_dims();
+                // Progress in batches of cells: one atomic add per batch, not per cell.
+                constexpr std::int64_t kProgressBatch = 64;
+                std::int64_t pending = 0;
+                std::array<glm::dvec3, kCellCorners> s;
+                for (size_t kk = 0; kk < slabs.size(); ++kk) {
+                    if (slabs[kk].empty()) continue;
+                    const int k = order_.axis[2][kk];
+                    for (const auto in_slab : slabs[kk][band]) {
+                        if (cancellation_requested()) return;  // render() throws Cancelled
+                        if (++pending == kProgressBatch) {
+                            progress.advance(pending);
+                            pending = 0;
+                        }
+                        const glm::ivec3 c(int(in_slab % std::uint64_t(cells.x)), int(in_slab / std::uint64_t(cells.x)), k);
+                        load_corners(c, ctx.corners.values);
+                        project_corners(c, s);
+                        render_cell(c, s, ctx);
+                    }
+                }
                 progress.advance(pending);
-                pending = 0;
-            }
-            glm::ivec3 c = cell_of(linear);
-            load_corners(c, corners.values);
-            if (classifier_.interpolation() == Interpolation::color) classifier_.classify_corners(corners);
-            CellBox box = cell_box(volume_, c);
-            int tf_piece = TransferFunction::kNoPiece;
-            if (data_interpolation) {
-                float lo = corners.values[0], hi = corners.values[0];
-                for (int n = 1; n < 8; ++n) {
-                    lo = std::min(lo, corners.values[n]);
-                    hi = std::max(hi, corners.values[n]);
-                }
-                tf_piece = classifier_.transfer_function().float_piece(lo, hi);
-            }
-
-            bool near = false;
-            std::array<glm::dvec2, kCellCorners> cs;
-            for (int n = 0; n < kCellCorners; ++n) {
-                glm::dvec3 s = grid_(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
-                if (!(s.z > 0.0)) near = true;
-                cs[n] = {s.x, s.y};
-            }
-            if (near) {
-                // Polygon projection cannot draw a cell cut by the eye plane (its vertex colours
-                // would need clipping): coherent projection leaves it out. Volume scan conversion
-                // scan converts an orthographic cut cell as any other, clipping each fragment at
-                // t = 0 (so it keeps the fill rule); under perspective its projection is unbounded
-                // and each ray is clipped against the cell instead.
-                if constexpr (std::is_same_v<Integrator, PolygonShading>) continue;
-                if (!grid_.orthographic()) {
-                    if constexpr (!std::is_same_v<Integrator, PolygonShading>)
-                        render_near_cell(c, box, corners, tf_piece, clip, rays, pixels, stats);
-                    continue;
-                }
-            }
-            // No pixel centre inside the corners' bounding box: nothing to scan convert.
-            {
-                double xmin = cs[0].x, xmax = cs[0].x;
-                for (const glm::dvec2 &p : cs) {
-                    xmin = std::min(xmin, p.x);
-                    xmax = std::max(xmax, p.x);
-                }
-                // The margin of cell_rows: snapping moves a corner by at most 1/512 pixel.
-                const double pc = view_.pixel_center, margin = 1.0 / 128.0;
-                if (std::ceil(xmin - pc - margin) >= std::ceil(xmax - pc + margin)) continue;
-            }
-            if (grid_.orthographic()) {
-                projection.corners = cs;
-                if (projection.polygons.empty()) projection.polygons = template_.polygons;  // same ids, same faces
-                projection.crossings.resize(template_.crossings.size());
-                glm::dvec2 offset = cs[0] - template_.corners[0];
-                for (size_t n = 0; n < template_.crossings.size(); ++n)
-                    projection.crossings[n] = template_.crossings[n] + offset;
-            } else {
-                projection = decompose_cell(cs, classify_faces(view_, box));
-            }
-
-            if constexpr (std::is_same_v<Integrator, PolygonShading>) {
-                polygon_scan_conversion(c, box, corners, projection, clip, pixels, stats);
-            } else {
-                volume_scan_conversion(c, box, corners, tf_piece, projection, clip, rays, pixels, stats);
-            }
+            };
+            if (bins_.wide_index) render_bins(bins_.wide);
+            else render_bins(bins_.narrow);
         }
-        progress.advance(pending);
+        if (cancellation_requested()) return;
 
         for (int y = clip.y0; y < clip.y1; ++y)
             for (int x = 0; x < W; ++x)
                 image.at(x, y) = glm::vec4(pixels[size_t(y - clip.y0) * W + x].accumulated);
+    }
+
+    // Procedure composite sub-volume for one cell (its corner values in ctx.corners, its projected
+    // corners in s): decompose it into projected polygons and scan convert them.
+    void render_cell(const glm::ivec3 &c, const std::array<glm::dvec3, kCellCorners> &s, BandContext &ctx) const {
+        const PixelRect &clip = ctx.clip;
+        CellCorners &corners = ctx.corners;
+        CellProjection &projection = ctx.projection;
+        const bool data_interpolation = classifier_.interpolation() == Interpolation::data;
+        if (classifier_.interpolation() == Interpolation::color) classifier_.classify_corners(corners);
+        CellBox box = cell_box(volume_, c);
+        int tf_piece = TransferFunction::kNoPiece;
+        if (data_interpolation) {
+            float lo = corners.values[0], hi = corners.values[0];
+            for (int n = 1; n < 8; ++n) {
+                lo = std::min(lo, corners.values[n]);
+                hi = std::max(hi, corners.values[n]);
+            }
+            tf_piece = classifier_.transfer_function().float_piece(lo, hi);
+        }
+
+        bool near = false;
+        std::array<glm::dvec2, kCellCorners> cs;
+        for (int n = 0; n < kCellCorners; ++n) {
+            if (!(s[n].z > 0.0)) near = true;
+            cs[n] = {s[n].x, s[n].y};
+        }
+        if (near) {
+            // Polygon projection cannot draw a cell cut by the eye plane (its vertex colours
+            // would need clipping): coherent projection leaves it out. Volume scan conversion
+            // scan converts an orthographic cut cell as any other, clipping each fragment at
+            // t = 0 (so it keeps the fill rule); under perspective its projection is unbounded
+            // and each ray is clipped against the cell instead.
+            if constexpr (std::is_same_v<Integrator, PolygonShading>) return;
+            if (!grid_.orthographic()) {
+                if constexpr (!std::is_same_v<Integrator, PolygonShading>)
+                    render_near_cell(c, box, corners, tf_piece, clip, ctx.rays, ctx.pixels, ctx.stats);
+                return;
+            }
+        }
+        // No pixel centre inside the corners' bounding box: nothing to scan convert.
+        if (!covers_a_column(s)) return;
+        if (grid_.orthographic()) {
+            projection.corners = cs;
+            if (projection.polygons.empty()) projection.polygons = template_.polygons;  // same ids, same faces
+            projection.crossings.resize(template_.crossings.size());
+            glm::dvec2 offset = cs[0] - template_.corners[0];
+            for (size_t n = 0; n < template_.crossings.size(); ++n)
+                projection.crossings[n] = template_.crossings[n] + offset;
+        } else {
+            projection = decompose_cell(cs, classify_faces(view_, box));
+        }
+
+        // Only the polygons whose bounding box holds a pixel centre of the band can cover one (the
+        // margin of cell_rows covers the snapping): a cell smaller than a pixel has one or two such
+        // polygons of its up to seven, or none, and the others are not scan converted.
+        const CellProjection *covering = &projection;
+        if (!select_covering_polygons(projection, clip, ctx.covering)) return;
+        if (ctx.covering.polygons.size() < projection.polygons.size()) covering = &ctx.covering;
+
+        if constexpr (std::is_same_v<Integrator, PolygonShading>) {
+            polygon_scan_conversion(c, box, corners, *covering, clip, ctx.pixels, ctx.stats);
+        } else {
+            volume_scan_conversion(c, box, corners, tf_piece, *covering, clip, ctx.rays, ctx.pixels, ctx.stats);
+        }
+    }
+
+    // Copies into `out` the polygons of `projection` whose bounding box holds a pixel centre inside
+    // clip, in their order, with the vertices they use; false when there are none. When every
+    // polygon qualifies `out` holds only the count (projection itself is used).
+    bool select_covering_polygons(const CellProjection &projection, const PixelRect &clip, CellProjection &out) const {
+        const double pc = view_.pixel_center, margin = kSnapMargin;
+        thread_local std::vector<int> chosen;
+        chosen.clear();
+        for (int n = 0; n < int(projection.polygons.size()); ++n) {
+            const ProjectedPolygon &poly = projection.polygons[n];
+            if (poly.vertices.empty()) continue;
+            glm::dvec2 lo = projection.vertex(poly.vertices[0]), hi = lo;
+            for (int id : poly.vertices) {
+                const glm::dvec2 &p = projection.vertex(id);
+                lo = glm::min(lo, p);
+                hi = glm::max(hi, p);
+            }
+            const double x0 = std::max(std::ceil(lo.x - pc - margin), double(clip.x0));
+            const double x1 = std::min(std::ceil(hi.x - pc + margin), double(clip.x1));
+            const double y0 = std::max(std::ceil(lo.y - pc - margin), double(clip.y0));
+            const double y1 = std::min(std::ceil(hi.y - pc + margin), double(clip.y1));
+            // NaN or infinite positions are left to the scan converter (it skips such polygons).
+            if (!(x0 >= x1 || y0 >= y1)) chosen.push_back(n);
+        }
+        if (chosen.empty()) return false;
+        if (chosen.size() == projection.polygons.size()) {
+            out.polygons.resize(chosen.size());
+            return true;
+        }
+        out.corners = projection.corners;
+        out.faces = projection.faces;
+        out.front_face_count = projection.front_face_count;
+        out.crossings = projection.crossings;
+        out.polygons.resize(chosen.size());
+        for (size_t n = 0; n < chosen.size(); ++n) out.polygons[n] = projection.polygons[chosen[n]];
+        return true;
     }
 
     // Procedure composite sub-volume: scan convert each projected polygon and integrate between the
@@ -539,9 +773,17 @@ class VolumeScanConversion {
     Box box_;
     Compositor compositor_;
     bool need_cells_ = false;
+    bool listed_ = false;  // orthographic: bands list their cells (no bins)
     CellProjection template_;
     VisibilityOrder order_;
-    std::vector<std::vector<std::uint32_t>> bins_;
+    BrickGrid bricks_{volume_};
+    // Perspective: per slab of the outer axis (in visibility order), per band, the cells' indices
+    // within the slab; 64-bit where a slab holds more than 2^32 cells.
+    struct Bins {
+        bool wide_index = false;
+        std::vector<std::vector<std::vector<std::uint32_t>>> narrow;
+        std::vector<std::vector<std::vector<std::uint64_t>>> wide;
+    } bins_;
     std::int64_t cells_visited_ = 0, cells_skipped_ = 0;
 };
 

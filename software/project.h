@@ -6,7 +6,9 @@
 //
 // Work is split into horizontal bands of the image, each rendered by one task from its own list of
 // cells in visibility order, so every pixel sees the same sequence of operations for any number of
-// threads: the result is the same bits.
+// threads: the result is the same bits. Orthographic bands list their cells from the grid
+// projection's affine map as they go (memory independent of the volume's size); perspective bands
+// read bins of 4 bytes per (visible cell, band) made before compositing.
 #pragma once
 
 #include "core/frame.h"
@@ -26,6 +28,9 @@ struct ProjectOptions {
     CompositeObserver *observer = nullptr;  // nullptr: no events (nothing is computed for them)
     int threads = 0;                        // 0: all cores
     int band_rows = 16;                     // rows per band (a task)
+    // Orthographic views list each band's cells from the grid projection's affine map; true bins
+    // them as perspective views are binned (the same cells in the same order: tests compare the two).
+    bool bin_orthographic = false;
 };
 
 // Volume scan conversion of the cell model: presets raycast, raycast_cellface, volume_texture,

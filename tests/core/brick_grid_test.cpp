@@ -74,6 +74,43 @@ TEST(BrickGrid, TransparentBricksHoldOnlyTransparentCells) {
     }
 }
 
+// Opaque bricks (data interpolation: no zero opacity over the brick's range) hold no transparent
+// cell, and some bricks are opaque (a block of high values); colour interpolation marks none, and a
+// NaN's brick is left to the per-cell test.
+TEST(BrickGrid, OpaqueBricksHoldNoTransparentCell) {
+    Volume volume = sparse_volume();
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> high(0.45f, 1.0f);
+    for (int k = 0; k < 21; ++k)
+        for (int j = 0; j < 29; ++j)
+            for (int i = 0; i < 37; ++i)
+                if (i >= 16 || (j >= 16 && k >= 8)) volume.values[volume.index(i, j, k)] = high(rng);
+    volume.values[volume.index(33, 3, 3)] = std::numeric_limits<float>::quiet_NaN();
+    const TransferFunction tf = transfer_function();
+    const glm::ivec3 cells = volume.cell_dims();
+    for (Interpolation interpolation : {Interpolation::data, Interpolation::color}) {
+        BrickGrid grid(volume);
+        for (int bk = 0; bk < grid.slabs(); ++bk) grid.compute_slab(bk, tf, interpolation);
+        int opaque = 0;
+        for (int k = 0; k < cells.z; ++k)
+            for (int j = 0; j < cells.y; ++j)
+                for (int i = 0; i < cells.x; ++i) {
+                    if (!grid.opaque_cell(i, j, k)) continue;
+                    ++opaque;
+                    EXPECT_FALSE(grid.transparent_cell(i, j, k));
+                    EXPECT_FALSE(cell_transparent(volume, tf, interpolation, i, j, k)) << i << "," << j << "," << k;
+                }
+        EXPECT_FALSE(grid.opaque_cell(33, 3, 3));  // the NaN's brick
+        if (interpolation == Interpolation::data) {
+            EXPECT_GE(opaque, 8 * 8 * 8 * 4);  // bricks of high values only (x from 16)
+            EXPECT_TRUE(grid.opaque_cell(20, 20, 10));
+            EXPECT_FALSE(grid.opaque_cell(2, 2, 2));  // zeros
+        } else {
+            EXPECT_EQ(opaque, 0);
+        }
+    }
+}
+
 // With a margin and other brick sizes (the GL ray caster's occupancy grid): the range computed
 // axis by axis marks exactly the bricks that compute_slab marks under data interpolation, and
 // under colour interpolation a subset of them; every marked brick's grown point box is

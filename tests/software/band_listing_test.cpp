@@ -1,0 +1,109 @@
+// Orthographic bands list their cells from the grid projection's affine map instead of reading
+// bins: the same cells in the same order, so the same bits. The oracle is the binning path itself
+// (ProjectOptions::bin_orthographic), over views that put the grid's axes on and off the screen's
+// axes, cut the volume by the eye plane, leave parts of it off the image, and over bricks that are
+// transparent, opaque and mixed; the images, fragments, steps and cell counts must agree exactly,
+// for any band height and thread count.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "software/project.h"
+#include "test_scenes.h"
+
+namespace dvr {
+namespace {
+
+// Random values, with a zero block (transparent bricks) and a block of high values (opaque bricks).
+Volume blocky_volume() {
+    Volume v = test::random_volume({29, 23, 19}, {1.0, 0.8, 1.3}, {-2.0, 1.0, 0.5}, 11);
+    for (int k = 0; k < 19; ++k)
+        for (int j = 0; j < 23; ++j)
+            for (int i = 0; i < 29; ++i) {
+                float &f = v.values[v.index(i, j, k)];
+                if (i < 10 && j < 12) f = 0.0f;                         // opacity 0 under ramp_tf
+                else if (i >= 17 && k >= 9) f = 0.65f + 0.3f * f;       // opacity > 0 everywhere
+            }
+    v.update_range();
+    return v;
+}
+
+void expect_same(const Frame &a, const Frame &b, const std::string &what) {
+    ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size()) << what;
+    EXPECT_EQ(0, std::memcmp(a.image.pixels.data(), b.image.pixels.data(), a.image.pixels.size() * sizeof a.image.pixels[0]))
+        << what;
+    EXPECT_EQ(a.stats.fragments, b.stats.fragments) << what;
+    EXPECT_EQ(a.stats.steps, b.stats.steps) << what;
+    EXPECT_EQ(a.stats.cells_visited, b.stats.cells_visited) << what;
+    EXPECT_EQ(a.stats.cells_skipped, b.stats.cells_skipped) << what;
+}
+
+std::vector<RenderSpec> orthographic_views(const Volume &volume, Preset preset) {
+    std::vector<RenderSpec> specs;
+    std::mt19937 rng(21);
+    std::vector<glm::dvec3> eyes = {{0.0, 0.0, 40.0}, {0.0, 0.0, -40.0}, {40.0, 0.0, 0.0}, {-30.0, 25.0, -10.0}};
+    for (int n = 0; n < 4; ++n) eyes.push_back(40.0 * test::random_direction(rng));
+    for (const glm::dvec3 &eye : eyes) {
+        RenderSpec s = test::base_spec(volume, preset, Projection::orthographic, eye, 37);
+        s.view.height = 29;
+        s.view.finalize();
+        specs.push_back(s);
+    }
+    // Zoomed in (parts of the volume off the image) and the eye inside the volume (cut cells).
+    RenderSpec zoomed = test::base_spec(volume, preset, Projection::orthographic, 40.0 * test::random_direction(rng), 31);
+    zoomed.view.extent *= 0.35;
+    zoomed.view.target += glm::dvec3(4.0, -3.0, 1.0);
+    zoomed.view.finalize();
+    specs.push_back(zoomed);
+    RenderSpec inside = test::base_spec(volume, preset, Projection::orthographic, 3.0 * test::random_direction(rng), 33);
+    inside.view.finalize();
+    specs.push_back(inside);
+    return specs;
+}
+
+TEST(BandListing, OrthographicBandsListTheCellsBinningGives) {
+    const Volume volume = blocky_volume();
+    int covered = 0;
+    for (Preset preset : {Preset::raycast, Preset::raycast_cellface}) {
+        int view = 0;
+        for (const RenderSpec &spec : orthographic_views(volume, preset)) {
+            ProjectOptions bins;
+            bins.threads = 1;
+            bins.bin_orthographic = true;
+            const Frame oracle = project_volume_scan_conversion(spec, volume, bins);
+            for (int rows : {1, 5, 16, 64})
+                for (int threads : {1, 2}) {
+                    ProjectOptions listed;
+                    listed.threads = threads;
+                    listed.band_rows = rows;
+                    expect_same(oracle, project_volume_scan_conversion(spec, volume, listed),
+                                fmt::format("{} view {} rows {} threads {}", to_string(preset), view, rows, threads));
+                }
+            covered += oracle.stats.fragments > 0;
+            EXPECT_GT(oracle.stats.cells_skipped, 0);  // the transparent block
+            ++view;
+        }
+    }
+    EXPECT_GE(covered, 18);  // every view draws something: the comparison is not vacuous
+}
+
+TEST(BandListing, CoherentProjectionListsTheSameCellsToo) {
+    const Volume volume = blocky_volume();
+    for (const RenderSpec &base : orthographic_views(volume, Preset::raycast)) {
+        RenderSpec spec = base;
+        spec.algorithm = preset_defaults(Preset::coherent_projection);
+        ProjectOptions bins;
+        bins.bin_orthographic = true;
+        const Frame oracle = project_polygon_scan_conversion(spec, volume, bins);
+        for (int rows : {3, 16}) {
+            ProjectOptions listed;
+            listed.band_rows = rows;
+            expect_same(oracle, project_polygon_scan_conversion(spec, volume, listed), fmt::format("rows {}", rows));
+        }
+    }
+}
+
+}  // namespace
+}  // namespace dvr
