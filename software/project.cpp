@@ -504,9 +504,8 @@ class VolumeScanConversion {
             projection = decompose_cell(cs, classify_faces(view_, box));
         }
 
-        // Only the polygons whose bounding box holds a pixel centre of the band can cover one (the
-        // margin of cell_rows covers the snapping): a cell smaller than a pixel has one or two such
-        // polygons of its up to seven, or none, and the others are not scan converted.
+        // Only the polygons that may cover a pixel centre of the band are scan converted: a cell
+        // smaller than a pixel has one or two such polygons of its up to seven, or none.
         const CellProjection *covering = &projection;
         if (!select_covering_polygons(projection, clip, ctx.covering)) return;
         if (ctx.covering.polygons.size() < projection.polygons.size()) covering = &ctx.covering;
@@ -518,28 +517,68 @@ class VolumeScanConversion {
         }
     }
 
-    // Copies into `out` the polygons of `projection` whose bounding box holds a pixel centre inside
-    // clip, in their order, with the vertices they use; false when there are none. When every
-    // polygon qualifies `out` holds only the count (projection itself is used).
+    // Whether a convex polygon may cover a pixel centre inside clip: a centre within kSnapMargin
+    // of the closed polygon in the maximum norm (the snapped polygon, each vertex moved by at most
+    // 1/512 pixel per coordinate, lies inside the polygon grown by that square), tested centre by
+    // centre when its box holds at most four; conservative, so a polygon it rejects covers none.
+    bool may_cover_a_centre(const glm::dvec2 *p, int n, const PixelRect &clip) const {
+        if (n < 3) return false;  // the scan converter draws nothing
+        glm::dvec2 lo = p[0], hi = p[0];
+        for (int k = 1; k < n; ++k) {
+            lo = glm::min(lo, p[k]);
+            hi = glm::max(hi, p[k]);
+        }
+        const double pc = view_.pixel_center, m = kSnapMargin;
+        const double x0 = std::max(std::ceil(lo.x - pc - m), double(clip.x0));
+        const double x1 = std::min(std::ceil(hi.x - pc + m), double(clip.x1));
+        const double y0 = std::max(std::ceil(lo.y - pc - m), double(clip.y0));
+        const double y1 = std::min(std::ceil(hi.y - pc + m), double(clip.y1));
+        if (x0 >= x1 || y0 >= y1) return false;  // NaN positions go on (the scan converter skips them)
+        if ((x1 - x0) * (y1 - y0) > 4.0 || n > 8) return true;
+        // Orientation from twice the signed area; a polygon too thin for a sure sign goes on.
+        double area2 = 0.0;
+        for (int k = 1; k + 1 < n; ++k) {
+            const glm::dvec2 a = p[k] - p[0], b = p[k + 1] - p[0];
+            area2 += a.x * b.y - a.y * b.x;
+        }
+        const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+        if (!(std::abs(area2) > 1e-9 * extent * extent)) return true;
+        const double orientation = area2 > 0.0 ? 1.0 : -1.0;
+        // Edge k's outward normal v and its offset: q is within the grown polygon's side when
+        // v . (q - p_k) <= m (|v.x| + |v.y|).
+        glm::dvec2 normal[8];
+        double bound[8];
+        for (int k = 0; k < n; ++k) {
+            const glm::dvec2 &a = p[k], &b = p[k + 1 == n ? 0 : k + 1];
+            normal[k] = orientation * glm::dvec2(b.y - a.y, a.x - b.x);
+            bound[k] = glm::dot(normal[k], a) + m * (std::abs(normal[k].x) + std::abs(normal[k].y));
+        }
+        for (double y = y0; y < y1; ++y)
+            for (double x = x0; x < x1; ++x) {
+                const glm::dvec2 q(x + pc, y + pc);
+                bool inside = true;
+                for (int k = 0; k < n && inside; ++k) inside = glm::dot(normal[k], q) <= bound[k];
+                if (inside) return true;
+            }
+        return false;
+    }
+
+    // Copies into `out` the polygons of `projection` that may cover a pixel centre inside clip, in
+    // their order, with the vertices they use; false when there are none. When every polygon
+    // qualifies `out` holds only the count (projection itself is used).
     bool select_covering_polygons(const CellProjection &projection, const PixelRect &clip, CellProjection &out) const {
-        const double pc = view_.pixel_center, margin = kSnapMargin;
         thread_local std::vector<int> chosen;
         chosen.clear();
         for (int n = 0; n < int(projection.polygons.size()); ++n) {
             const ProjectedPolygon &poly = projection.polygons[n];
-            if (poly.vertices.empty()) continue;
-            glm::dvec2 lo = projection.vertex(poly.vertices[0]), hi = lo;
-            for (int id : poly.vertices) {
-                const glm::dvec2 &p = projection.vertex(id);
-                lo = glm::min(lo, p);
-                hi = glm::max(hi, p);
+            glm::dvec2 points[8];
+            const int count = int(poly.vertices.size());
+            if (count > 8) {
+                chosen.push_back(n);
+                continue;
             }
-            const double x0 = std::max(std::ceil(lo.x - pc - margin), double(clip.x0));
-            const double x1 = std::min(std::ceil(hi.x - pc + margin), double(clip.x1));
-            const double y0 = std::max(std::ceil(lo.y - pc - margin), double(clip.y0));
-            const double y1 = std::min(std::ceil(hi.y - pc + margin), double(clip.y1));
-            // NaN or infinite positions are left to the scan converter (it skips such polygons).
-            if (!(x0 >= x1 || y0 >= y1)) chosen.push_back(n);
+            for (int k = 0; k < count; ++k) points[k] = projection.vertex(poly.vertices[k]);
+            if (may_cover_a_centre(points, count, clip)) chosen.push_back(n);
         }
         if (chosen.empty()) return false;
         if (chosen.size() == projection.polygons.size()) {
