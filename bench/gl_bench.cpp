@@ -3,7 +3,9 @@
 // benchmark beside the software base on the same spec in one run. Run: build/bench/gl_bench
 // (LP_NUM_THREADS sets llvmpipe's threads; --benchmark_filter=Gl to pick). One context serves
 // every iteration; each iteration uploads the volume (or walks the cells and streams their
-// triangles, or uploads the splats), draws and reads the image back.
+// triangles, or uploads the splats), draws and reads the image back. The *Frame benchmarks take
+// the frame's size and whether its programs are built again every frame (as before they were
+// kept in the context) or kept.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -11,6 +13,7 @@
 
 #include "core/volume_io.h"
 #include "gl/context.h"
+#include "gl/program_cache.h"
 #include "gl/render_gl.h"
 #include "software/render_software.h"
 
@@ -66,6 +69,29 @@ void gl_benchmark(benchmark::State &state, Preset preset, GlContext kind) {
     state.SetLabel(context->info().renderer);
 }
 
+// render_gl per frame at size x size, the context's programs kept across frames (rebuild 0) or
+// built again every frame (rebuild 1: what every frame paid before the programs were cached).
+void frame_benchmark(benchmark::State &state, Preset preset) {
+    RenderSpec spec = stent_spec(preset, BackendName::gl);
+    spec.view.width = spec.view.height = int(state.range(0));
+    const bool rebuild = state.range(1) != 0;
+    const Volume &volume = stent_volume(spec);
+    std::unique_ptr<gl::GlContext> context;
+    try {
+        context = gl::GlContext::create(GlContext::egl, 64, 64);
+    } catch (const std::exception &e) {
+        state.SkipWithError(e.what());
+        return;
+    }
+    render_gl(spec, volume, *context);  // warm: the first frame builds the programs either way
+    for (auto _ : state) {
+        if (rebuild) context->programs().clear();
+        Frame frame = render_gl(spec, volume, *context);
+        benchmark::DoNotOptimize(frame.image.pixels.data());
+    }
+    state.counters["programs_built"] = double(context->programs().builds());
+}
+
 void software_benchmark(benchmark::State &state, Preset preset) {
     RenderSpec spec = stent_spec(preset, BackendName::software);
     const Volume &volume = stent_volume(spec);
@@ -89,6 +115,9 @@ void GlCoherentProjectionEgl(benchmark::State &state) {
     gl_benchmark(state, Preset::coherent_projection, GlContext::egl);
 }
 void GlSplattingEgl(benchmark::State &state) { gl_benchmark(state, Preset::splatting, GlContext::egl); }
+void GlRaycastFrame(benchmark::State &state) { frame_benchmark(state, Preset::raycast); }
+void GlVolumeTextureFrame(benchmark::State &state) { frame_benchmark(state, Preset::volume_texture); }
+void GlCoherentProjectionFrame(benchmark::State &state) { frame_benchmark(state, Preset::coherent_projection); }
 void SoftwareRaycast(benchmark::State &state) { software_benchmark(state, Preset::raycast); }
 void SoftwareCoherentProjection(benchmark::State &state) {
     software_benchmark(state, Preset::coherent_projection);
@@ -103,6 +132,12 @@ BENCHMARK(GlCoherentProjectionEgl)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK(SoftwareCoherentProjection)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(GlSplattingEgl)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(SoftwareSplatting)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(GlRaycastFrame)->ArgsProduct({{128, 512}, {0, 1}})->ArgNames({"size", "rebuild"})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+BENCHMARK(GlVolumeTextureFrame)->ArgsProduct({{128, 512}, {0, 1}})->ArgNames({"size", "rebuild"})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+BENCHMARK(GlCoherentProjectionFrame)->ArgsProduct({{128}, {0, 1}})->ArgNames({"size", "rebuild"})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK(SoftwareRaycast)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(SoftwareVolumeTexture)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 

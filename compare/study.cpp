@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 #include <tbb/info.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -98,7 +99,9 @@ TimedFrames render_software_point(const RenderSpec &spec, const Volume &volume, 
 }
 
 #ifdef DVR_WITH_GL
-TimedFrames render_gl_point(RenderSpec spec, const Volume &volume, int warmup, int repetitions) {
+// One context for all the point's renderings (its programs are kept between them); the CPU work
+// of the GL renderers (the coherent projection's cell walk) runs on `threads`.
+TimedFrames render_gl_point(RenderSpec spec, const Volume &volume, int threads, int warmup, int repetitions) {
     TimedFrames t;
     resolve_with_volume(spec, volume);
     auto start = std::chrono::steady_clock::now();
@@ -106,13 +109,14 @@ TimedFrames render_gl_point(RenderSpec spec, const Volume &volume, int warmup, i
         gl::GlContext::create(spec.backend.context, spec.view.width, spec.view.height, spec.backend.gallium_driver);
     t.context_seconds = seconds_since(start);
     std::vector<double> samples;
+    tbb::task_arena arena(threads > 0 ? threads : tbb::info::default_concurrency());
     for (int i = 0; i < warmup + repetitions; ++i) {
-        Frame f = render_gl(spec, volume, *context);
+        Frame f = arena.execute([&] { return render_gl(spec, volume, *context); });
         if (i >= warmup) samples.push_back(f.stats.seconds);
         if (i + 1 == warmup + repetitions) t.last = std::move(f);
     }
     t.render = summarize_times(samples);
-    t.threads = 1;
+    t.threads = threads > 0 ? threads : tbb::info::default_concurrency();
     return t;
 }
 #endif
@@ -372,7 +376,7 @@ StudyResult run_study(const StudyFile &study, const StudyRunOptions &options) {
         TimedFrames timed;
         if (p.spec.backend.name == BackendName::gl) {
 #ifdef DVR_WITH_GL
-            timed = render_gl_point(p.spec, volume, study.warmup, study.repetitions);
+            timed = render_gl_point(p.spec, volume, p.threads, study.warmup, study.repetitions);
 #endif
             r.backend = "gl";
         } else {

@@ -17,6 +17,7 @@
 #include "core/pixel_centre_culling.h"
 #include "gl/framebuffer.h"
 #include "gl/objects.h"
+#include "gl/program_cache.h"
 #include "gl/screen_mapping.h"
 
 namespace dvr::gl {
@@ -97,12 +98,14 @@ void render_coherent_projection(const RenderSpec &spec, const Volume &volume, Fr
     const Polygonalization policy = drawn_polygonalization(algorithm.polygonalization);
     std::vector<Tile> tiles = plan_tiles(view.width, view.height, query_limits());
 
-    Program program = keep_records ? build_program("coherent_projection (vertex records)",
-                                                   {shaders::polygon_vertex}, {shaders::polygon_fragment},
-                                                   {"r_screen", "r_t", "r_data", "r_thickness", "r_rgba"})
-                                   : build_program("coherent_projection", {shaders::polygon_vertex},
-                                                   {shaders::polygon_fragment});
-    glUseProgram(program.get());
+    ProgramCache &programs = current_program_cache();
+    const GLuint program = keep_records
+                               ? programs.get("coherent_projection (vertex records)", {shaders::polygon_vertex},
+                                              {shaders::polygon_fragment},
+                                              {"r_screen", "r_t", "r_data", "r_thickness", "r_rgba"})
+                               : programs.get("coherent_projection", {shaders::polygon_vertex},
+                                              {shaders::polygon_fragment});
+    glUseProgram(program);
 
     VertexArray vertex_array = make_vertex_array();
     Buffer draw_buffer = make_buffer(), record_buffer = make_buffer(), feedback_buffer = make_buffer();

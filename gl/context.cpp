@@ -4,6 +4,7 @@
 #include "gl/gl_api.h"
 #include "gl/leak_check_pinning.h"
 #include "gl/osmesa_library.h"
+#include "gl/program_cache.h"
 
 // After glad (GL/osmesa.h would otherwise pull in the system GL/gl.h).
 #include <EGL/egl.h>
@@ -143,6 +144,7 @@ struct GlContext::Impl {
     OSMesaContext osmesa = nullptr;
     std::vector<unsigned char> buffer;  // the default framebuffer, w*h*4 bytes
     int width = 1, height = 1;
+    ProgramCache programs;  // goes before the context is destroyed, deleting nothing
 
     ~Impl() {
         if (egl_context != EGL_NO_CONTEXT) {
@@ -323,6 +325,10 @@ GlContext::~GlContext() {
 }
 
 bool GlContext::is_current() const { return t_current == this; }
+
+ProgramCache &GlContext::programs() { return impl_->programs; }
+
+GlContext *GlContext::current() { return t_current; }
 
 void GlContext::make_current() {
     if (t_current != this) {

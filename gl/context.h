@@ -10,6 +10,8 @@
 
 namespace dvr::gl {
 
+class ProgramCache;
+
 // The provider of the context (spec key backend.context).
 using GlContextKind = ::dvr::GlContext;
 const char *context_kind_name(GlContextKind kind);
@@ -56,6 +58,10 @@ class GlContext {
 
     GlContextKind kind() const { return kind_; }
     const GlContextInfo &info() const { return info_; }
+    // The programs built in this context, kept for its later renderings (gl/program_cache.h).
+    ProgramCache &programs();
+    // The GlContext current on this thread, or nullptr.
+    static GlContext *current();
 
     struct Impl;
 

@@ -25,6 +25,8 @@ class Handle {
     }
     ~Handle() { reset(); }
     GLuint get() const { return name_; }
+    // Gives the name up without deleting it (for an object that goes with its context).
+    GLuint release() { return std::exchange(name_, 0); }
     void reset() {
         if (name_) Delete(name_);
         name_ = 0;

@@ -15,6 +15,7 @@
 #include "gl/compiled_transfer_function.h"
 #include "gl/framebuffer.h"
 #include "gl/objects.h"
+#include "gl/program_cache.h"
 #include "gl/screen_mapping.h"
 #include "gl/volume_textures.h"
 
@@ -131,9 +132,8 @@ void render_raycast(const RenderSpec &spec, const Volume &volume, Frame &frame) 
                              int(spec.transfer_function.points().size()) <= g_compiled_points;
     if (compiled_tf) defines += compiled_transfer_function(spec.transfer_function);
     frame.backend_info["transfer_function"] = compiled_tf ? "compiled" : "textures";
-    Program program = build_program("raycast", {shaders::fullscreen_vertex},
-                                    {defines.c_str(), shaders::transfer_function, shaders::raycast_fragment});
-    GLuint p = program.get();
+    GLuint p = current_program_cache().get("raycast", {shaders::fullscreen_vertex},
+                                           {defines.c_str(), shaders::transfer_function, shaders::raycast_fragment});
     glUseProgram(p);
     Buffer occupancy_buffer;
     if (occupancy) {

@@ -10,6 +10,7 @@
 #include "gl/edge_distance.h"
 #include "gl/framebuffer.h"
 #include "gl/objects.h"
+#include "gl/program_cache.h"
 #include "software/splat_kernel.h"
 #include "software/splatting.h"
 
@@ -124,9 +125,8 @@ void render_splatting(const RenderSpec &spec, const Volume &volume, Frame &frame
         table.assign(footprint.samples().begin(), footprint.samples().end());
     }
 
-    Program program = build_program("splatting", {shaders::splat_vertex},
-                                    {shaders::transfer_function, shaders::splat_fragment});
-    GLuint p = program.get();
+    GLuint p = current_program_cache().get("splatting", {shaders::splat_vertex},
+                                           {shaders::transfer_function, shaders::splat_fragment});
     glUseProgram(p);
     auto uniform = [&](const char *name) { return glGetUniformLocation(p, name); };
     auto vec3 = [&](const char *name, const glm::dvec3 &v) {

@@ -9,6 +9,7 @@
 #include "gl/edge_distance.h"
 #include "gl/framebuffer.h"
 #include "gl/objects.h"
+#include "gl/program_cache.h"
 #include "gl/screen_mapping.h"
 #include "gl/volume_textures.h"
 
@@ -93,9 +94,8 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
     std::vector<Brick> bricks = plan_bricks(volume, view, limits.max_3d_texture_size);
     TextureContent content = texture_content(algorithm);
 
-    Program program = build_program("texture_slicing", {shaders::slice_vertex},
-                                    {shaders::transfer_function, shaders::slice_fragment});
-    GLuint p = program.get();
+    GLuint p = current_program_cache().get("texture_slicing", {shaders::slice_vertex},
+                                           {shaders::transfer_function, shaders::slice_fragment});
     glUseProgram(p);
     TransferFunctionTextures tf =
         upload_transfer_function(spec.transfer_function, limits, kScalarUnit, kValueUnit);
