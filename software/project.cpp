@@ -15,6 +15,7 @@
 #include "software/compositor.h"
 #include "software/integrators.h"
 #include "software/scan_converter.h"
+#include "software/template_coverage.h"
 #include "core/visibility_order.h"
 
 #include <fmt/format.h>
@@ -154,6 +155,8 @@ class VolumeScanConversion {
         }
         CellBox box = cell_box(volume_, glm::ivec3(0));
         template_ = decompose_cell(corners, classify_faces(view_, box));
+        // The margin of the box tests, plus the rounding of a cell's offset from the template.
+        coverage_ = TemplateCoverage(template_, kSnapMargin + 1e-6);
     }
 
     bool transparent(const float (&v)[8]) const {
@@ -324,6 +327,8 @@ class VolumeScanConversion {
         CellCorners corners;
         CellProjection projection;
         CellProjection covering;  // the polygons of projection that may cover a pixel centre
+        // Orthographic: per mask of template polygons, a projection holding those polygons.
+        std::vector<CellProjection> by_mask = std::vector<CellProjection>(std::size_t(1) << TemplateCoverage::kMaxPolygons);
     };
 
     // Orthographic views: the cells of a band, in visibility order, listed from the grid
@@ -493,28 +498,78 @@ class VolumeScanConversion {
         }
         // No pixel centre inside the corners' bounding box: nothing to scan convert.
         if (!covers_a_column(s)) return;
-        if (grid_.orthographic()) {
-            projection.corners = cs;
-            if (projection.polygons.empty()) projection.polygons = template_.polygons;  // same ids, same faces
-            projection.crossings.resize(template_.crossings.size());
-            glm::dvec2 offset = cs[0] - template_.corners[0];
-            for (size_t n = 0; n < template_.crossings.size(); ++n)
-                projection.crossings[n] = template_.crossings[n] + offset;
-        } else {
-            projection = decompose_cell(cs, classify_faces(view_, box));
-        }
-
         // Only the polygons that may cover a pixel centre of the band are scan converted: a cell
         // smaller than a pixel has one or two such polygons of its up to seven, or none.
         const CellProjection *covering = &projection;
-        if (!select_covering_polygons(projection, clip, ctx.covering)) return;
-        if (ctx.covering.polygons.size() < projection.polygons.size()) covering = &ctx.covering;
+        if (grid_.orthographic()) {
+            const glm::dvec2 offset = cs[0] - template_.corners[0];
+            std::uint32_t mask = 0;
+            CellProjection *target = &projection;
+            const bool masked = options_.cull_polygons && centre_mask(cs, clip, offset, mask);
+            if (masked) {
+                if (mask == 0) return;
+                // The template's polygons of the mask, in their order (made once per band and mask).
+                CellProjection &entry = ctx.by_mask[mask];
+                if (entry.polygons.empty()) {
+                    entry.faces = template_.faces;
+                    entry.front_face_count = template_.front_face_count;
+                    for (size_t n = 0; n < template_.polygons.size(); ++n)
+                        if (mask >> n & 1) entry.polygons.push_back(template_.polygons[n]);
+                }
+                target = &entry;
+            } else if (projection.polygons.empty()) {
+                projection.polygons = template_.polygons;  // same ids, same faces
+            }
+            target->corners = cs;
+            target->crossings.resize(template_.crossings.size());
+            for (size_t n = 0; n < template_.crossings.size(); ++n)
+                target->crossings[n] = template_.crossings[n] + offset;
+            covering = target;
+            if (!masked && options_.cull_polygons) {
+                if (!select_covering_polygons(projection, clip, ctx.covering)) return;
+                if (ctx.covering.polygons.size() < projection.polygons.size()) covering = &ctx.covering;
+            }
+        } else {
+            projection = decompose_cell(cs, classify_faces(view_, box));
+            if (options_.cull_polygons) {
+                if (!select_covering_polygons(projection, clip, ctx.covering)) return;
+                if (ctx.covering.polygons.size() < projection.polygons.size()) covering = &ctx.covering;
+            }
+        }
 
         if constexpr (std::is_same_v<Integrator, PolygonShading>) {
             polygon_scan_conversion(c, box, corners, *covering, clip, ctx.pixels, ctx.stats);
         } else {
             volume_scan_conversion(c, box, corners, tf_piece, *covering, clip, ctx.rays, ctx.pixels, ctx.stats);
         }
+    }
+
+    // Orthographic: the template polygons that may cover a pixel centre of clip in the cell whose
+    // projected corners are cs (offset from the template by `offset`), one lookup per centre in the
+    // corners' box; false (mask undecided) when the box holds more than 16 centres or the template
+    // has too many polygons to tell apart.
+    bool centre_mask(const std::array<glm::dvec2, kCellCorners> &cs, const PixelRect &clip, const glm::dvec2 &offset,
+                     std::uint32_t &mask) const {
+        if (!coverage_.usable()) return false;
+        glm::dvec2 lo = cs[0], hi = cs[0];
+        for (const glm::dvec2 &p : cs) {
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+        }
+        const double pc = view_.pixel_center, m = kSnapMargin;
+        const double x0 = std::max(std::ceil(lo.x - pc - m), double(clip.x0));
+        const double x1 = std::min(std::ceil(hi.x - pc + m), double(clip.x1));
+        const double y0 = std::max(std::ceil(lo.y - pc - m), double(clip.y0));
+        const double y1 = std::min(std::ceil(hi.y - pc + m), double(clip.y1));
+        if (!(x0 < x1 && y0 < y1)) {
+            mask = 0;
+            return x0 >= x1 || y0 >= y1;  // NaN: undecided
+        }
+        if ((x1 - x0) * (y1 - y0) > 16.0) return false;
+        mask = 0;
+        for (double y = y0; y < y1; ++y)
+            for (double x = x0; x < x1; ++x) mask |= coverage_.at(glm::dvec2(x + pc, y + pc) - offset);
+        return true;
     }
 
     // Whether a convex polygon may cover a pixel centre inside clip: a centre within kSnapMargin
@@ -814,6 +869,7 @@ class VolumeScanConversion {
     bool need_cells_ = false;
     bool listed_ = false;  // orthographic: bands list their cells (no bins)
     CellProjection template_;
+    TemplateCoverage coverage_;  // orthographic: which template polygons may cover a centre where
     VisibilityOrder order_;
     BrickGrid bricks_{volume_};
     // Perspective: per slab of the outer axis (in visibility order), per band, the cells' indices

@@ -31,6 +31,9 @@ struct ProjectOptions {
     // Orthographic views list each band's cells from the grid projection's affine map; true bins
     // them as perspective views are binned (the same cells in the same order: tests compare the two).
     bool bin_orthographic = false;
+    // Polygons that cannot cover a pixel centre are not scan converted; false scan converts every
+    // polygon of every cell (the same bits: tests compare the two).
+    bool cull_polygons = true;
 };
 
 // Volume scan conversion of the cell model: presets raycast, raycast_cellface, volume_texture,

@@ -1,6 +1,7 @@
 // Orthographic bands list their cells from the grid projection's affine map instead of reading
-// bins: the same cells in the same order, so the same bits. The oracle is the binning path itself
-// (ProjectOptions::bin_orthographic), over views that put the grid's axes on and off the screen's
+// bins, and polygons that cannot cover a pixel centre are not scan converted: the same cells in the
+// same order, the same fragments, so the same bits. The oracles are the binning path itself
+// (ProjectOptions::bin_orthographic) and scan converting every polygon (cull_polygons false), over views that put the grid's axes on and off the screen's
 // axes, cut the volume by the eye plane, leave parts of it off the image, and over bricks that are
 // transparent, opaque and mixed; the images, fragments, steps and cell counts must agree exactly,
 // for any band height and thread count.
@@ -103,6 +104,31 @@ TEST(BandListing, CoherentProjectionListsTheSameCellsToo) {
             expect_same(oracle, project_polygon_scan_conversion(spec, volume, listed), fmt::format("rows {}", rows));
         }
     }
+}
+
+// Culling polygons that cover no pixel centre, against scan converting them all, on cells of a few
+// pixels down to a tenth of one (where most polygons cover none), under both fill rules and both
+// projections.
+TEST(BandListing, CulledPolygonsCoverNoPixelCentre) {
+    const Volume volume = blocky_volume();
+    int views = 0;
+    for (Projection projection : {Projection::orthographic, Projection::perspective})
+        for (FillRule rule : {FillRule::exact, FillRule::top_left})
+            for (int size : {96, 24, 5}) {
+                std::mt19937 rng(size);
+                RenderSpec spec = test::base_spec(volume, Preset::raycast, projection, 40.0 * test::random_direction(rng), size);
+                spec.algorithm.fill_rule = rule;
+                ProjectOptions all;
+                all.cull_polygons = false;
+                all.bin_orthographic = true;
+                ProjectOptions culled;
+                culled.band_rows = 7;
+                const Frame oracle = project_volume_scan_conversion(spec, volume, all);
+                expect_same(oracle, project_volume_scan_conversion(spec, volume, culled),
+                            fmt::format("{} {} size {}", projection == Projection::orthographic ? "orthographic" : "perspective", to_string(rule), size));
+                views += oracle.stats.fragments > 0;
+            }
+    EXPECT_EQ(views, 12);
 }
 
 }  // namespace

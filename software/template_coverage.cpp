@@ -1,0 +1,81 @@
+#include "software/template_coverage.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dvr {
+
+namespace {
+
+// Whether convex polygon p meets the closed box [lo, hi]: no separating axis among the box's axes
+// and the polygon's edge normals. A polygon too thin for a sure orientation is judged by the box
+// axes alone (conservative).
+bool meets(const std::vector<glm::dvec2> &p, const glm::dvec2 &lo, const glm::dvec2 &hi) {
+    glm::dvec2 plo = p[0], phi = p[0];
+    for (const glm::dvec2 &v : p) {
+        plo = glm::min(plo, v);
+        phi = glm::max(phi, v);
+    }
+    if (phi.x < lo.x || plo.x > hi.x || phi.y < lo.y || plo.y > hi.y) return false;
+    const size_t n = p.size();
+    double area2 = 0.0;
+    for (size_t k = 1; k + 1 < n; ++k) {
+        const glm::dvec2 a = p[k] - p[0], b = p[k + 1] - p[0];
+        area2 += a.x * b.y - a.y * b.x;
+    }
+    const double extent = std::max(phi.x - plo.x, phi.y - plo.y);
+    if (!(std::abs(area2) > 1e-9 * extent * extent)) return true;
+    const double orientation = area2 > 0.0 ? 1.0 : -1.0;
+    const glm::dvec2 corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
+    for (size_t k = 0; k < n; ++k) {
+        const glm::dvec2 &a = p[k], &b = p[(k + 1) % n];
+        const glm::dvec2 v = orientation * glm::dvec2(b.y - a.y, a.x - b.x);  // outward
+        bool all_outside = true;
+        for (const glm::dvec2 &c : corners) all_outside = all_outside && glm::dot(v, c - a) > 0.0;
+        if (all_outside) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+TemplateCoverage::TemplateCoverage(const CellProjection &t, double margin, int grid) {
+    const int count = int(t.polygons.size());
+    if (count == 0 || count > kMaxPolygons || grid < 1) return;
+    std::vector<std::vector<glm::dvec2>> polygons(count);
+    glm::dvec2 lo(INFINITY), hi(-INFINITY);
+    for (int n = 0; n < count; ++n) {
+        for (int id : t.polygons[n].vertices) polygons[n].push_back(t.vertex(id));
+        for (const glm::dvec2 &v : polygons[n]) {
+            if (!std::isfinite(v.x) || !std::isfinite(v.y)) return;
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+        }
+    }
+    if (!(lo.x <= hi.x && lo.y <= hi.y)) return;
+    origin_ = lo - margin;
+    step_ = glm::max((hi - lo + 2.0 * margin) / double(grid), glm::dvec2(1e-300));
+    grid_ = grid;
+    masks_.assign(std::size_t(grid) * grid, 0);
+    for (int gy = 0; gy < grid; ++gy)
+        for (int gx = 0; gx < grid; ++gx) {
+            // The grid box grown by the margin: a polygon within margin of a centre in the box meets it.
+            const glm::dvec2 b0 = origin_ + step_ * glm::dvec2(gx, gy) - margin;
+            const glm::dvec2 b1 = origin_ + step_ * glm::dvec2(gx + 1, gy + 1) + margin;
+            std::uint32_t mask = 0;
+            for (int n = 0; n < count; ++n)
+                if (polygons[n].size() >= 3 && meets(polygons[n], b0, b1)) mask |= std::uint32_t(1) << n;
+            masks_[std::size_t(gy) * grid + gx] = mask;
+        }
+    usable_ = true;
+}
+
+std::uint32_t TemplateCoverage::at(const glm::dvec2 &q) const {
+    const glm::dvec2 g = (q - origin_) / step_;
+    // Outside the grown box (NaN included: the comparisons fail) no polygon is near.
+    if (!(g.x >= -1e-9 && g.y >= -1e-9 && g.x <= grid_ + 1e-9 && g.y <= grid_ + 1e-9)) return 0;
+    const int gx = std::clamp(int(g.x), 0, grid_ - 1), gy = std::clamp(int(g.y), 0, grid_ - 1);
+    return masks_[std::size_t(gy) * grid_ + gx];
+}
+
+}  // namespace dvr
