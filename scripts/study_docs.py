@@ -189,6 +189,8 @@ if os.path.exists(scale):
     print("```")
     print(open(scale).read().rstrip())
     print("```\n")
-    print("Time grows faster than the fragments (exponent above 1) and the fragment rate falls with N: per-fragment "
-          "cost is not constant on large volumes, and the peak at N = 512 is several times the volume. Both are "
-          "open; the figures come from the run above, with the machine's load stated at the top of this page.")
+    load = os.path.join(root, "scale_load.txt")
+    load_text = f" (load average {open(load).read().split()[0]} at its start)" if os.path.exists(load) else ""
+    print(f"The figures come from the run above{load_text}. A cost linear in the fragments fits an exponent of 1 "
+          "against them; the peak includes the volume. docs/speed.md (Scale) says what the base does to keep "
+          "the memory independent of the volume and where the time goes.")

@@ -27,6 +27,7 @@ for scene in stent imide mri; do
   for f in "$out/$scene"/order_*.svg; do cp "$f" "docs/images/study/${scene}_$(basename "$f")"; done
 done
 # Cost at scale: render time and peak memory against N^3 volumes and image sizes, with fitted exponents.
+cut -d' ' -f1-3 /proc/loadavg > "$out/scale_load.txt"
 "$build/bench/scale_bench" 512 > "$out/scale.txt"
 python3 scripts/study_docs.py "$out" > docs/study.md
 echo "wrote docs/study.md"
