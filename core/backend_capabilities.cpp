@@ -123,6 +123,31 @@ std::vector<CapabilityRule> make_table() {
                          return fmt::format("splatting takes 1 to 2^32 - 1 voxels, got {}", v.point_count());
                      }, "the grid has 0 or more than 2^32 - 1 voxels"});
     }
+    // The pre-integration table classifies the scalar along a segment: raycast_cellface under data
+    // interpolation (coherent projection's vertex colours take the exact rules).
+    for (BackendName b : {sw, gl}) {
+        t.push_back({b, {P::coherent_projection}, "algorithm.cell_face_rule",
+                     [](const RenderSpec &s, const Volume &) {
+                         return s.algorithm.cell_face_rule == CellFaceRule::preintegrated_table;
+                     },
+                     [](const RenderSpec &, const Volume &) {
+                         return std::string("preintegrated_table is a rule of raycast_cellface; coherent projection's "
+                                            "vertex colours take average_data, average_color or preintegrated");
+                     }, "`cell_face_rule` is `preintegrated_table`"});
+        t.back().schema_requires =
+            on_key("algorithm.cell_face_rule", json{{"not", {{"const", "preintegrated_table"}}}});
+    }
+    t.push_back({sw, {P::raycast_cellface}, "algorithm.cell_face_rule",
+                 [](const RenderSpec &s, const Volume &) {
+                     return s.algorithm.cell_face_rule == CellFaceRule::preintegrated_table &&
+                            s.algorithm.interpolation != Interpolation::data;
+                 },
+                 [](const RenderSpec &, const Volume &) {
+                     return std::string("preintegrated_table integrates the interpolated scalar: it needs "
+                                        "interpolation data (under color, preintegrated is exact)");
+                 }, "`cell_face_rule` is `preintegrated_table` and `interpolation` is `color`"});
+    t.back().schema_when = on_key("algorithm.interpolation", json{{"const", "color"}}, true);
+    t.back().schema_requires = on_key("algorithm.cell_face_rule", json{{"not", {{"const", "preintegrated_table"}}}});
     // The software base renders every preset; the ideal shear-warp only collects metrics.
     t.push_back({sw, {P::shear_warp}, "algorithm.intermediate_image",
                  [](const RenderSpec &s, const Volume &) { return s.algorithm.intermediate_image && s.metrics.any(); },

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -155,6 +156,10 @@ glm::dvec4 cell_face_segment(CellFaceRule rule, const Classifier &classifier, co
             std::vector<Piece> one{{length, ends.front.rgb, ends.back.rgb, ends.front.opacity, ends.back.opacity}};
             return integrate_pieces(one, unit);
         }
+        case CellFaceRule::preintegrated_table:
+            // The table is built per render (core/preintegration_table.h); the capability table
+            // refuses the rule where no table is made.
+            throw std::logic_error("cell_face_rule preintegrated_table needs a PreintegrationTable");
     }
     return glm::dvec4(0.0);
 }

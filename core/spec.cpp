@@ -31,7 +31,8 @@ constexpr const char *kInterpolationNames[] = {"data", "color"};
 constexpr const char *kScanConversionNames[] = {"volume", "polygon"};
 constexpr const char *kSamplingNames[] = {"cell_face", "regular", "slices", "object_slices", "splat"};
 constexpr const char *kSamplingOriginNames[] = {"entry", "eye"};
-constexpr const char *kCellFaceRuleNames[] = {"average_data", "average_color", "preintegrated"};
+constexpr const char *kCellFaceRuleNames[] = {"average_data", "average_color", "preintegrated",
+                                             "preintegrated_table"};
 constexpr const char *kColorInterpolationNames[] = {"associated", "separate"};
 constexpr const char *kOpacityCorrectionNames[] = {"per_ray", "none"};
 constexpr const char *kPolygonalizationNames[] = {"quad", "tri_diag_02", "tri_diag_13", "coherent",
@@ -316,6 +317,7 @@ AlgorithmSpec parse_algorithm(const KeyReader &top, PresetContext &preset) {
     a.kernel_sigma = number_key(r, d, "kernel_sigma");
     a.footprint = enum_key<Footprint>(r, d, "footprint");
     a.footprint_table_size = static_cast<int>(integer_key(r, d, "footprint_table_size"));
+    a.preintegration_table_size = static_cast<int>(integer_key(r, d, "preintegration_table_size"));
     a.splat_order = enum_key<SplatOrder>(r, d, "splat_order");
     a.intermediate_image = r.boolean("intermediate_image", d.member("intermediate_image").default_value.get<bool>());
     a.accumulator = read_enum(r, "accumulator", n.accumulator);
@@ -836,6 +838,7 @@ json algorithm_json(const AlgorithmSpec &a) {
                 {"kernel_sigma", a.kernel_sigma},
                 {"footprint", to_string(a.footprint)},
                 {"footprint_table_size", a.footprint_table_size},
+                {"preintegration_table_size", a.preintegration_table_size},
                 {"splat_order", to_string(a.splat_order)},
                 {"intermediate_image", a.intermediate_image},
                 {"accumulator", to_string(a.accumulator)},

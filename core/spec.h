@@ -55,7 +55,7 @@ enum class Interpolation { data, color };
 enum class ScanConversion { volume, polygon };
 enum class Sampling { cell_face, regular, slices, object_slices, splat };
 enum class SamplingOrigin { entry, eye };
-enum class CellFaceRule { average_data, average_color, preintegrated };
+enum class CellFaceRule { average_data, average_color, preintegrated, preintegrated_table };
 enum class ColorInterpolation { associated, separate };
 enum class OpacityCorrection { per_ray, none };
 enum class Polygonalization { quad, tri_diag_02, tri_diag_13, coherent, hardware };
@@ -94,6 +94,7 @@ struct AlgorithmSpec {
     double kernel_sigma = 0.7;   // voxel units
     Footprint footprint = Footprint::table;
     int footprint_table_size = 256;  // radial samples of the footprint table
+    int preintegration_table_size = 256;  // nodes per axis of the pre-integration table
     SplatOrder splat_order = SplatOrder::voxel;
     bool intermediate_image = false;  // shear-warp: render to the sheared intermediate image, then warp
     Accumulator accumulator = Accumulator::float32;

@@ -299,8 +299,11 @@ KeyDescription algorithm_description() {
                    NumberRange::above(0, "world units")),
         with_default_text(choice<CellFaceRule>("cell_face_rule",
                                                "Cell-face sampling: one segment per cell, coloured by the "
-                                               "average of the front and back data, of their colours, or "
-                                               "pre-integrated exactly."),
+                                               "average of the front and back data, of their colours, "
+                                               "pre-integrated exactly, or pre-integrated from a table "
+                                               "(`preintegrated_table`: the exact rule's opacity, its colour "
+                                               "within 3e-5 for the bundled transfer functions; "
+                                               "raycast_cellface under data interpolation)."),
                           "`average_data` under data interpolation, `average_color` under color"),
         choice<ColorInterpolation>("color_interpolation", defaults.color_interpolation,
                                    "Colour interpolation: opacity-weighted (`associated`) or not (`separate`)."),
@@ -337,6 +340,14 @@ KeyDescription algorithm_description() {
                                               NumberRange::between(8, 1 << 20)),
                                    Preset::splatting),
                        "algorithm.footprint", {"table"}, "`footprint: table`"),
+        used_only_when(only_preset(with_range(with_default(key("preintegration_table_size", KeyType::integer,
+                                                               "raycast_cellface: nodes per axis of the "
+                                                               "pre-integration table (colour error falls "
+                                                               "as its square)."),
+                                                           defaults.preintegration_table_size),
+                                              NumberRange::between(8, 1024)),
+                                   Preset::raycast_cellface),
+                       "algorithm.cell_face_rule", {"preintegrated_table"}, "`cell_face_rule: preintegrated_table`"),
         only_preset(choice<SplatOrder>("splat_order", defaults.splat_order,
                                        "Splatting: each `voxel` composited in depth order, or a `sheet` buffer "
                                        "per grid plane (Westover)."),

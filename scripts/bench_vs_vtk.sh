@@ -10,6 +10,8 @@
 # (VTK GPU's threshold; the image then stays within 1/255 per channel of the full composite).
 # Usage: scripts/bench_vs_vtk.sh [BUILD_DIR] [REPETITIONS]
 #   (environment STEPS, default 1,0.5,0.25,0.125; GL_STEPS, default 0.5; SPECS, default the three)
+# Beside the spec's own algorithm at STEPS, raycast_cellface with the pre-integration table and with
+# the exact rule it stands in for (data interpolation).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -44,6 +46,11 @@ preset = algorithm.pop("preset", "raycast")
 algorithm.pop("step", None)
 variants = [{"preset": preset, "grid": {"step": steps}}]
 if algorithm: variants[0]["algorithm"] = algorithm
+if preset == "raycast" and algorithm.get("interpolation", "data") == "data":
+    # One segment per cell: the pre-integration table, and the exact rule it stands in for.
+    for rule in ("preintegrated_table", "preintegrated"):
+        variants.append({"name": f"raycast_cellface {rule}", "preset": "raycast_cellface",
+                         "algorithm": dict(algorithm, cell_face_rule=rule)})
 if have_gl == "1" and preset == "raycast":
     variants.append({"name": "raycast gl", "preset": "raycast", "algorithm": dict(algorithm), "backend": "gl",
                      "grid": {"step": gl_steps, "empty_space_skipping": [False, True]}})

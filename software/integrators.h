@@ -6,6 +6,7 @@
 
 #include "core/cell_geometry.h"
 #include "core/classification.h"
+#include "core/preintegration_table.h"
 #include "core/spec.h"
 #include "software/compositor.h"
 
@@ -110,8 +111,10 @@ class RegularSampling {
 // one step per cell, the segment from the front to the back point (docs/rendering-model.md (7)).
 class CellFaceSampling {
   public:
-    CellFaceSampling(const Classifier &classifier, const AlgorithmSpec &algorithm)
-        : classifier_(classifier), rule_(algorithm.cell_face_rule) {}
+    // `table`: the pre-integration table of rule preintegrated_table (data interpolation), else null.
+    CellFaceSampling(const Classifier &classifier, const AlgorithmSpec &algorithm,
+                     const PreintegrationTable *table = nullptr)
+        : classifier_(classifier), rule_(algorithm.cell_face_rule), table_(table) {}
 
     static std::string to_string() { return "cell_face"; }
 
@@ -120,6 +123,14 @@ class CellFaceSampling {
         const FrontBack &fb = f.front_back;
         double length = fb.t_back - fb.t_front;
         if (!(length > 0.0)) return;
+        if (table_) {
+            // The scalar at the two ends in float, as the regular samples: within the cell's corner
+            // range, so the cell's transfer-function piece (f.tf_piece) holds for both.
+            const float f0 = trilinear(f.corners->values, glm::vec3(fb.local_front));
+            const float f1 = trilinear(f.corners->values, glm::vec3(fb.local_back));
+            emit(segment_step(fb.t_front, fb.t_back, table_->segment(f0, f1, length, f.tf_piece)));
+            return;
+        }
         SegmentEnds ends = segment_ends(*f.corners, fb.local_front, fb.local_back);
         emit(segment_step(fb.t_front, fb.t_back, cell_face_segment(rule_, classifier_, ends, length)));
     }
@@ -138,6 +149,7 @@ class CellFaceSampling {
   private:
     const Classifier &classifier_;
     CellFaceRule rule_;
+    const PreintegrationTable *table_;
 };
 
 // Object-aligned slices (shear-warp, docs/rendering-model.md (15)): samples where the ray crosses the grid planes

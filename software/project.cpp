@@ -27,6 +27,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <type_traits>
 #include <vector>
 
@@ -931,7 +932,24 @@ Frame project_volume_scan_conversion(const RenderSpec &spec, const Volume &volum
                 return run_with_accumulator(spec, volume, integrator, classifier, options);
             }
             case Sampling::cell_face: {
-                CellFaceSampling integrator(classifier, alg);
+                std::optional<PreintegrationTable> table;
+                if (alg.cell_face_rule == CellFaceRule::preintegrated_table) {
+                    // Over the volume's scalars and the control points' (beyond them the transfer
+                    // function is constant): every segment's ends lie inside.
+                    const TransferFunction &tf = spec.transfer_function;
+                    double lo = 0.0, hi = 0.0;
+                    if (!volume.values.empty()) {
+                        auto [a, b] = std::minmax_element(volume.values.begin(), volume.values.end());
+                        lo = *a;
+                        hi = *b;
+                    }
+                    if (!tf.points().empty()) {
+                        lo = std::min(lo, tf.points().front().scalar);
+                        hi = std::max(hi, tf.points().back().scalar);
+                    }
+                    table.emplace(tf, lo, hi, alg.preintegration_table_size);
+                }
+                CellFaceSampling integrator(classifier, alg, table ? &*table : nullptr);
                 return run_with_accumulator(spec, volume, integrator, classifier, options);
             }
             case Sampling::object_slices: {

@@ -77,6 +77,22 @@ TEST(BackendCapabilities, TheIntermediateImageIsOrthographicAndCollectsNoMetrics
     EXPECT_EQ(refusal(ideal), "");
 }
 
+TEST(BackendCapabilities, ThePreintegrationTableIsForRaycastCellfaceUnderDataInterpolation) {
+    const json table = {{"cell_face_rule", "preintegrated_table"}};
+    EXPECT_EQ(refusal(scene("raycast_cellface", "software", table)), "");
+    for (const char *backend : {"software", "gl"})
+        EXPECT_EQ(refusal(scene("coherent_projection", backend, table))
+                      .rfind("scene.json: algorithm.cell_face_rule: preintegrated_table is a rule of raycast_cellface", 0),
+                  0u)
+            << backend;
+    json color = table;
+    color["interpolation"] = "color";
+    EXPECT_EQ(refusal(scene("raycast_cellface", "software", color))
+                  .rfind("scene.json: algorithm.cell_face_rule: preintegrated_table integrates the interpolated scalar", 0),
+              0u)
+        << refusal(scene("raycast_cellface", "software", color));
+}
+
 TEST(BackendCapabilities, TheSoftwareBaseRendersEveryPresetTheGlPathFour) {
     EXPECT_EQ(presets_rendered_by(BackendName::software).size(), enum_names<Preset>().size());
     EXPECT_EQ(presets_rendered_by(BackendName::gl).size(), 4u);

@@ -1,0 +1,297 @@
+#include "core/preintegration_table.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace dvr {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// G(u) = (1 - u)(ln(1 - u) - 1): dG/du = -ln(1 - u).
+double capital_g(double u) { return u >= 1.0 ? 0.0 : (1.0 - u) * (std::log1p(-u) - 1.0); }
+
+// The mean of -ln(1 - o) for o uniform over [o0, o1] (both < 1).
+double mean_log_transparency(double o0, double o1) {
+    const double m = 0.5 * (o0 + o1), r = 0.5 * std::abs(o1 - o0) / (1.0 - m);
+    // Around the midpoint: -ln(1 - m) + sum_k r^2k / (2k (2k + 1)), r = half-width / (1 - m), whose
+    // terms beyond r^8 are below r^10 / 110 (< 1e-11 for r < 1/8), relative to -ln(1 - m) >= m >=
+    // half-width: one log in place of two and no cancellation for a small width. Wider: the closed
+    // form (G(o1) - G(o0)) / (o1 - o0), whose difference then loses at most 2e-15 relative.
+    if (r < 0.125) {
+        const double r2 = r * r;
+        return -std::log1p(-m) + r2 * (1.0 / 6.0 + r2 * (1.0 / 20.0 + r2 * (1.0 / 42.0 + r2 * (1.0 / 72.0))));
+    }
+    return (capital_g(o1) - capital_g(o0)) / (o1 - o0);
+}
+
+// 16-point Gauss-Legendre nodes and weights on [-1, 1] (the positive half).
+constexpr std::array<double, 8> kGaussNodes = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274,
+                                               0.6178762444026438, 0.7554044083550030, 0.8656312023878318,
+                                               0.9445750230732326, 0.9894009349916499};
+constexpr std::array<double, 8> kGaussWeights = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025,
+                                                 0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
+                                                 0.0622535239386479, 0.0271524594117541};
+
+// (1 - e^-D (1 + D)) / D: the integral over theta in [0, D] of (theta / D) e^-theta.
+double first_moment_weight(double d) {
+    if (!(d < kInf)) return 0.0;
+    // The series below 1/16 (the first omitted term, D^7 / 5760, is below 1e-11 of the sum there).
+    if (d < 0.0625)
+        return d * (0.5 - d * (1.0 / 3.0 - d * (1.0 / 8.0 - d * (1.0 / 30.0 - d * (1.0 / 144.0 - d * (1.0 / 840.0))))));
+    return (1.0 - std::exp(-d) * (1.0 + d)) / d;
+}
+
+// (2 - e^-D (2 + 2 D + D^2)) / D^2: the integral over theta in [0, D] of (theta / D)^2 e^-theta.
+double second_moment_weight(double d) {
+    if (!(d < kInf)) return 0.0;
+    // The series below 1/16 (the first omitted term, D^7 / 6480, is below 1e-11 of the sum there).
+    if (d < 0.0625)
+        return d * (1.0 / 3.0 - d * (0.25 - d * (0.1 - d * (1.0 / 36.0 - d * (1.0 / 168.0 - d * (1.0 / 960.0))))));
+    return (2.0 - std::exp(-d) * (2.0 + d * (2.0 + d))) / (d * d);
+}
+
+}  // namespace
+
+ExtinctionIntegral::ExtinctionIntegral(const TransferFunction &tf, double max_opacity)
+    : unit_(tf.opacity_unit_length()) {
+    for (const ControlPoint &p : tf.points()) {
+        scalars_.push_back(p.scalar);
+        opacities_.push_back(std::min(p.opacity, max_opacity));
+    }
+}
+
+int ExtinctionIntegral::piece_of(double f) const {
+    // The last control point with scalar <= f (-1 below the first), as TransferFunction's pieces.
+    return int(std::upper_bound(scalars_.begin(), scalars_.end(), f) - scalars_.begin()) - 1;
+}
+
+double ExtinctionIntegral::opacity(int p, double f) const {
+    const int n = int(scalars_.size());
+    if (n == 0) return 0.0;
+    if (p < 0) return opacities_.front();
+    if (p + 1 >= n) return opacities_.back();
+    const double w = (f - scalars_[p]) / (scalars_[p + 1] - scalars_[p]);
+    return opacities_[p] + (opacities_[p + 1] - opacities_[p]) * w;
+}
+
+double ExtinctionIntegral::piece_integral(int p, double x0, double x1) const {
+    if (!(x1 > x0)) return 0.0;
+    const double o0 = opacity(p, x0), o1 = opacity(p, x1);
+    if (std::max(o0, o1) >= 1.0) return kInf;
+    return mean_log_transparency(o0, o1) * (x1 - x0) / unit_;
+}
+
+double ExtinctionIntegral::integral(double a, double b) const {
+    if (!(b > a)) return 0.0;
+    const int n = int(scalars_.size());
+    double sum = 0.0, x = a;
+    for (int p = piece_of(a);; ++p) {
+        const double next = p + 1 < n ? scalars_[p + 1] : kInf;
+        const double end = std::min(b, next);
+        sum += piece_integral(p, x, end);
+        if (end >= b) break;
+        x = std::max(x, end);
+    }
+    return sum;
+}
+
+double ExtinctionIntegral::mean_in_piece(int piece, double f0, double f1) const {
+    const double o0 = opacity(piece, f0), o1 = opacity(piece, f1);
+    if (std::max(o0, o1) >= 1.0) return kInf;
+    return mean_log_transparency(o0, o1) / unit_;
+}
+
+double ExtinctionIntegral::mean(double f0, double f1, int piece) const {
+    const double a = std::min(f0, f1), b = std::max(f0, f1);
+    if (piece == TransferFunction::kNoPiece) {
+        const int pa = piece_of(a);
+        if (pa == piece_of(b)) piece = pa;
+    }
+    if (piece != TransferFunction::kNoPiece) return mean_in_piece(piece, a, b);
+    return integral(a, b) / (b - a);  // b > a: a and b lie in different pieces
+}
+
+PreintegrationTable::PreintegrationTable(const TransferFunction &tf, double lo, double hi, int size)
+    : extinction_(tf), size_(std::max(size, 2)) {
+    if (!(hi > lo)) hi = lo + 1.0;
+    // The grid's nodes: the control points inside (lo, hi) and lo and hi, with the intervals between
+    // them cut into parts (see below), so that every grid
+    // interval lies inside one transfer-function piece, where the table's entries are smooth.
+    breaks_ = {lo};
+    for (const ControlPoint &p : tf.points())
+        if (p.scalar > breaks_.back() && p.scalar < hi) breaks_.push_back(p.scalar);
+    breaks_.push_back(hi);
+    // A breakpoint is two nodes, the end of one gap and the start of the next, so that a step of the
+    // transfer function there (two control points at one scalar) is a jump between them, and
+    // each node's own colour is its gap's limit.
+    std::vector<double> node_scalars;
+    std::vector<glm::dvec3> node_colours;
+    for (size_t g = 0; g + 1 < breaks_.size(); ++g) {
+        const double w = breaks_[g + 1] - breaks_[g];
+        // In proportion to the width, but at least a sixteenth of the size: a narrow piece may
+        // hold a steep ramp of colour and opacity.
+        const int parts = std::max(std::max(1, size_ / 16), int(std::lround((size_ - 1) * w / (hi - lo))));
+        first_node_.push_back(int(node_scalars.size()));
+        scale_.push_back(parts / w);
+        for (int k = 0; k <= parts; ++k) {
+            const double f = k == parts ? breaks_[g + 1] : breaks_[g] + w * k / parts;
+            node_scalars.push_back(f);
+            // evaluate() takes the later point at a step: the gap's end takes the limit from below.
+            node_colours.push_back(glm::dvec3(tf.evaluate(k == parts ? std::nextafter(f, lo) : f)));
+        }
+    }
+    size_ = int(node_scalars.size());
+    const int n = size_;
+    const double unit = tf.opacity_unit_length();
+    auto node = [&](int k) { return node_scalars[k]; };
+    auto colour = [&](double f) { return glm::dvec3(tf.evaluate(f)); };
+    // For the moments, opacity 1 is capped as the reference does (the optical depth of a segment
+    // stays exact: extinction_), so that the moments stay finite.
+    constexpr double kMaxOpacity = 1.0 - 1e-15;
+    auto tau = [&](double o) { return -std::log1p(-std::min(o, kMaxOpacity)) / unit; };
+    const ExtinctionIntegral capped(tf, kMaxOpacity);
+
+    // Per grid interval m = [f_m, f_m+1], by Gauss-Legendre on the parts between the control points
+    // (each integrand smooth there), the integrals of tau, c tau, c tau theta and c tau theta^2 with
+    // theta(f) = T(f) - T(f_m), T the integral of tau.
+    std::vector<double> t_local(n - 1, 0.0);
+    std::vector<glm::dvec3> k_local(n - 1, glm::dvec3(0.0)), j1_local(n - 1, glm::dvec3(0.0)),
+        j2_local(n - 1, glm::dvec3(0.0));
+    for (int m = 0; m + 1 < n; ++m) {
+        const double f0 = node(m), f1 = node(m + 1);
+        std::vector<double> cuts{f0};
+        for (const ControlPoint &p : tf.points())
+            if (p.scalar > f0 && p.scalar < f1) cuts.push_back(p.scalar);
+        cuts.push_back(f1);
+        double t_before = 0.0;  // theta at the part's start
+        for (size_t c = 0; c + 1 < cuts.size(); ++c) {
+            const double a = cuts[c], b = cuts[c + 1];
+            if (!(b > a)) continue;
+            const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
+            double t_part = 0.0;
+            for (size_t q = 0; q < kGaussNodes.size(); ++q)
+                for (double sign : {-1.0, 1.0}) {
+                    const double f = mid + sign * half * kGaussNodes[q], w = kGaussWeights[q] * half;
+                    const glm::dvec4 v = tf.evaluate(f);
+                    const double t = tau(v.a);
+                    const double theta = t_before + capped.integral(a, f);
+                    const glm::dvec3 ct = w * t * glm::dvec3(v);
+                    t_part += w * t;
+                    k_local[m] += ct;
+                    j1_local[m] += ct * theta;
+                    j2_local[m] += ct * (theta * theta);
+                }
+            t_before += t_part;
+        }
+        t_local[m] = t_before;
+    }
+
+    // Each pair of nodes: the moments m_k = int_0^1 c(u) u^k du of the colour over the fraction u
+    // of the optical depth, m_k = int c tau (T - T_front)^k / (int tau)^(k + 1), from sums of
+    // non-negative terms (no cancellation); the reversed segment has c(1 - u): m0' = m0,
+    // m1' = m0 - m1, m2' = m0 - 2 m1 + m2. The entry is the quadratic with those moments, in shifted
+    // Legendre polynomials: coefficients (2k + 1) int c P_k.
+    entries_.assign(size_t(n) * n, Entry{});
+    auto quadratic = [](const glm::dvec3 &m0, const glm::dvec3 &m1, const glm::dvec3 &m2) {
+        const glm::dvec3 c0 = m0, c1 = 3.0 * (2.0 * m1 - m0), c2 = 5.0 * (6.0 * m2 - 6.0 * m1 + m0);
+        // c0 + c1 (2u - 1) + c2 (6u^2 - 6u + 1)
+        return Entry{glm::vec3(c0 - c1 + c2), glm::vec3(2.0 * c1 - 6.0 * c2), glm::vec3(6.0 * c2)};
+    };
+    for (int i = 0; i < n; ++i) {
+        entries_[size_t(i) * n + i] = Entry{glm::vec3(node_colours[i]), glm::vec3(0.0f), glm::vec3(0.0f)};
+        double s_t = 0.0;
+        glm::dvec3 s_k(0.0), s_1(0.0), s_2(0.0);
+        for (int m = i; m + 1 < n; ++m) {
+            // theta from node i = s_t + theta from node m
+            s_2 += j2_local[m] + 2.0 * s_t * j1_local[m] + (s_t * s_t) * k_local[m];
+            s_1 += j1_local[m] + s_t * k_local[m];
+            s_k += k_local[m];
+            s_t += t_local[m];
+            const int j = m + 1;
+            glm::dvec3 m0, m1, m2;
+            if (s_t > 0.0 && s_t < kInf) {
+                m0 = s_k / s_t;
+                m1 = s_1 / (s_t * s_t);
+                m2 = s_2 / (s_t * s_t * s_t);
+            } else {  // transparent throughout: any colour (alpha is 0); the midpoint's, constant
+                m0 = colour(0.5 * (node(i) + node(j)));
+                m1 = 0.5 * m0;
+                m2 = m0 / 3.0;
+            }
+            entries_[size_t(i) * n + j] = quadratic(m0, m1, m2);
+            entries_[size_t(j) * n + i] = quadratic(m0, m0 - m1, m0 - 2.0 * m1 + m2);
+        }
+    }
+}
+
+int PreintegrationTable::gap_of(double f) const {
+    const int gaps = int(scale_.size());
+    return std::clamp(int(std::upper_bound(breaks_.begin(), breaks_.end(), f) - breaks_.begin()) - 1, 0, gaps - 1);
+}
+
+double PreintegrationTable::coordinate(double f, int g) const {
+    const double x = (f - breaks_[g]) * scale_[g];
+    const double parts = (breaks_[g + 1] - breaks_[g]) * scale_[g];
+    return first_node_[g] + (x > 0.0 ? std::min(x, parts) : 0.0);  // NaN to the gap's start
+}
+
+glm::dvec4 PreintegrationTable::piece_segment(double f_front, double f_back, double length, int piece) const {
+    const double d = length * extinction_.mean_in_piece(piece, f_front, f_back);
+    if (!(d > 0.0)) return glm::dvec4(0.0);
+    const double alpha = -std::expm1(-d), w1 = first_moment_weight(d), w2 = second_moment_weight(d);
+    // Bilinear lookup of the quadratic at (f_front, f_back), both in the gap of the piece (at a
+    // step, f may be the end of one gap and the start of the next).
+    const int g = gap_of(0.5 * (f_front + f_back));
+    const double x = coordinate(f_front, g), y = coordinate(f_back, g);
+    const int i = std::min(int(x), size_ - 2), j = std::min(int(y), size_ - 2);
+    const float wx = float(x - i), wy = float(y - j);
+    const Entry &e00 = entry(i, j), &e01 = entry(i, j + 1), &e10 = entry(i + 1, j), &e11 = entry(i + 1, j + 1);
+    const glm::vec3 a0 = e00.a + wy * (e01.a - e00.a), a1 = e10.a + wy * (e11.a - e10.a);
+    const glm::vec3 b0 = e00.b + wy * (e01.b - e00.b), b1 = e10.b + wy * (e11.b - e10.b);
+    const glm::vec3 q0 = e00.c + wy * (e01.c - e00.c), q1 = e10.c + wy * (e11.c - e10.c);
+    const glm::dvec3 a(a0 + wx * (a1 - a0)), b(b0 + wx * (b1 - b0)), q(q0 + wx * (q1 - q0));
+    const glm::dvec3 c = glm::clamp(a * alpha + b * w1 + q * w2, 0.0, alpha);
+    return glm::dvec4(c, alpha);
+}
+
+glm::dvec4 PreintegrationTable::segment(double f_front, double f_back, double length, int piece) const {
+    if (!(length > 0.0)) return glm::dvec4(0.0);
+    if (piece == TransferFunction::kNoPiece) {
+        const int p = extinction_.piece_of(f_front);
+        if (p == extinction_.piece_of(f_back)) piece = p;
+    }
+    if (piece != TransferFunction::kNoPiece) return piece_segment(f_front, f_back, length, piece);
+    // The segment crosses control points: one part per piece (where c(u) is smooth), composited
+    // front to back, each part's length in proportion to its scalar range (f linear along it).
+    const std::vector<double> &scalars = extinction_.scalars();
+    const int n = int(scalars.size());
+    const double per_scalar = length / std::abs(f_back - f_front);
+    glm::dvec4 sum(0.0);
+    auto add = [&](double a, double b, int p) {
+        glm::dvec4 part = piece_segment(a, b, std::abs(b - a) * per_scalar, p);
+        sum += (1.0 - sum.a) * part;
+    };
+    double x = f_front;
+    if (f_back > f_front) {
+        for (int p = extinction_.piece_of(x);; ++p) {
+            const double end = std::min(f_back, p + 1 < n ? scalars[p + 1] : kInf);
+            if (end > x) add(x, end, p);
+            if (end >= f_back) break;
+            x = std::max(x, end);
+        }
+    } else {
+        for (int p = extinction_.piece_of(x);; --p) {
+            const double end = std::max(f_back, p >= 0 ? scalars[p] : -kInf);
+            if (end < x) add(x, end, p);
+            if (end <= f_back) break;
+            x = std::min(x, end);
+        }
+    }
+    return sum;
+}
+
+}  // namespace dvr

@@ -1,0 +1,88 @@
+// The pre-integration table (Engel, Kraus and Ertl 2001) behind the cell-face rule
+// `preintegrated_table` (docs/rendering-model.md (7)): a segment's associated RGBA from a lookup in
+// place of the exact rule's quadrature, built once per render from the transfer function.
+//
+// For a segment of length L along which the scalar goes linearly from f0 to f1:
+// - the optical depth D = L / (f1 - f0) * integral of tau over [f0, f1] is exact (closed form per
+//   transfer-function piece, as the exact rule's), so alpha = 1 - exp(-D) is the exact rule's;
+// - the emission, written over the optical depth theta in [0, D] along the segment, is
+//   C = integral_0^D c(theta / D) e^-theta dtheta, where the colour c(u) at the fraction u of the
+//   optical depth depends on (f0, f1) only, not on L. The table holds, on an N x N grid of
+//   (f_front, f_back), the quadratic A + B u + Q u^2 with the same moments of order 0, 1 and 2 over
+//   u in [0, 1] as c(u); then C = A (1 - e^-D) + B w1(D) + Q w2(D) for every L, with w_k(D) the
+//   integral over [0, D] of (theta / D)^k e^-theta in closed form. That is exact where c is a
+//   quadratic in u; the rest of the error is that of the quadratic and of the bilinear
+//   interpolation between nodes (docs/rendering-model.md states the measured bound).
+#pragma once
+
+#include "core/transfer_function.h"
+
+#include <glm/glm.hpp>
+
+#include <vector>
+
+namespace dvr {
+
+// The integral of the extinction tau(f) = -ln(1 - opacity(f)) / unit over scalar intervals, in
+// closed form per transfer-function piece (opacity linear in f there).
+class ExtinctionIntegral {
+  public:
+    // Opacities above max_opacity are taken as max_opacity (1: none).
+    explicit ExtinctionIntegral(const TransferFunction &tf, double max_opacity = 1.0);
+
+    // The mean extinction over [min(f0, f1), max(f0, f1)] (tau(f0) where f0 == f1); +inf where the
+    // opacity reaches 1. `piece` (TransferFunction::float_piece, or kNoPiece): a piece known to
+    // hold both f0 and f1, which saves the search.
+    double mean(double f0, double f1, int piece = TransferFunction::kNoPiece) const;
+    // The mean over [f0, f1] (either order) inside piece `piece`.
+    double mean_in_piece(int piece, double f0, double f1) const;
+    // The integral over [a, b], a <= b.
+    double integral(double a, double b) const;
+
+    // The piece holding f: the last control point with scalar <= f (-1 below the first).
+    int piece_of(double f) const;
+    const std::vector<double> &scalars() const { return scalars_; }
+
+  private:
+    // The opacity of piece p at f, and the integral of tau over [x0, x1] inside piece p.
+    double opacity(int p, double f) const;
+    double piece_integral(int p, double x0, double x1) const;
+
+    std::vector<double> scalars_, opacities_;
+    double unit_;
+};
+
+class PreintegrationTable {
+  public:
+    // The table over scalars [lo, hi] (the volume's range and the control points'), with about
+    // `size` nodes per axis (at least 2; each control point inside is one of them).
+    PreintegrationTable(const TransferFunction &tf, double lo, double hi, int size);
+
+    int size() const { return size_; }
+
+    // Associated RGBA of a segment of length L along which the scalar goes linearly from f_front to
+    // f_back; `piece` as for ExtinctionIntegral::mean. A segment crossing control points is cut at
+    // them, and its parts composited front to back.
+    glm::dvec4 segment(double f_front, double f_back, double length,
+                       int piece = TransferFunction::kNoPiece) const;
+
+  private:
+    struct Entry {
+        glm::vec3 a, b, c;  // colour c(u) ~ a + b u + c u^2, u the fraction of the optical depth from the front
+    };
+    const Entry &entry(int front, int back) const { return entries_[size_t(front) * size_ + back]; }
+
+    // segment() for a segment inside one piece.
+    glm::dvec4 piece_segment(double f_front, double f_back, double length, int piece) const;
+    // The gap (between breakpoints) holding f, and the grid coordinate of f in gap g (clamped to it).
+    int gap_of(double f) const;
+    double coordinate(double f, int g) const;
+
+    ExtinctionIntegral extinction_;
+    std::vector<double> breaks_, scale_;  // the grid's breakpoints; nodes per scalar unit in each gap
+    std::vector<int> first_node_;         // each gap's first node
+    int size_;
+    std::vector<Entry> entries_;
+};
+
+}  // namespace dvr

@@ -1,0 +1,61 @@
+// The cell-face rule preintegrated_table against the exact rule preintegrated on whole images, and
+// its bits for any thread count.
+#include "software/project.h"
+#include "test_scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace dvr {
+namespace {
+
+Frame render(RenderSpec spec, const Volume &volume, CellFaceRule rule, const ProjectOptions &options = {}) {
+    spec.algorithm.cell_face_rule = rule;
+    return project_volume_scan_conversion(spec, volume, options);
+}
+
+TEST(PreintegratedTable, ImagesWithinTheirBoundOfTheExactRule) {
+    // Each segment's alpha is exact and its colour within 1.1e-5 of the exact rule's (ramp_tf over
+    // random segments as in tests/core/preintegration_table_test.cpp, measured at the default size);
+    // over a pixel the errors add, each weighted by the transmittance before it, so a ray through
+    // at most 9 + 8 + 7 cells is within 24 * 1.1e-5 = 2.6e-4. Measured: 5.5e-6. Bound: 2.6e-4.
+    std::mt19937 rng(5);
+    Volume volume = test::random_volume({9, 8, 7}, {1, 1, 1}, {0, 0, 0}, 13);
+    double worst = 0.0;
+    for (Projection projection : {Projection::orthographic, Projection::perspective})
+        for (int view = 0; view < 3; ++view) {
+            RenderSpec spec = test::base_spec(volume, Preset::raycast_cellface, projection,
+                                              18.0 * test::random_direction(rng), 40);
+            Frame exact = render(spec, volume, CellFaceRule::preintegrated);
+            Frame fast = render(spec, volume, CellFaceRule::preintegrated_table);
+            ASSERT_EQ(exact.stats.fragments, fast.stats.fragments);
+            for (size_t n = 0; n < exact.image.pixels.size(); ++n)
+                for (int c = 0; c < 4; ++c)
+                    worst = std::max(worst, double(std::abs(exact.image.pixels[n][c] - fast.image.pixels[n][c])));
+        }
+    EXPECT_LT(worst, 2.6e-4);
+    EXPECT_GT(worst, 0.0);  // the table was used: not the exact rule again
+}
+
+TEST(PreintegratedTable, SameBitsForAnyThreadCount) {
+    std::mt19937 rng(78);
+    Volume volume = test::random_volume({9, 8, 7}, {1, 1, 1}, {0, 0, 0}, 6);
+    RenderSpec spec = test::base_spec(volume, Preset::raycast_cellface, Projection::perspective,
+                                      18.0 * test::random_direction(rng), 64);
+    ProjectOptions one;  // one band: the whole image
+    one.threads = 1;
+    one.band_rows = 64;
+    ProjectOptions two;  // 5-row bands, which split cells' projections at other rows
+    two.threads = 2;
+    two.band_rows = 5;
+    Frame a = render(spec, volume, CellFaceRule::preintegrated_table, one);
+    Frame b = render(spec, volume, CellFaceRule::preintegrated_table, two);
+    ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
+    for (size_t n = 0; n < a.image.pixels.size(); ++n)
+        for (int c = 0; c < 4; ++c) ASSERT_EQ(a.image.pixels[n][c], b.image.pixels[n][c]);
+}
+
+}  // namespace
+}  // namespace dvr
