@@ -378,6 +378,10 @@ class VolumeScanConversion {
                     const int i = i_up ? ir.begin + in : ir.end - 1 - in;
                     const glm::ivec3 c(i, j, k);
                     if (bricks_.transparent_cell(i, j, k)) {
+                        // On to the row's first cell past this brick, in the row's order.
+                        const int shift = bricks_.shift();
+                        const int next = i_up ? ((i >> shift) + 1) << shift : ((i >> shift) << shift) - 1;
+                        in = i_up ? next - ir.begin - 1 : ir.end - 1 - next - 1;
                         have_previous = false;
                         continue;
                     }
