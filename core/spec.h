@@ -115,7 +115,7 @@ struct BackendSpec {
     GlContext context = GlContext::egl;
     Framebuffer framebuffer = Framebuffer::rgba32f;
     std::string gallium_driver;  // "" (Mesa's default), "llvmpipe" or "softpipe"
-    bool empty_space_skipping = true;  // gl ray caster; exact (the same bits as without)
+    bool empty_space_skipping = true;  // gl ray caster and texture slicing; exact (the same bits)
     bool culling = true;  // gl coherent projection: no triangle that covers no pixel centre; exact
 };
 

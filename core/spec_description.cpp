@@ -397,13 +397,16 @@ KeyDescription backend_description() {
             d.default_value = "";
             return only_gl(d);
         }(),
-        only_preset(only_gl(with_default(key("empty_space_skipping", KeyType::boolean,
-                                             "gl ray caster: rays advance across bricks of 4^3 cells that the "
-                                             "transfer function makes transparent. Exact: the same samples are "
-                                             "composited, so the image is the same bit for bit (docs/gl.md); "
-                                             "`false` samples every step."),
-                                         defaults.empty_space_skipping)),
-                    Preset::raycast),
+        used_only_when(only_gl(with_default(key("empty_space_skipping", KeyType::boolean,
+                                                "gl ray caster and texture slicing: bricks of 4^3 cells that the "
+                                                "transfer function makes transparent are skipped (the ray caster's "
+                                                "rays advance across them; each slice is drawn only where it may "
+                                                "meet other bricks). Exact: every sample left out would add 0, so "
+                                                "the image is the same bit for bit (docs/gl.md); `false` samples "
+                                                "everything."),
+                                            defaults.empty_space_skipping)),
+                       "algorithm.preset", {to_string(Preset::raycast), to_string(Preset::volume_texture)},
+                       "preset `raycast` or `volume_texture`"),
         only_preset(only_gl(with_default(key("culling", KeyType::boolean,
                                              "gl coherent projection: cells, polygons and triangles that cover "
                                              "no pixel centre (with a margin for the rasterizer's snapping) are "

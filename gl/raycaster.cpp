@@ -10,11 +10,11 @@
 #include <string>
 #include <utility>
 
-#include "core/brick_grid.h"
 #include "core/error.h"
 #include "gl/compiled_transfer_function.h"
 #include "gl/framebuffer.h"
 #include "gl/objects.h"
+#include "gl/occupancy.h"
 #include "gl/program_cache.h"
 #include "gl/screen_mapping.h"
 #include "gl/volume_textures.h"
@@ -25,74 +25,15 @@ namespace {
 int g_compiled_points = kCompiledTransferFunctionPoints;  // ScopedCompiledTransferFunctionLimit
 
 constexpr int kVolumeUnit = 0, kScalarUnit = 1, kValueUnit = 2, kPreviousUnit = 3;
-constexpr int kOccupancyBinding = 0;  // uniform buffer binding point
-
-// The relative margin on a brick's scalar range: far above the float rounding of the texture
-// unit's trilinear weights (a few 2^-24 of the corner values) and of the control points' float
-// copies, so a sample that the double test calls transparent evaluates to opacity 0 in the shader.
-constexpr double kOccupancyValueMargin = 1e-5;
-// Bricks of 4^3 cells: at step 0.5 one occupancy test per 8 samples; 8^3 bricks skip less of the
-// bundled CTs, 2^3 test too often (measured in docs/speed.md).
-constexpr int kOccupancyShift = 2;
-
 // The spec's choices as the shader's compile-time constants (shaders/raycast_fragment.glsl).
-std::string variant_defines(const RenderSpec &spec, TextureContent content, std::size_t occupancy_vectors) {
+std::string variant_defines(const RenderSpec &spec, TextureContent content, const Occupancy *occupancy) {
     const AlgorithmSpec &a = spec.algorithm;
     return fmt::format("#define DVR_PERSPECTIVE {}\n#define DVR_FROM_ENTRY {}\n#define DVR_EARLY_TERMINATION {}\n"
-                       "#define DVR_SKIPPING {}\n#define DVR_OCCUPANCY_VECTORS {}\n#define DVR_INTERPOLATION {}\n",
+                       "#define DVR_INTERPOLATION {}\n",
                        int(spec.view.projection == Projection::perspective),
                        int(a.sampling_origin == SamplingOrigin::entry), int(a.early_termination.has_value()),
-                       int(occupancy_vectors > 0), std::max<std::size_t>(occupancy_vectors, 1),
-                       interpolation_mode(content));
-}
-
-// The occupancy grid: one bit per brick of (1 << shift)^3 cells, 1 where every sample that rounds
-// into the brick is transparent, in a uniform buffer bound to the program's block Occupancy.
-struct Occupancy {
-    int shift = kOccupancyShift;
-    BrickGrid grid;
-    std::vector<std::uint32_t> bits;  // std140 uvec4 array: 4 words per vector
-    std::size_t transparent = 0;
-};
-
-// The smallest bricks (from kOccupancyShift up) whose bits fit in a uniform block of max_bytes.
-Occupancy classify_occupancy(const RenderSpec &spec, const Volume &volume, long long max_bytes) {
-    int shift = kOccupancyShift;
-    auto bytes = [&](int s) {
-        const glm::ivec3 n = (volume.cell_dims() + ((1 << s) - 1)) >> s;
-        return (static_cast<long long>(n.x) * n.y * n.z + 127) / 128 * 16;
-    };
-    while (bytes(shift) > max_bytes) ++shift;
-    Occupancy o{shift, BrickGrid(volume, BrickGrid::Margin{1, kOccupancyValueMargin}, shift), {}, 0};
-    o.grid.compute_by_range(spec.transfer_function);
-    const std::vector<std::uint8_t> &t = o.grid.transparent();
-    o.bits.assign((t.size() + 127) / 128 * 4, 0u);
-    for (std::size_t i = 0; i < t.size(); ++i)
-        if (t[i]) {
-            o.bits[i >> 5] |= 1u << (i & 31);
-            ++o.transparent;
-        }
-    return o;
-}
-
-void set_occupancy_uniforms(GLuint program, const Volume &volume, const Occupancy &o, const Buffer &buffer) {
-    glBindBuffer(GL_UNIFORM_BUFFER, buffer.get());
-    glBufferData(GL_UNIFORM_BUFFER, GLsizeiptr(o.bits.size() * sizeof(std::uint32_t)), o.bits.data(),
-                 GL_STATIC_DRAW);
-    glBindBufferBase(GL_UNIFORM_BUFFER, kOccupancyBinding, buffer.get());
-    glUniformBlockBinding(program, glGetUniformBlockIndex(program, "Occupancy"), kOccupancyBinding);
-    check_gl(fmt::format("the occupancy bits ({} bytes)", o.bits.size() * sizeof(std::uint32_t)));
-    const glm::ivec3 n = o.grid.bricks();
-    // Brick b spans grid points [b B, (b + 1) B]: world origin + b B s (in double, rounded once).
-    const glm::dvec3 size = volume.spacing * double(o.grid.brick_cells());
-    const glm::dvec3 scale = 1.0 / size, offset = -volume.origin / size;
-    glUniform3i(glGetUniformLocation(program, "u_occupancy_dims"), n.x, n.y, n.z);
-    glUniform3f(glGetUniformLocation(program, "u_occupancy_scale"), float(scale.x), float(scale.y), float(scale.z));
-    glUniform3f(glGetUniformLocation(program, "u_occupancy_offset"), float(offset.x), float(offset.y),
-                float(offset.z));
-    glUniform3f(glGetUniformLocation(program, "u_occupancy_origin"), float(volume.origin.x),
-                float(volume.origin.y), float(volume.origin.z));
-    glUniform3f(glGetUniformLocation(program, "u_occupancy_size"), float(size.x), float(size.y), float(size.z));
+                       interpolation_mode(content)) +
+           occupancy_defines(occupancy);
 }
 
 void set_box(GLuint program, const char *lower, const char *upper, const Box &box) {
@@ -121,29 +62,22 @@ void render_raycast(const RenderSpec &spec, const Volume &volume, Frame &frame) 
     // Skipping needs a grid of at least one cell per axis (a flat volume has no bricks).
     const bool skipping = spec.backend.empty_space_skipping && glm::all(glm::greaterThan(volume.cell_dims(), glm::ivec3(0)));
     std::optional<Occupancy> occupancy;
-    if (skipping) {
-        GLint max_block = 0;
-        glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &max_block);
-        occupancy.emplace(classify_occupancy(spec, volume, max_block));
-    }
-    std::string defines = variant_defines(spec, content, occupancy ? occupancy->bits.size() / 4 : 0);
+    if (skipping) occupancy.emplace(classify_occupancy(spec, volume));
+    std::string defines = variant_defines(spec, content, occupancy ? &*occupancy : nullptr);
     // Under data interpolation each sample evaluates the transfer function: compiled in when small.
     const bool compiled_tf = content == TextureContent::scalar &&
                              int(spec.transfer_function.points().size()) <= g_compiled_points;
     if (compiled_tf) defines += compiled_transfer_function(spec.transfer_function);
     frame.backend_info["transfer_function"] = compiled_tf ? "compiled" : "textures";
     GLuint p = current_program_cache().get("raycast", {shaders::fullscreen_vertex},
-                                           {defines.c_str(), shaders::transfer_function, shaders::raycast_fragment});
+                                           {defines.c_str(), shaders::transfer_function, shaders::occupancy,
+                                            shaders::raycast_fragment});
     glUseProgram(p);
     Buffer occupancy_buffer;
     if (occupancy) {
         occupancy_buffer = make_buffer();
         set_occupancy_uniforms(p, volume, *occupancy, occupancy_buffer);
-        const glm::ivec3 n = occupancy->grid.bricks();
-        frame.backend_info["empty_space_skipping"] = {
-            {"brick_cells", occupancy->grid.brick_cells()},
-            {"bricks", {n.x, n.y, n.z}},
-            {"transparent", occupancy->transparent}};
+        frame.backend_info["empty_space_skipping"] = occupancy->to_json();
     }
     TransferFunctionTextures tf =
         upload_transfer_function(spec.transfer_function, limits, kScalarUnit, kValueUnit);

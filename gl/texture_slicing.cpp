@@ -4,11 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
 
 #include "core/error.h"
 #include "gl/edge_distance.h"
 #include "gl/framebuffer.h"
 #include "gl/objects.h"
+#include "gl/occupancy.h"
 #include "gl/program_cache.h"
 #include "gl/screen_mapping.h"
 #include "gl/volume_textures.h"
@@ -23,6 +27,97 @@ glm::dvec3 corner(const Box &box, int c) {
             c & 4 ? box.upper.z : box.lower.z};
 }
 }  // namespace
+
+PixelBounds PixelBounds::intersect(const PixelBounds &o) const {
+    return {std::max(x0, o.x0), std::max(y0, o.y0), std::min(x1, o.x1), std::min(y1, o.y1)};
+}
+
+void PixelBounds::add(const PixelBounds &o) {
+    if (o.empty()) return;
+    if (empty()) {
+        *this = o;
+        return;
+    }
+    x0 = std::min(x0, o.x0);
+    y0 = std::min(y0, o.y0);
+    x1 = std::max(x1, o.x1);
+    y1 = std::max(y1, o.y1);
+}
+
+OccupiedSliceBounds::OccupiedSliceBounds(const View &view, const Volume &volume, const Occupancy &occupancy,
+                                         double step)
+    : image_{0, 0, view.width, view.height} {
+    const BrickGrid &grid = occupancy.grid;
+    const glm::ivec3 n = grid.bricks(), cells = volume.cell_dims();
+    const int B = grid.brick_cells();
+    const glm::dvec3 &d = view.direction();
+    const double pc = view.pixel_center;
+    for (int bk = 0; bk < n.z; ++bk)
+        for (int bj = 0; bj < n.y; ++bj)
+            for (int bi = 0; bi < n.x; ++bi) {
+                const glm::ivec3 b(bi, bj, bk);
+                if (grid.transparent()[(std::size_t(bk) * n.y + bj) * n.x + bi]) continue;
+                // The brick's cells, corner to corner.
+                const glm::ivec3 lo = b * B, hi = glm::min((b + 1) * B, cells);
+                double depth_min = INFINITY, depth_max = -INFINITY;
+                double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+                bool behind = false;
+                for (int c = 0; c < 8; ++c) {
+                    const glm::dvec3 p = volume.grid_point(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
+                    const double depth = glm::dot(p - view.eye, d);
+                    depth_min = std::min(depth_min, depth);
+                    depth_max = std::max(depth_max, depth);
+                    if (view.projection == Projection::perspective && !(depth > 0.0)) {
+                        behind = true;
+                        continue;
+                    }
+                    const ScreenPoint s = view.project(p);
+                    xmin = std::min(xmin, s.x);
+                    xmax = std::max(xmax, s.x);
+                    ymin = std::min(ymin, s.y);
+                    ymax = std::max(ymax, s.y);
+                }
+                // The pixels whose centres lie within the corners' box grown by one pixel (far
+                // more than the float rounding of a sample's position), or every pixel for a
+                // brick reaching behind a perspective eye (its image is unbounded).
+                PixelBounds pixels = image_;
+                if (!behind) {
+                    auto first = [&](double v) { return std::floor(v - pc) - 1.0; };
+                    auto end = [&](double v) { return std::ceil(v - pc) + 2.0; };
+                    auto clamp = [](double v, int hi_) { return int(std::clamp(v, 0.0, double(hi_))); };
+                    pixels = {clamp(first(xmin), view.width), clamp(first(ymin), view.height),
+                              clamp(end(xmax), view.width), clamp(end(ymax), view.height)};
+                }
+                // The slices k step of the brick's depth range, one more on either side.
+                const long long k0 = static_cast<long long>(std::floor(depth_min / step)) - 1;
+                const long long k1 = static_cast<long long>(std::ceil(depth_max / step)) + 1;
+                constexpr std::size_t R2 = std::size_t(kRegions) * kRegions;
+                if (bounds_.empty()) first_k_ = k0;
+                if (k0 < first_k_) {
+                    bounds_.insert(bounds_.begin(), std::size_t(first_k_ - k0) * R2, PixelBounds{});
+                    first_k_ = k0;
+                }
+                if (std::size_t(k1 - first_k_) >= bounds_.size() / R2)
+                    bounds_.resize((std::size_t(k1 - first_k_) + 1) * R2);
+                for (int r = 0; r < int(R2); ++r) {
+                    const PixelBounds part = pixels.intersect(region(r));
+                    if (part.empty()) continue;
+                    for (long long k = k0; k <= k1; ++k) bounds_[std::size_t(k - first_k_) * R2 + r].add(part);
+                }
+            }
+}
+
+PixelBounds OccupiedSliceBounds::region(int r) const {
+    const int w = (image_.x1 + kRegions - 1) / kRegions, h = (image_.y1 + kRegions - 1) / kRegions;
+    const int rx = r % kRegions, ry = r / kRegions;
+    return {rx * w, ry * h, std::min(image_.x1, (rx + 1) * w), std::min(image_.y1, (ry + 1) * h)};
+}
+
+PixelBounds OccupiedSliceBounds::bounds(long long k, int region) const {
+    constexpr long long R2 = static_cast<long long>(kRegions) * kRegions;
+    if (k < first_k_ || (k - first_k_) * R2 >= static_cast<long long>(bounds_.size())) return {};
+    return bounds_[std::size_t((k - first_k_) * R2 + region)];
+}
 
 std::vector<SlicePolygon> slice_polygons(const View &view, const Box &box, double step) {
     const glm::dvec3 &d = view.direction();
@@ -94,6 +189,16 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
     std::vector<Brick> bricks = plan_bricks(volume, view, limits.max_3d_texture_size);
     TextureContent content = texture_content(algorithm);
 
+    // Skipping needs a grid of at least one cell per axis (a flat volume has no bricks).
+    const bool skipping =
+        spec.backend.empty_space_skipping && glm::all(glm::greaterThan(volume.cell_dims(), glm::ivec3(0)));
+    std::optional<OccupiedSliceBounds> occupied;
+    if (skipping) {
+        // The grid only decides on the CPU here: no uniform block to fit.
+        const Occupancy occupancy = classify_occupancy(spec, volume, std::numeric_limits<long long>::max());
+        occupied.emplace(view, volume, occupancy, algorithm.step);
+        frame.backend_info["empty_space_skipping"] = occupancy.to_json();
+    }
     GLuint p = current_program_cache().get("texture_slicing", {shaders::slice_vertex},
                                            {shaders::transfer_function, shaders::slice_fragment});
     glUseProgram(p);
@@ -105,17 +210,25 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
 
     // The slice polygons of each brick, fanned into triangles; world positions and their
     // projections (double) are kept, clip coordinates are made per tile.
+    struct SliceRange {
+        long long k = 0;
+        std::size_t first = 0, count = 0;  // vertices of the slice's triangles
+    };
     struct BrickGeometry {
         std::vector<glm::dvec3> world;
         std::vector<ScreenPoint> screen;
+        std::vector<SliceRange> slices;
     };
     std::vector<BrickGeometry> geometry(bricks.size());
     std::size_t largest = 0;
     for (std::size_t b = 0; b < bricks.size(); ++b) {
-        for (const SlicePolygon &polygon : slice_polygons(view, bricks[b].box, algorithm.step))
+        for (const SlicePolygon &polygon : slice_polygons(view, bricks[b].box, algorithm.step)) {
+            const std::size_t first = geometry[b].world.size();
             for (std::size_t i = 1; i + 1 < polygon.vertices.size(); ++i)
                 for (std::size_t v : {std::size_t(0), i, i + 1})
                     geometry[b].world.push_back(polygon.vertices[v]);
+            geometry[b].slices.push_back({polygon.k, first, geometry[b].world.size() - first});
+        }
         for (const glm::dvec3 &w : geometry[b].world) geometry[b].screen.push_back(view.project(w));
         largest = std::max(largest, geometry[b].world.size());
     }
@@ -146,7 +259,7 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
         resident = upload_brick(volume, bricks[0], content, spec.transfer_function, kVolumeUnit);
     GLuint query = 0;
     glGenQueries(1, &query);
-    std::int64_t fragments = 0;
+    std::int64_t fragments = 0, slices_skipped = 0, draws = 0;
 
     frame.image = Image(view.width, view.height);
     std::vector<Vertex> vertices;
@@ -167,7 +280,31 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
                                      glm::vec3(geometry[b].world[v])};
             glBufferSubData(GL_ARRAY_BUFFER, 0, vertices.size() * sizeof(Vertex), vertices.data());
             glBeginQuery(GL_SAMPLES_PASSED, query);
-            glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
+            if (!occupied) {
+                glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
+            } else {
+                // Each slice scissored to the pixels whose samples may lie in an occupied brick:
+                // the same triangles, so every pixel drawn takes the same sample; the pixels cut
+                // away would each have added 0.
+                glEnable(GL_SCISSOR_TEST);
+                const PixelBounds in_tile{tile.x0, tile.y0, tile.x0 + tile.width, tile.y0 + tile.height};
+                for (const SliceRange &slice : geometry[b].slices) {
+                    bool drawn = false;
+                    for (int region = 0; region < OccupiedSliceBounds::kRegions * OccupiedSliceBounds::kRegions;
+                         ++region) {
+                        const PixelBounds r = occupied->bounds(slice.k, region).intersect(in_tile);
+                        if (r.empty()) continue;
+                        // Window rows count from the tile's bottom, screen rows from the image's top.
+                        glScissor(r.x0 - tile.x0, tile.y0 + tile.height - r.y1, r.x1 - r.x0, r.y1 - r.y0);
+                        glDrawArrays(GL_TRIANGLES, static_cast<GLint>(slice.first),
+                                     static_cast<GLsizei>(slice.count));
+                        ++draws;
+                        drawn = true;
+                    }
+                    slices_skipped += !drawn;
+                }
+                glDisable(GL_SCISSOR_TEST);
+            }
             glEndQuery(GL_SAMPLES_PASSED);
             GLuint64 passed = 0;
             glGetQueryObjectui64v(query, GL_QUERY_RESULT, &passed);
@@ -183,6 +320,10 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
     frame.backend_info["tiles"] = tiles.size();
     frame.backend_info["bricks"] = bricks.size();
     frame.backend_info["slice_triangles"] = triangles;
+    if (occupied) {
+        frame.backend_info["empty_space_skipping"]["slices_skipped"] = slices_skipped;
+        frame.backend_info["empty_space_skipping"]["scissored_draws"] = draws;
+    }
     frame.stats.fragments = fragments;
     frame.stats.steps = fragments;
 }

@@ -11,6 +11,7 @@
 #include "core/spec.h"
 #include "core/view.h"
 #include "core/volume.h"
+#include "gl/occupancy.h"
 
 namespace dvr::gl {
 
@@ -34,8 +35,44 @@ std::vector<SlicePolygon> slice_polygons(const View &view, const Box &box, doubl
 // per coordinate) may take or miss that sample on GL while the software base decides it exactly.
 Layer texture_slicing_edge_distance(const RenderSpec &spec, const Volume &volume, double cap = 3.0);
 
+// Pixels [x0, x1) x [y0, y1) of the image (rows from the top); empty when x0 >= x1 or y0 >= y1.
+struct PixelBounds {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool empty() const { return x0 >= x1 || y0 >= y1; }
+    PixelBounds intersect(const PixelBounds &other) const;
+    void add(const PixelBounds &other);  // the bounding rectangle of both
+};
+
+// Texture slicing's empty-space skipping: for each slice k, the pixels outside of which every
+// sample of the slice lies in a brick the occupancy grid marks transparent (gl/occupancy.h: every
+// sample that rounds into such a brick has opacity 0, so it adds exactly 0). It is the union, over
+// the bricks that are not transparent and whose depth range reaches the slice (one slice more on
+// either side), of the pixels within one pixel of the brick's projected corners' box. Empty for
+// a slice that meets no such brick.
+// The image is cut into kRegions x kRegions regions, each with its own bounds, so a slice whose
+// occupied bricks lie in a few places of the image is drawn in a few scissored pieces (8 x 8
+// measured best on stent_bench: 1 x 1 left 82 % of the fragments, 4 x 4 38 %, 8 x 8 28 %, 16 x 16
+// 24 % but three times the draws; docs/speed.md).
+class OccupiedSliceBounds {
+  public:
+    static constexpr int kRegions = 8;
+
+    OccupiedSliceBounds(const View &view, const Volume &volume, const Occupancy &occupancy, double step);
+    // Slice k's bounds in region r in [0, kRegions^2) (each within its region; empty where no
+    // occupied brick reaches).
+    PixelBounds bounds(long long k, int region) const;
+
+  private:
+    PixelBounds region(int r) const;
+    PixelBounds image_;
+    long long first_k_ = 0;
+    std::vector<PixelBounds> bounds_;  // slice first_k_ + n, region r at n kRegions^2 + r
+};
+
 // Renders spec (preset volume_texture, sampling slices from the eye) into frame.image with the
-// current context; frame.stats.fragments counts the fragments drawn (one sample each).
+// current context; frame.stats.fragments counts the fragments drawn (one sample each). With
+// backend.empty_space_skipping each slice is drawn scissored to its OccupiedSliceBounds: the same
+// triangles, so the same bits, and fewer fragments drawn.
 void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame &frame);
 
 }  // namespace dvr::gl

@@ -26,24 +26,7 @@ uniform float u_early_termination;          // with DVR_EARLY_TERMINATION
 uniform int u_has_previous;
 uniform sampler2D u_previous;
 
-#if DVR_SKIPPING
-// Occupancy bricks of B^3 cells (core/brick_grid.h, with a margin of one layer of points and a
-// relative value margin), one bit per brick, i fastest: 1 = every sample that rounds into the
-// brick is transparent. A uniform block: a bit from it costs a load, a texel a texture fetch
-// (on llvmpipe about as much as the sample's own trilinear fetch).
-layout(std140) uniform Occupancy {
-    uvec4 u_occupancy_bits[DVR_OCCUPANCY_VECTORS];
-};
-uniform ivec3 u_occupancy_dims;     // bricks per axis
-uniform vec3 u_occupancy_scale, u_occupancy_offset;  // p * scale + offset = brick coordinate
-uniform vec3 u_occupancy_origin, u_occupancy_size;    // brick b's box: origin + b * size, + size
-
-bool brick_transparent(ivec3 b) {
-    int i = (b.z * u_occupancy_dims.y + b.y) * u_occupancy_dims.x + b.x;
-    uint word = u_occupancy_bits[i >> 7][(i >> 5) & 3];
-    return ((word >> uint(i & 31)) & 1u) != 0u;
-}
-#endif
+// DVR_SKIPPING: the occupancy grid of shaders/occupancy.glsl (prepended).
 
 out vec4 o_color;
 
@@ -123,8 +106,7 @@ void main() {
         vec3 p = origin + t * dir;
 #if DVR_SKIPPING
         if (t >= t_check) {
-            ivec3 b = clamp(ivec3(floor(p * u_occupancy_scale + u_occupancy_offset)), ivec3(0),
-                            u_occupancy_dims - 1);
+            ivec3 b = brick_of(p);
             vec3 bound = u_occupancy_origin + (vec3(b) + far_side) * u_occupancy_size;
             vec3 exits = mix(vec3(3.0e38), (bound - origin) * inv, notEqual(dir, vec3(0.0)));
             float t_leave = min(exits.x, min(exits.y, exits.z));

@@ -29,6 +29,9 @@ TEST(CostEstimateGl, StepsWithinAStatedFactorOfWhatTheGlPathCounts) {
                 {"backend", "gl"}};
             const std::string what = std::string(preset) + " " + projection;
             RenderSpec spec = parse_spec(doc, what, ".");
+            // The estimate is of the exact path's work: slicing's skipping leaves out fragments
+            // (of samples that add 0) that the estimate counts.
+            spec.backend.empty_space_skipping = false;
             const Volume volume = load_volume(spec.volume);
             resolve_with_volume(spec, volume);
             const double estimate = estimate_cost(spec, volume).steps;

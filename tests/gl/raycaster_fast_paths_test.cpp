@@ -1,7 +1,8 @@
 // The GL ray caster's fast paths against its exact path on the same spec and context:
 // empty-space skipping (backend.empty_space_skipping) and the compiled transfer function give the
 // same image bit for bit; early termination (algorithm.early_termination = tau) differs from the
-// full composite by at most 1 - tau per channel.
+// full composite by at most 1 - tau per channel. Texture slicing's empty-space skipping gives the
+// same bits with fewer fragments drawn.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -216,6 +217,114 @@ TEST(EmptySpaceSkipping, GivesTheSameBitsOnOsmesa) {
     spec.backend.empty_space_skipping = true;
     Frame skipping = render_gl(spec, volume, *context);
     EXPECT_EQ(differing_pixels(skipping.image, every_step.image), 0);
+}
+
+// Texture slicing with the occupancy grid: each slice drawn scissored to the pixels whose
+// samples may lie in occupied bricks (gl/texture_slicing.h); the same bits, fewer fragments.
+struct SliceCase {
+    Look look;
+    Interpolation interpolation;
+    ColorInterpolation color;
+    std::string name;
+};
+
+class SlicingSkipping : public ::testing::TestWithParam<SliceCase> {};
+
+RenderSpec slicing_spec(Look look) {
+    RenderSpec spec = sparse_spec(look);
+    spec.algorithm.preset = Preset::volume_texture;
+    spec.algorithm.sampling = Sampling::slices;
+    spec.algorithm.sampling_origin = SamplingOrigin::eye;
+    return spec;
+}
+
+void expect_slicing_skipping_exact(const RenderSpec &given, const Volume &volume, GlContext &context,
+                                   bool expect_transparent = true) {
+    RenderSpec spec = given;
+    spec.backend.empty_space_skipping = false;
+    Frame every_sample = render_gl(spec, volume, context);
+    spec.backend.empty_space_skipping = true;
+    Frame skipping = render_gl(spec, volume, context);
+    EXPECT_EQ(differing_pixels(skipping.image, every_sample.image), 0);
+    // The same triangles, scissored: fewer fragments drawn where bricks are transparent, never more.
+    EXPECT_LE(skipping.stats.fragments, every_sample.stats.fragments);
+    if (expect_transparent) EXPECT_LT(skipping.stats.fragments, every_sample.stats.fragments * 9 / 10);
+    EXPECT_GT(covered_pixels(every_sample.image), spec.view.width * spec.view.height / 10);
+    ASSERT_TRUE(skipping.backend_info.contains("empty_space_skipping"));
+    if (expect_transparent) EXPECT_GT(skipping.backend_info["empty_space_skipping"]["transparent"].get<int>(), 0);
+    EXPECT_FALSE(every_sample.backend_info.contains("empty_space_skipping"));
+}
+
+TEST_P(SlicingSkipping, GivesTheSameBitsWithFewerFragments) {
+    DVR_REQUIRE_SOME_GL_CONTEXT();
+    const SliceCase &c = GetParam();
+    Volume volume = sparse_volume();
+    RenderSpec spec = slicing_spec(c.look);
+    spec.algorithm.interpolation = c.interpolation;
+    spec.algorithm.color_interpolation = c.color;
+    auto context = GlContext::create(GlContextKind::egl, spec.view.width, spec.view.height);
+    expect_slicing_skipping_exact(spec, volume, *context);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Gl, SlicingSkipping,
+    ::testing::Values(
+        SliceCase{Look::down_an_axis, Interpolation::color, ColorInterpolation::associated, "axis_associated"},
+        SliceCase{Look::oblique, Interpolation::color, ColorInterpolation::associated, "oblique_associated"},
+        SliceCase{Look::oblique, Interpolation::color, ColorInterpolation::separate, "oblique_separate"},
+        SliceCase{Look::oblique, Interpolation::data, ColorInterpolation::associated, "oblique_data"},
+        SliceCase{Look::perspective, Interpolation::color, ColorInterpolation::associated, "perspective_associated"},
+        SliceCase{Look::perspective, Interpolation::data, ColorInterpolation::associated, "perspective_data"}),
+    [](const auto &info) { return info.param.name; });
+
+TEST(SlicingSkipping, GivesTheSameBitsAcrossVolumeBricksOnTilesAndAtSharpEdgesOnBrickPlanes) {
+    DVR_REQUIRE_SOME_GL_CONTEXT();
+    {
+        Volume volume = sparse_volume();
+        RenderSpec spec = slicing_spec(Look::oblique);
+        auto context = GlContext::create(GlContextKind::egl, spec.view.width, spec.view.height);
+        ScopedGlLimits limits(GlLimits{0, 0, 0, 0, 16});
+        SCOPED_TRACE("volume bricks");
+        expect_slicing_skipping_exact(spec, volume, *context);
+    }
+    {
+        // Tiles of at most 16 x 16 pixels: the scissor rectangles in each tile's window coordinates.
+        Volume volume = sparse_volume();
+        RenderSpec spec = slicing_spec(Look::perspective);
+        auto context = GlContext::create(GlContextKind::egl, spec.view.width, spec.view.height);
+        ScopedGlLimits limits(GlLimits{16, 0, 0, 0, 0});
+        SCOPED_TRACE("tiles");
+        expect_slicing_skipping_exact(spec, volume, *context);
+    }
+    // Slices on the planes of the occupancy bricks (z = 8, 4 and 12 from the origin, the eye a
+    // whole number of steps away), where a transparent brick meets points that are not.
+    auto context = GlContext::create(GlContextKind::egl, 40, 36);
+    for (double origin_z : {0.0, -3.7})
+        for (double direction : {-1.0, 1.0}) {
+            SCOPED_TRACE("origin z " + std::to_string(origin_z) + (direction < 0 ? ", down" : ", up"));
+            Volume volume;
+            volume.dims = {17, 15, 17};
+            volume.spacing = {1.0, 1.0, 1.0};
+            volume.origin = {-8.0, -7.0, origin_z};
+            volume.source = "sharp edge test volume";
+            for (int k = 0; k < volume.dims.z; ++k)
+                for (int j = 0; j < volume.dims.y; ++j)
+                    for (int i = 0; i < volume.dims.x; ++i)
+                        volume.values.push_back((direction < 0 ? k < 8 : k > 8) && (i + j) % 3 != 0 ? 0.9f : 0.3f);
+            volume.update_range();
+            RenderSpec spec = slicing_spec(Look::down_an_axis);
+            spec.view.width = 40;
+            spec.view.height = 36;
+            spec.view.extent = 20.0;
+            spec.view.target = {0.13, -0.21, origin_z + 8.0};
+            spec.view.eye = spec.view.target - glm::dvec3(0.0, 0.0, direction * 40.0);
+            spec.view.finalize();
+            spec.algorithm.step = 0.5;
+            spec.algorithm.interpolation = Interpolation::data;
+            // 0.3 is where the zero interval ends: the value margin keeps those bricks (the test
+            // is that no brick next to the plane is skipped wrongly).
+            expect_slicing_skipping_exact(spec, volume, *context, false);
+        }
 }
 
 TEST(CompiledTransferFunction, GivesTheSameBitsAsTheTextureSearch) {
