@@ -36,22 +36,22 @@ constexpr std::array<double, 8> kGaussWeights = {0.1894506104550685, 0.182603415
                                                  0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
                                                  0.0622535239386479, 0.0271524594117541};
 
-// (1 - e^-D (1 + D)) / D: the integral over theta in [0, D] of (theta / D) e^-theta.
-double first_moment_weight(double d) {
+// (1 - e^-D (1 + D)) / D: the integral over theta in [0, D] of (theta / D) e^-theta; e = e^-D.
+double first_moment_weight(double d, double e) {
     if (!(d < kInf)) return 0.0;
     // The series below 1/16 (the first omitted term, D^7 / 5760, is below 1e-11 of the sum there).
     if (d < 0.0625)
         return d * (0.5 - d * (1.0 / 3.0 - d * (1.0 / 8.0 - d * (1.0 / 30.0 - d * (1.0 / 144.0 - d * (1.0 / 840.0))))));
-    return (1.0 - std::exp(-d) * (1.0 + d)) / d;
+    return (1.0 - e * (1.0 + d)) / d;
 }
 
 // (2 - e^-D (2 + 2 D + D^2)) / D^2: the integral over theta in [0, D] of (theta / D)^2 e^-theta.
-double second_moment_weight(double d) {
+double second_moment_weight(double d, double e) {
     if (!(d < kInf)) return 0.0;
     // The series below 1/16 (the first omitted term, D^7 / 6480, is below 1e-11 of the sum there).
     if (d < 0.0625)
         return d * (1.0 / 3.0 - d * (0.25 - d * (0.1 - d * (1.0 / 36.0 - d * (1.0 / 168.0 - d * (1.0 / 960.0))))));
-    return (2.0 - std::exp(-d) * (2.0 + d * (2.0 + d))) / (d * d);
+    return (2.0 - e * (2.0 + d * (2.0 + d))) / (d * d);
 }
 
 }  // namespace
@@ -145,6 +145,14 @@ PreintegrationTable::PreintegrationTable(const TransferFunction &tf, double lo, 
         }
     }
     size_ = int(node_scalars.size());
+    // Each piece's gap (a piece outside [lo, hi] takes the nearest; a piece of zero width, never
+    // asked for, the gap at its scalar).
+    const std::vector<double> &scalars = extinction_.scalars();
+    const int points = int(scalars.size());
+    for (int p = -1; p < points; ++p) {
+        const double a = std::max(lo, p >= 0 ? scalars[p] : lo), b = std::min(hi, p + 1 < points ? scalars[p + 1] : hi);
+        piece_gap_.push_back(gap_of(a < b ? 0.5 * (a + b) : std::clamp(a, lo, hi)));
+    }
     const int n = size_;
     const double unit = tf.opacity_unit_length();
     auto node = [&](int k) { return node_scalars[k]; };
@@ -242,10 +250,13 @@ double PreintegrationTable::coordinate(double f, int g) const {
 glm::dvec4 PreintegrationTable::piece_segment(double f_front, double f_back, double length, int piece) const {
     const double d = length * extinction_.mean_in_piece(piece, f_front, f_back);
     if (!(d > 0.0)) return glm::dvec4(0.0);
-    const double alpha = -std::expm1(-d), w1 = first_moment_weight(d), w2 = second_moment_weight(d);
+    // One exponential: e^-D = 1 - alpha, used only where D >= 1/16 (alpha > 0.06: its rounding is
+    // at most 1.1e-16 absolute, harmless in the weights' closed forms).
+    const double alpha = -std::expm1(-d), e = 1.0 - alpha;
+    const double w1 = first_moment_weight(d, e), w2 = second_moment_weight(d, e);
     // Bilinear lookup of the quadratic at (f_front, f_back), both in the gap of the piece (at a
     // step, f may be the end of one gap and the start of the next).
-    const int g = gap_of(0.5 * (f_front + f_back));
+    const int g = piece_gap_[size_t(piece + 1)];
     const double x = coordinate(f_front, g), y = coordinate(f_back, g);
     const int i = std::min(int(x), size_ - 2), j = std::min(int(y), size_ - 2);
     const float wx = float(x - i), wy = float(y - j);

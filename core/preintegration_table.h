@@ -81,6 +81,7 @@ class PreintegrationTable {
     ExtinctionIntegral extinction_;
     std::vector<double> breaks_, scale_;  // the grid's breakpoints; nodes per scalar unit in each gap
     std::vector<int> first_node_;         // each gap's first node
+    std::vector<int> piece_gap_;          // the gap of each transfer-function piece p, at p + 1
     int size_;
     std::vector<Entry> entries_;
 };
