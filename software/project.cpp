@@ -108,10 +108,10 @@ class VolumeScanConversion {
             Progress::Phase phase(progress, "ordering and binning cells");
             order_ = cell_visibility_order(view_, volume_);
             decide_bricks();
+            classify_cells();
             if (listed_) {
                 // No bins: each band lists its cells from the grid projection's affine map.
                 make_template();
-                count_skipped();
                 units = std::int64_t(bands) * std::int64_t(order_.axis[2].size());
             } else {
                 if (grid_.orthographic()) make_template();
@@ -236,20 +236,25 @@ class VolumeScanConversion {
         });
     }
 
-    // Whether cell c is transparent, by its brick where that decides, else by its corners (loaded
-    // into v when they are read; loaded tells).
-    bool transparent_cell(const glm::ivec3 &c, float (&v)[8], bool &loaded) const {
-        if (bricks_.transparent_cell(c.x, c.y, c.z)) return true;
-        if (bricks_.opaque_cell(c.x, c.y, c.z)) return false;
-        load_corners(c, v);
-        loaded = true;
-        return transparent(v);
+    // Whether cell (i, j, k) is transparent: by its brick where that decides, else by the bit
+    // classify_cells set from its corners.
+    bool transparent_cell(int i, int j, int k) const {
+        if (bricks_.transparent_cell(i, j, k)) return true;
+        if (bricks_.opaque_cell(i, j, k)) return false;
+        const std::size_t bit = std::size_t(j) * std::size_t(volume_.cell_dims().x) + std::size_t(i);
+        return (transparent_bits_[std::size_t(k) * words_per_plane_ + (bit >> 6)] >> (bit & 63)) & 1u;
     }
 
-    // cells_skipped: the transparent cells of the whole volume, brick by brick.
-    void count_skipped() {
+    // The per-cell transparency test, once per cell of the bricks that hold both kinds of cell, kept
+    // as a bit per cell (each plane of cells padded to whole words, so the slabs of bricks decided
+    // in parallel write different words): the bands, which may meet a cell more than once, then
+    // test a bit instead of loading its corners. Also counts cells_skipped, the transparent cells
+    // of the whole volume.
+    void classify_cells() {
         const glm::ivec3 nb = bricks_.bricks(), cells = volume_.cell_dims();
         const int B = bricks_.brick_cells();
+        words_per_plane_ = (std::size_t(std::max(cells.x, 0)) * std::size_t(std::max(cells.y, 0)) + 63) / 64;
+        transparent_bits_.assign(words_per_plane_ * std::size_t(std::max(cells.z, 0)), 0);
         std::atomic<std::int64_t> skipped{0};
         tbb::parallel_for(tbb::blocked_range<int>(0, nb.z), [&](const tbb::blocked_range<int> &r) {
             std::int64_t local = 0;
@@ -268,7 +273,11 @@ class VolumeScanConversion {
                                 for (int i = lo.x; i < hi.x; ++i) {
                                     float v[8];
                                     load_corners({i, j, k}, v);
-                                    if (transparent(v)) ++local;
+                                    if (!transparent(v)) continue;
+                                    ++local;
+                                    const std::size_t bit = std::size_t(j) * std::size_t(cells.x) + std::size_t(i);
+                                    transparent_bits_[std::size_t(k) * words_per_plane_ + (bit >> 6)] |=
+                                        std::uint64_t(1) << (bit & 63);
                                 }
                     }
             skipped += local;
@@ -297,9 +306,7 @@ class VolumeScanConversion {
                     for (int j : oj)
                         for (int i : oi) {
                             glm::ivec3 c(i, j, ok[kk]);
-                            float v[8];
-                            bool loaded = false;
-                            if (transparent_cell(c, v, loaded)) continue;
+                            if (transparent_cell(i, j, c.z)) continue;
                             std::array<glm::dvec3, kCellCorners> s;
                             project_corners(c, s);
                             int rb, re;
@@ -316,7 +323,6 @@ class VolumeScanConversion {
         };
         if (bins_.wide_index) bin(bins_.wide);
         else bin(bins_.narrow);
-        count_skipped();
     }
 
     // What one band works with: its rows, its pixels' state and rays, its statistics.
@@ -385,6 +391,10 @@ class VolumeScanConversion {
                         have_previous = false;
                         continue;
                     }
+                    if (transparent_cell(i, j, k)) {
+                        have_previous = false;
+                        continue;
+                    }
                     // The corners on the shared face come from the previous cell: the same bits,
                     // as the grid projection is a function of the grid index alone.
                     const int fresh = i_up ? 1 : 0;
@@ -403,11 +413,9 @@ class VolumeScanConversion {
                     const bool first_band = rb >= y0;  // the band that counts the cell as visited
                     const bool columns = covers_a_column(s);
                     if (!first_band && !columns) continue;
-                    bool loaded = false;
-                    if (transparent_cell(c, v, loaded)) continue;
                     if (first_band) ++ctx.stats.cells_visited;
                     if (!columns) continue;
-                    if (!loaded) load_corners(c, v);
+                    load_corners(c, v);
                     std::copy(std::begin(v), std::end(v), ctx.corners.values);
                     render_cell(c, s, ctx);
                 }
@@ -877,6 +885,8 @@ class VolumeScanConversion {
     TemplateCoverage coverage_;  // orthographic: which template polygons may cover a centre where
     VisibilityOrder order_;
     BrickGrid bricks_{volume_};
+    std::vector<std::uint64_t> transparent_bits_;  // classify_cells: a bit per cell of undecided bricks
+    std::size_t words_per_plane_ = 0;
     // Perspective: per slab of the outer axis (in visibility order), per band, the cells' indices
     // within the slab; 64-bit where a slab holds more than 2^32 cells.
     struct Bins {
