@@ -1,5 +1,7 @@
 #include "core/preintegration_table.h"
 
+#include "core/gauss_legendre.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -27,14 +29,6 @@ double mean_log_transparency(double o0, double o1) {
     }
     return (capital_g(o1) - capital_g(o0)) / (o1 - o0);
 }
-
-// 16-point Gauss-Legendre nodes and weights on [-1, 1] (the positive half).
-constexpr std::array<double, 8> kGaussNodes = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274,
-                                               0.6178762444026438, 0.7554044083550030, 0.8656312023878318,
-                                               0.9445750230732326, 0.9894009349916499};
-constexpr std::array<double, 8> kGaussWeights = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025,
-                                                 0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
-                                                 0.0622535239386479, 0.0271524594117541};
 
 // (1 - e^-D (1 + D)) / D: the integral over theta in [0, D] of (theta / D) e^-theta; e = e^-D.
 double first_moment_weight(double d, double e) {
