@@ -7,10 +7,6 @@ namespace dvr {
 
 namespace {
 
-// More candidate centres than this: the polygon is large and almost surely covers one; testing
-// each would cost more than drawing it.
-constexpr double kMaxCandidates = 64.0;
-
 // The candidate centres along one axis: the integers c in [lo, hi) of the rectangle whose centre
 // c + pixel_center lies within [min - margin, max + margin]; empty when lo >= hi.
 void candidates(double min, double max, double margin, double pixel_center, int r0, int r1, double &lo,
@@ -24,7 +20,7 @@ void candidates(double min, double max, double margin, double pixel_center, int 
 double PixelCentreCulling::margin(double magnitude) const {
     const double rect = std::max({std::abs(double(rect_.x0)), std::abs(double(rect_.x1)), std::abs(double(rect_.y0)),
                                   std::abs(double(rect_.y1))});
-    return 1.0 / 128.0 + std::ldexp(magnitude + rect, -20);
+    return 1.0 / 128.0 + tolerance_.relative * (magnitude + rect);
 }
 
 bool PixelCentreCulling::box_may_cover(double xmin, double xmax, double ymin, double ymax) const {
@@ -52,7 +48,7 @@ bool PixelCentreCulling::polygon_may_cover(const glm::dvec2 *p, std::size_t n) c
     candidates(xmin, xmax, m, pixel_center_, rect_.x0, rect_.x1, x_lo, x_hi);
     candidates(ymin, ymax, m, pixel_center_, rect_.y0, rect_.y1, y_lo, y_hi);
     if (!(x_lo < x_hi && y_lo < y_hi)) return false;
-    if (n < 3 || (x_hi - x_lo) * (y_hi - y_lo) > kMaxCandidates) return true;
+    if (n < 3 || (x_hi - x_lo) * (y_hi - y_lo) > tolerance_.max_candidates) return true;
 
     // Orientation from twice the signed area, relative to p[0]. Each term's rounding is within a
     // few ulps of extent^2; an area not far above that (a polygon collapsed to a segment) gives

@@ -19,14 +19,27 @@ class PixelCentreCulling {
     struct Rect {
         int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     };
-    PixelCentreCulling(Rect rect, double pixel_center) : rect_(rect), pixel_center_(pixel_center) {}
+    // What the rasterizer receives beyond the positions given, and how much testing pays.
+    struct Tolerance {
+        // The margin's share of the coordinates' magnitude: 2^-20 where the rasterizer receives
+        // float positions through a float window transform (the GL path: each rounding within
+        // 2^-24 of the magnitude, 16 times over); 0 where it scan converts the doubles given (the
+        // software base).
+        double relative = 1.0 / 1048576.0;
+        // More candidate centres than this: "may cover" without testing each (a large polygon
+        // almost surely covers one, and testing each would cost more than drawing it).
+        double max_candidates = 64.0;
+    };
+    PixelCentreCulling(Rect rect, double pixel_center, Tolerance tolerance)
+        : rect_(rect), pixel_center_(pixel_center), tolerance_(tolerance) {}
+    // The GL path's tolerance (the defaults above).
+    PixelCentreCulling(Rect rect, double pixel_center) : PixelCentreCulling(rect, pixel_center, Tolerance{}) {}
 
     // The margin, in pixels, by which a vertex at screen coordinates up to `magnitude` (absolute,
     // or the rectangle's size if larger) may move before the rasterizer decides coverage: 1/128
-    // pixel (4 times llvmpipe's snapping to 1/256, which moves a vertex by at most 1/512 per
-    // coordinate, as the software base's row and column bounds) plus 2^-20 of the magnitude (the
-    // float rounding of the vertex position and of the window transform, each within 2^-24 of it,
-    // 16 times over).
+    // pixel (4 times the snapping to 1/256 of llvmpipe and of the software base's scan converter,
+    // which moves a vertex by at most 1/512 per coordinate) plus Tolerance::relative of the
+    // magnitude.
     double margin(double magnitude) const;
 
     // Whether the axis-aligned box [xmin, xmax] x [ymin, ymax], grown by margin() of its own
@@ -45,6 +58,7 @@ class PixelCentreCulling {
   private:
     Rect rect_;
     double pixel_center_;
+    Tolerance tolerance_;
 };
 
 }  // namespace dvr

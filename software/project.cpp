@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/grid_projection.h"
+#include "core/pixel_centre_culling.h"
 #include "core/cell_shading.h"
 #include "software/barycentric.h"
 #include "software/cell_traversal.h"
@@ -585,58 +586,17 @@ class VolumeScanConversion {
         return true;
     }
 
-    // Whether a convex polygon may cover a pixel centre inside clip: a centre within kSnapMargin
-    // of the closed polygon in the maximum norm (the snapped polygon, each vertex moved by at most
-    // 1/512 pixel per coordinate, lies inside the polygon grown by that square), tested centre by
-    // centre when its box holds at most four; conservative, so a polygon it rejects covers none.
-    bool may_cover_a_centre(const glm::dvec2 *p, int n, const PixelRect &clip) const {
-        if (n < 3) return false;  // the scan converter draws nothing
-        glm::dvec2 lo = p[0], hi = p[0];
-        for (int k = 1; k < n; ++k) {
-            lo = glm::min(lo, p[k]);
-            hi = glm::max(hi, p[k]);
-        }
-        const double pc = view_.pixel_center, m = kSnapMargin;
-        const double x0 = std::max(std::ceil(lo.x - pc - m), double(clip.x0));
-        const double x1 = std::min(std::ceil(hi.x - pc + m), double(clip.x1));
-        const double y0 = std::max(std::ceil(lo.y - pc - m), double(clip.y0));
-        const double y1 = std::min(std::ceil(hi.y - pc + m), double(clip.y1));
-        if (x0 >= x1 || y0 >= y1) return false;  // NaN positions go on (the scan converter skips them)
-        if ((x1 - x0) * (y1 - y0) > 4.0 || n > 8) return true;
-        // Orientation from twice the signed area; a polygon too thin for a sure sign goes on.
-        double area2 = 0.0;
-        for (int k = 1; k + 1 < n; ++k) {
-            const glm::dvec2 a = p[k] - p[0], b = p[k + 1] - p[0];
-            area2 += a.x * b.y - a.y * b.x;
-        }
-        const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
-        if (!(std::abs(area2) > 1e-9 * extent * extent)) return true;
-        const double orientation = area2 > 0.0 ? 1.0 : -1.0;
-        // Edge k's outward normal v and its offset: q is within the grown polygon's side when
-        // v . (q - p_k) <= m (|v.x| + |v.y|).
-        glm::dvec2 normal[8];
-        double bound[8];
-        for (int k = 0; k < n; ++k) {
-            const glm::dvec2 &a = p[k], &b = p[k + 1 == n ? 0 : k + 1];
-            normal[k] = orientation * glm::dvec2(b.y - a.y, a.x - b.x);
-            bound[k] = glm::dot(normal[k], a) + m * (std::abs(normal[k].x) + std::abs(normal[k].y));
-        }
-        for (double y = y0; y < y1; ++y)
-            for (double x = x0; x < x1; ++x) {
-                const glm::dvec2 q(x + pc, y + pc);
-                bool inside = true;
-                for (int k = 0; k < n && inside; ++k) inside = glm::dot(normal[k], q) <= bound[k];
-                if (inside) return true;
-            }
-        return false;
-    }
-
     // Copies into `out` the polygons of `projection` that may cover a pixel centre inside clip, in
     // their order, with the vertices they use; false when there are none. When every polygon
     // qualifies `out` holds only the count (projection itself is used).
     bool select_covering_polygons(const CellProjection &projection, const PixelRect &clip, CellProjection &out) const {
         thread_local std::vector<int> chosen;
         chosen.clear();
+        // A centre within kSnapMargin of the closed polygon (the snapped polygon, each vertex moved
+        // by at most 1/512 pixel per coordinate, lies inside the polygon grown by that square),
+        // tested centre by centre when its box holds at most four; the scan converter takes the
+        // doubles given, so no margin for float positions.
+        const PixelCentreCulling culling({clip.x0, clip.y0, clip.x1, clip.y1}, view_.pixel_center, {0.0, 4.0});
         for (int n = 0; n < int(projection.polygons.size()); ++n) {
             const ProjectedPolygon &poly = projection.polygons[n];
             glm::dvec2 points[8];
@@ -646,7 +606,7 @@ class VolumeScanConversion {
                 continue;
             }
             for (int k = 0; k < count; ++k) points[k] = projection.vertex(poly.vertices[k]);
-            if (may_cover_a_centre(points, count, clip)) chosen.push_back(n);
+            if (culling.polygon_may_cover(points, std::size_t(count))) chosen.push_back(n);
         }
         if (chosen.empty()) return false;
         if (chosen.size() == projection.polygons.size()) {
