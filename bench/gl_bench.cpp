@@ -5,8 +5,12 @@
 // every iteration; each iteration uploads the volume (or walks the cells and streams their
 // triangles, or uploads the splats), draws and reads the image back. The *Frame benchmarks take
 // the frame's size and whether its programs are built again every frame (as before they were
-// kept in the context) or kept.
+// kept in the context) or kept. GlRaycastMriTop times the ray caster on the MRI head from the top
+// (examples/specs/mri_head_top.json) at steps 0.5, 2 and 8, with and without early termination
+// and empty-space skipping, and counts every thread's CPU time per frame (process_cpu_s).
 #include <benchmark/benchmark.h>
+
+#include <sys/resource.h>
 
 #include <memory>
 #include <string>
@@ -92,6 +96,47 @@ void frame_benchmark(benchmark::State &state, Preset preset) {
     state.counters["programs_built"] = double(context->programs().builds());
 }
 
+double process_cpu_seconds() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    auto seconds = [](const timeval &t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+    return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+// The GL ray caster per frame on the MRI head seen from the top (examples/specs/mri_head_top.json,
+// 512 x 512, data interpolation), as scripts/bench_vs_vtk.sh times it: at step range(0) / 1000,
+// early termination at 1 - 1/255 where range(1) is 1, empty-space skipping where range(2) is 1.
+void mri_top_benchmark(benchmark::State &state) {
+    static RenderSpec base = parse_spec_file(std::string(DVR_SOURCE_DIR) + "/examples/specs/mri_head_top.json");
+    static const Volume volume = [] {
+        VolumeSpec v = base.volume;
+        return load_volume(v);
+    }();
+    RenderSpec spec = base;
+    spec.backend.name = BackendName::gl;
+    spec.algorithm.step = double(state.range(0)) / 1000.0;
+    if (state.range(1) != 0) spec.algorithm.early_termination = 1.0 - 1.0 / 255.0;
+    spec.backend.empty_space_skipping = state.range(2) != 0;
+    resolve_with_volume(spec, volume);
+    std::unique_ptr<gl::GlContext> context;
+    try {
+        context = gl::GlContext::create(GlContext::egl, 64, 64);
+    } catch (const std::exception &e) {
+        state.SkipWithError(e.what());
+        return;
+    }
+    render_gl(spec, volume, *context);  // warm-up, as VTK's harness renders once first
+    const double cpu_start = process_cpu_seconds();
+    for (auto _ : state) {
+        Frame frame = render_gl(spec, volume, *context);
+        benchmark::DoNotOptimize(frame.image.pixels.data());
+    }
+    // Every thread's CPU time (llvmpipe's included) per frame: steadier than the wall time on a
+    // shared machine.
+    state.counters["process_cpu_s"] =
+        benchmark::Counter((process_cpu_seconds() - cpu_start) / double(state.iterations()));
+}
+
 void software_benchmark(benchmark::State &state, Preset preset) {
     RenderSpec spec = stent_spec(preset, BackendName::software);
     const Volume &volume = stent_volume(spec);
@@ -118,6 +163,7 @@ void GlSplattingEgl(benchmark::State &state) { gl_benchmark(state, Preset::splat
 void GlRaycastFrame(benchmark::State &state) { frame_benchmark(state, Preset::raycast); }
 void GlVolumeTextureFrame(benchmark::State &state) { frame_benchmark(state, Preset::volume_texture); }
 void GlCoherentProjectionFrame(benchmark::State &state) { frame_benchmark(state, Preset::coherent_projection); }
+void GlRaycastMriTop(benchmark::State &state) { mri_top_benchmark(state); }
 void SoftwareRaycast(benchmark::State &state) { software_benchmark(state, Preset::raycast); }
 void SoftwareCoherentProjection(benchmark::State &state) {
     software_benchmark(state, Preset::coherent_projection);
@@ -138,6 +184,9 @@ BENCHMARK(GlVolumeTextureFrame)->ArgsProduct({{128, 512}, {0, 1}})->ArgNames({"s
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK(GlCoherentProjectionFrame)->ArgsProduct({{128}, {0, 1}})->ArgNames({"size", "rebuild"})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+BENCHMARK(GlRaycastMriTop)->ArgsProduct({{500, 2000, 8000}, {0, 1}, {1, 0}})
+    ->ArgNames({"step_milli", "early", "skipping"})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(SoftwareRaycast)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(SoftwareVolumeTexture)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 

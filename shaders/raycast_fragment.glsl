@@ -87,16 +87,17 @@ void main() {
     while (k > 0 && t0 + float(k - 1) * u_step >= lo) --k;
     while (t0 + float(k) * u_step < lo) ++k;
 #if DVR_SKIPPING
-    // Samples before t_check lie in a brick already found occupied. Skipping changes no sample
-    // position (t_k = t0 + k step throughout) and passes over only samples that would add 0.
-    float t_check = -3.0e38;
+    // Skipping changes no sample position (t_k = t0 + k step throughout) and passes over only
+    // samples that would add 0. The outer loop tests one brick per pass: across a transparent one
+    // it advances k, in an occupied one the inner loop takes the brick's samples with no brick
+    // test among them (llvmpipe runs an if-block on every sample, masked, whether or not a lane
+    // takes it: a test inside the sample loop cost as much as the samples it skipped).
     // A brick's exit along each axis: (bound - origin) / d, as (bound - origin) * inv; an axis the
     // ray does not move along never bounds it. Rounding moves an exit by far less than the one
     // layer of points the occupancy test adds around each brick.
     vec3 inv = vec3(dir.x != 0.0 ? 1.0 / dir.x : 0.0, dir.y != 0.0 ? 1.0 / dir.y : 0.0,
                     dir.z != 0.0 ? 1.0 / dir.z : 0.0);
     vec3 far_side = step(vec3(0.0), dir);  // 1 where the ray leaves through the upper bound
-#endif
     for (;;) {
 #if DVR_EARLY_TERMINATION
         if (acc.a >= u_early_termination) break;
@@ -104,24 +105,43 @@ void main() {
         float t = t0 + float(k) * u_step;
         if (t >= hi) break;
         vec3 p = origin + t * dir;
-#if DVR_SKIPPING
-        if (t >= t_check) {
-            ivec3 b = brick_of(p);
-            vec3 bound = u_occupancy_origin + (vec3(b) + far_side) * u_occupancy_size;
-            vec3 exits = mix(vec3(3.0e38), (bound - origin) * inv, notEqual(dir, vec3(0.0)));
-            float t_leave = min(exits.x, min(exits.y, exits.z));
-            if (brick_transparent(b)) {
-                // The first k with t_k >= t_leave; at least one sample on (this one is in the brick).
-                k = max(k + 1, int(ceil((t_leave - t0) / u_step)));
-                continue;
-            }
-            t_check = t_leave;
+        ivec3 b = brick_of(p);
+        vec3 bound = u_occupancy_origin + (vec3(b) + far_side) * u_occupancy_size;
+        vec3 exits = mix(vec3(3.0e38), (bound - origin) * inv, notEqual(dir, vec3(0.0)));
+        float t_leave = min(exits.x, min(exits.y, exits.z));
+        if (brick_transparent(b)) {
+            // The first k with t_k >= t_leave; at least one sample on (this one is in the brick).
+            k = max(k + 1, int(ceil((t_leave - t0) / u_step)));
+            continue;
         }
+        // This sample, then each one before t_leave (the outer loop repeats the tests that end
+        // the inner one and finds the same t and p).
+        for (;;) {
+            vec4 c = classify_sample(p * u_texture_scale + u_texture_offset, u_step);
+            acc.rgb += (1.0 - acc.a) * c.rgb;
+            acc.a += (1.0 - acc.a) * c.a;
+            ++k;
+#if DVR_EARLY_TERMINATION
+            if (acc.a >= u_early_termination) break;
 #endif
+            t = t0 + float(k) * u_step;
+            if (t >= hi || t >= t_leave) break;
+            p = origin + t * dir;
+        }
+    }
+#else
+    for (;;) {
+#if DVR_EARLY_TERMINATION
+        if (acc.a >= u_early_termination) break;
+#endif
+        float t = t0 + float(k) * u_step;
+        if (t >= hi) break;
+        vec3 p = origin + t * dir;
         vec4 c = classify_sample(p * u_texture_scale + u_texture_offset, u_step);
         acc.rgb += (1.0 - acc.a) * c.rgb;
         acc.a += (1.0 - acc.a) * c.a;
         ++k;
     }
+#endif
     o_color = acc;
 }
