@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -416,9 +417,14 @@ class VolumeScanConversion {
                     if (!first_band && !columns) continue;
                     if (first_band) ++ctx.stats.cells_visited;
                     if (!columns) continue;
+                    // The polygons that may cover a centre of the band, before the corner values
+                    // are loaded: most cells smaller than a pixel have none.
+                    std::uint32_t mask = 0;
+                    const bool masked = options_.cull_polygons && centre_mask(s, ctx.clip, mask);
+                    if (masked && mask == 0) continue;
                     load_corners(c, v);
                     std::copy(std::begin(v), std::end(v), ctx.corners.values);
-                    render_cell(c, s, ctx);
+                    render_cell(c, s, ctx, masked ? std::optional<std::uint32_t>(mask) : std::nullopt);
                 }
             }
         }
@@ -473,23 +479,32 @@ class VolumeScanConversion {
     }
 
     // Procedure composite sub-volume for one cell (its corner values in ctx.corners, its projected
-    // corners in s): decompose it into projected polygons and scan convert them.
-    void render_cell(const glm::ivec3 &c, const std::array<glm::dvec3, kCellCorners> &s, BandContext &ctx) const {
+    // corners in s): decompose it into projected polygons and scan convert them. `known_mask`:
+    // centre_mask's answer when the caller has it.
+    void render_cell(const glm::ivec3 &c, const std::array<glm::dvec3, kCellCorners> &s, BandContext &ctx,
+                     std::optional<std::uint32_t> known_mask = std::nullopt) const {
         const PixelRect &clip = ctx.clip;
         CellCorners &corners = ctx.corners;
         CellProjection &projection = ctx.projection;
-        const bool data_interpolation = classifier_.interpolation() == Interpolation::data;
-        if (classifier_.interpolation() == Interpolation::color) classifier_.classify_corners(corners);
-        CellBox box = cell_box(volume_, c);
+        // What drawing needs of the cell beyond its polygons, made once it may draw: a cell smaller
+        // than a pixel often covers no centre.
+        CellBox box;
         int tf_piece = TransferFunction::kNoPiece;
-        if (data_interpolation) {
-            float lo = corners.values[0], hi = corners.values[0];
-            for (int n = 1; n < 8; ++n) {
-                lo = std::min(lo, corners.values[n]);
-                hi = std::max(hi, corners.values[n]);
+        bool set = false;
+        auto set_up = [&] {
+            if (set) return;
+            set = true;
+            if (classifier_.interpolation() == Interpolation::color) classifier_.classify_corners(corners);
+            box = cell_box(volume_, c);
+            if (classifier_.interpolation() == Interpolation::data) {
+                float lo = corners.values[0], hi = corners.values[0];
+                for (int n = 1; n < 8; ++n) {
+                    lo = std::min(lo, corners.values[n]);
+                    hi = std::max(hi, corners.values[n]);
+                }
+                tf_piece = classifier_.transfer_function().float_piece(lo, hi);
             }
-            tf_piece = classifier_.transfer_function().float_piece(lo, hi);
-        }
+        };
 
         bool near = false;
         std::array<glm::dvec2, kCellCorners> cs;
@@ -505,8 +520,10 @@ class VolumeScanConversion {
             // and each ray is clipped against the cell instead.
             if constexpr (std::is_same_v<Integrator, PolygonShading>) return;
             if (!grid_.orthographic()) {
-                if constexpr (!std::is_same_v<Integrator, PolygonShading>)
+                if constexpr (!std::is_same_v<Integrator, PolygonShading>) {
+                    set_up();
                     render_near_cell(c, box, corners, tf_piece, clip, ctx.rays, ctx.pixels, ctx.stats);
+                }
                 return;
             }
         }
@@ -517,11 +534,23 @@ class VolumeScanConversion {
         const CellProjection *covering = &projection;
         if (grid_.orthographic()) {
             const glm::dvec2 offset = cs[0] - template_.corners[0];
-            std::uint32_t mask = 0;
+            std::uint32_t mask = known_mask.value_or(0);
             CellProjection *target = &projection;
-            const bool masked = options_.cull_polygons && centre_mask(cs, clip, offset, mask);
+            const bool masked = known_mask || (options_.cull_polygons && centre_mask(s, clip, mask));
             if (masked) {
                 if (mask == 0) return;
+                if constexpr (!std::is_same_v<Integrator, PolygonShading>) {
+                    // The mask's template polygons, in their order, translated vertex by vertex
+                    // as they are scan converted (the same positions as the translated template).
+                    set_up();
+                    auto vertex = [&](int id) {
+                        return id < kCellCorners ? cs[id] : template_.crossings[id - kCellCorners] + offset;
+                    };
+                    for (std::uint32_t bits = mask; bits != 0; bits &= bits - 1)
+                        scan_polygon(template_.polygons[std::countr_zero(bits)], vertex, c, box, corners, tf_piece,
+                                     clip, ctx.rays, ctx.pixels, ctx.stats);
+                    return;
+                }
                 // The template's polygons of the mask, in their order (made once per band and mask).
                 CellProjection &entry = ctx.by_mask[mask];
                 if (entry.polygons.empty()) {
@@ -544,6 +573,7 @@ class VolumeScanConversion {
                 if (ctx.covering.polygons.size() < projection.polygons.size()) covering = &ctx.covering;
             }
         } else {
+            set_up();
             projection = decompose_cell(cs, classify_faces(view_, box));
             if (options_.cull_polygons) {
                 if (!select_covering_polygons(projection, clip, ctx.covering)) return;
@@ -551,6 +581,7 @@ class VolumeScanConversion {
             }
         }
 
+        set_up();
         if constexpr (std::is_same_v<Integrator, PolygonShading>) {
             polygon_scan_conversion(c, box, corners, *covering, clip, ctx.pixels, ctx.stats);
         } else {
@@ -559,16 +590,15 @@ class VolumeScanConversion {
     }
 
     // Orthographic: the template polygons that may cover a pixel centre of clip in the cell whose
-    // projected corners are cs (offset from the template by `offset`), one lookup per centre in the
-    // corners' box; false (mask undecided) when the box holds more than 16 centres or the template
-    // has too many polygons to tell apart.
-    bool centre_mask(const std::array<glm::dvec2, kCellCorners> &cs, const PixelRect &clip, const glm::dvec2 &offset,
-                     std::uint32_t &mask) const {
+    // projected corners are s, one lookup per centre in the corners' box; false (mask undecided)
+    // when the box holds more than 16 centres or the template has too many polygons to tell apart.
+    bool centre_mask(const std::array<glm::dvec3, kCellCorners> &s, const PixelRect &clip, std::uint32_t &mask) const {
         if (!coverage_.usable()) return false;
-        glm::dvec2 lo = cs[0], hi = cs[0];
-        for (const glm::dvec2 &p : cs) {
-            lo = glm::min(lo, p);
-            hi = glm::max(hi, p);
+        const glm::dvec2 offset = glm::dvec2(s[0].x, s[0].y) - template_.corners[0];
+        glm::dvec2 lo(s[0].x, s[0].y), hi = lo;
+        for (const glm::dvec3 &p : s) {
+            lo = glm::min(lo, glm::dvec2(p.x, p.y));
+            hi = glm::max(hi, glm::dvec2(p.x, p.y));
         }
         const double pc = view_.pixel_center, m = kSnapMargin;
         const double x0 = std::max(std::ceil(lo.x - pc - m), double(clip.x0));
@@ -628,32 +658,54 @@ class VolumeScanConversion {
                                 const CellProjection &projection, const PixelRect &clip,
                                 const std::vector<Ray> &rays, std::vector<PixelState<Acc>> &pixels,
                                 BandStats &stats) const {
+        auto vertex = [&](int id) { return projection.vertex(id); };
+        for (const ProjectedPolygon &poly : projection.polygons)
+            scan_polygon(poly, vertex, c, box, corners, tf_piece, clip, rays, pixels, stats);
+    }
+
+    // One projected polygon of volume_scan_conversion, its vertex positions given by vertex(id).
+    template <typename VertexPosition>
+    void scan_polygon(const ProjectedPolygon &poly, VertexPosition &&vertex, const glm::ivec3 &c, const CellBox &box,
+                      const CellCorners &corners, int tf_piece, const PixelRect &clip, const std::vector<Ray> &rays,
+                      std::vector<PixelState<Acc>> &pixels, BandStats &stats) const {
         const int W = view_.width;
-        thread_local std::vector<Span> spans;
-        thread_local std::vector<glm::dvec2> polygon;
-        {
-            for (const ProjectedPolygon &poly : projection.polygons) {
-                polygon.clear();
-                for (int id : poly.vertices) polygon.push_back(projection.vertex(id));
-                spans.clear();
-                scan_.spans(polygon, clip, spans);
-                for (const Span &s : spans)
-                    for (int x = s.x_begin; x < s.x_end; ++x) {
-                        const size_t at = size_t(s.y - clip.y0) * W + x;
-                        PixelState<Acc> &px = pixels[at];
-                        if (px.terminated) continue;
-                        const Ray &ray = rays[at];
-                        FrontBack fb = front_back(ray, poly.front_face, poly.back_face, box);
-                        if (!(fb.t_front >= 0.0)) {
-                            // An orthographic cell cut by the eye plane: only t >= 0 counts.
-                            if (!(fb.t_back > 0.0)) continue;
-                            fb.t_front = 0.0;
-                            fb.local_front = local_point(ray, 0.0, box);
-                        }
-                        composite_fragment(x, s.y, ray, fb, c, box, corners, tf_piece, px, stats);
-                    }
+        auto fragment = [&](int x, int y) {
+            const size_t at = size_t(y - clip.y0) * W + x;
+            PixelState<Acc> &px = pixels[at];
+            if (px.terminated) return;
+            const Ray &ray = rays[at];
+            FrontBack fb = front_back(ray, poly.front_face, poly.back_face, box);
+            if (!(fb.t_front >= 0.0)) {
+                // An orthographic cell cut by the eye plane: only t >= 0 counts.
+                if (!(fb.t_back > 0.0)) return;
+                fb.t_front = 0.0;
+                fb.local_front = local_point(ray, 0.0, box);
+            }
+            composite_fragment(x, y, ray, fb, c, box, corners, tf_piece, px, stats);
+        };
+        // A polygon with few candidate centres (a cell about a pixel across or smaller): its
+        // centres tested directly, the same pixels in the same order as its spans.
+        const std::size_t n = poly.vertices.size();
+        if (n <= ScanConverter::kMaxDirectVertices) {
+            glm::dvec2 points[ScanConverter::kMaxDirectVertices];
+            for (std::size_t k = 0; k < n; ++k) points[k] = vertex(poly.vertices[k]);
+            CentreCoverage covered;
+            if (scan_.covered_centres(points, n, clip, covered)) {
+                for (std::uint32_t bits = covered.bits; bits != 0; bits &= bits - 1) {
+                    const int at = std::countr_zero(bits);
+                    fragment(covered.x0 + at % covered.columns, covered.y0 + at / covered.columns);
+                }
+                return;
             }
         }
+        thread_local std::vector<Span> spans;
+        thread_local std::vector<glm::dvec2> polygon;
+        polygon.clear();
+        for (int id : poly.vertices) polygon.push_back(vertex(id));
+        spans.clear();
+        scan_.spans(polygon, clip, spans);
+        for (const Span &s : spans)
+            for (int x = s.x_begin; x < s.x_end; ++x) fragment(x, s.y);
     }
 
     // Polygon scan conversion (coherent projection, docs/rendering-model.md (9)): the vertex colours of each projected

@@ -66,6 +66,48 @@ void small_polygon_spans(const std::vector<Edge> &edges, const PixelRect &clip, 
     }
 }
 
+// A vertex as the rule rasterizes it.
+Vertex rasterized_vertex(const glm::dvec2 &p, bool snapping) {
+    Vertex q;
+    q.in_range = snapping && std::abs(p.x) < kMaxSnappedCoordinate && std::abs(p.y) < kMaxSnappedCoordinate;
+    if (q.in_range) {
+        q.ix = std::llround(p.x * kSubpixelScale);
+        q.iy = std::llround(p.y * kSubpixelScale);
+        q.p = glm::dvec2(double(q.ix), double(q.iy)) / double(kSubpixelScale);  // exact
+    } else {
+        q.ix = q.iy = 0;
+        q.p = p;
+    }
+    return q;
+}
+
+// The edge from a to b with its upper end first (row ranges not set); false when it is horizontal
+// (covered by the rows rule).
+bool oriented_edge(const Vertex &a, const Vertex &b, Edge &e) {
+    e = Edge{a.p.x, a.p.y, b.p.x, b.p.y, a.ix, a.iy, b.ix, b.iy, a.in_range && b.in_range, 0, 0};
+    if (!upper_first(e)) {
+        std::swap(e.xt, e.xb);
+        std::swap(e.yt, e.yb);
+        std::swap(e.ixt, e.ixb);
+        std::swap(e.iyt, e.iyb);
+    }
+    return e.yt != e.yb;
+}
+
+// A float edge's crossing of the row whose centre is at height yc, less the pixel centre offset c:
+// the first pixel whose centre is at or right of the edge is ceil of it.
+double float_crossing(const Edge &e, double yc, double c) {
+    const double x = e.xt + (yc - e.yt) * (e.xb - e.xt) / (e.yb - e.yt);
+    return x - c;
+}
+
+// A fixed edge's crossing of the row whose centre is at yc (units of 2^-8 pixel): the first pixel
+// whose centre is at or right of the edge is ceil(num / (kSubpixelScale den)), den > 0.
+void fixed_crossing(const Edge &e, std::int64_t yc, std::int64_t ic, std::int64_t &num, std::int64_t &den) {
+    den = e.iyb - e.iyt;
+    num = (e.ixt - ic) * den + (yc - e.iyt) * (e.ixb - e.ixt);
+}
+
 }  // namespace
 
 int polygon_row_crossings(const std::vector<glm::dvec2> &polygon, double y, RowCrossing (&out)[2]) {
@@ -102,34 +144,15 @@ void ScanConverter::spans(const std::vector<glm::dvec2> &polygon, const PixelRec
     // Reused buffers: the scan converter runs once per polygon, millions of times a frame.
     thread_local std::vector<Vertex> vertices;
     vertices.resize(n);
-    for (size_t v = 0; v < n; ++v) {
-        const glm::dvec2 &p = polygon[v];
-        Vertex &q = vertices[v];
-        q.in_range = snapping && std::abs(p.x) < kMaxSnappedCoordinate && std::abs(p.y) < kMaxSnappedCoordinate;
-        if (q.in_range) {
-            q.ix = std::llround(p.x * kSubpixelScale);
-            q.iy = std::llround(p.y * kSubpixelScale);
-            q.p = glm::dvec2(double(q.ix), double(q.iy)) / double(kSubpixelScale);  // exact
-        } else {
-            q.ix = q.iy = 0;
-            q.p = p;
-        }
-    }
+    for (size_t v = 0; v < n; ++v) vertices[v] = rasterized_vertex(polygon[v], snapping);
 
     const double c = center_;
     const std::int64_t ic = std::llround(center_ * kSubpixelScale);
     thread_local std::vector<Edge> table;
     table.clear();
     for (size_t v = 0; v < n; ++v) {
-        const Vertex &a = vertices[v], &b = vertices[(v + 1) % n];
-        Edge e{a.p.x, a.p.y, b.p.x, b.p.y, a.ix, a.iy, b.ix, b.iy, a.in_range && b.in_range, 0, 0};
-        if (!upper_first(e)) {
-            std::swap(e.xt, e.xb);
-            std::swap(e.yt, e.yb);
-            std::swap(e.ixt, e.ixb);
-            std::swap(e.iyt, e.iyb);
-        }
-        if (e.yt == e.yb) continue;  // horizontal: covered by the rows rule
+        Edge e;
+        if (!oriented_edge(vertices[v], vertices[(v + 1) % n], e)) continue;  // horizontal
         // Rows whose centre y satisfies yt <= y < yb. For a snapped vertex ceil(y - c) in double
         // is exact (y has 8 fractional bits and |y| < 2^22), so it equals the integer form that a
         // fixed edge uses and edges meeting there agree.
@@ -147,15 +170,12 @@ void ScanConverter::spans(const std::vector<glm::dvec2> &polygon, const PixelRec
     const double lo = double(clip.x0) - 1.0, hi = double(clip.x1) + 1.0;
     auto crossing = [&](const Edge &e, int row) -> std::int64_t {
         if (e.fixed) {
-            const std::int64_t yc = std::int64_t(row) * kSubpixelScale + ic;
-            std::int64_t den = e.iyb - e.iyt;
-            std::int64_t num = (e.ixt - ic) * den + (yc - e.iyt) * (e.ixb - e.ixt);
+            std::int64_t num, den;
+            fixed_crossing(e, std::int64_t(row) * kSubpixelScale + ic, ic, num, den);
             std::int64_t x = ceil_div(num, kSubpixelScale * den);  // first pixel with centre >= x
             return std::clamp<std::int64_t>(x, std::int64_t(lo), std::int64_t(hi));
         }
-        const double yc = row + c;
-        double x = e.xt + (yc - e.yt) * (e.xb - e.xt) / (e.yb - e.yt);
-        return std::int64_t(std::clamp(std::ceil(x - c), lo, hi));
+        return std::int64_t(std::clamp(std::ceil(float_crossing(e, row + c, c)), lo, hi));
     };
     if (n <= kSmallPolygon) {
         small_polygon_spans(table, clip, crossing, out);
@@ -184,6 +204,98 @@ void ScanConverter::spans(const std::vector<glm::dvec2> &polygon, const PixelRec
             if (b < e) out.push_back({row, int(b), int(e)});
         }
     }
+}
+
+// Why this gives spans()'s pixels. Inside the clip, spans()'s clamping of rows and crossings
+// changes no comparison with a pixel of the clip, so on row r an edge is active when its clamped
+// row range holds r, that is (as ceil(v) <= r exactly when v <= r for an integer r) when
+// yt - c <= r < yb - c, or iyt - ic <= 256 r < iyb - ic for a fixed edge; and a crossing's pixel
+// ceil(v) is at or left of pixel x exactly when v <= x (num <= 256 x den for a fixed edge, den > 0).
+// A row's active edges are even in number (each is a change of side of the row's centre line
+// around the closed outline), and spans() covers [xs[0], xs[1]), [xs[2], xs[3]), ... of the sorted
+// crossings: pixel x is covered exactly when an odd number of crossings are at or left of it. A
+// covered centre lies within the vertex box, up to the snapping (1/512 pixel) and a few ulps of
+// the crossings: the margin of 1/128 keeps it among the candidates.
+bool ScanConverter::covered_centres(const glm::dvec2 *polygon, std::size_t n, const PixelRect &clip,
+                                    CentreCoverage &out) const {
+    if (n > kMaxDirectVertices) return false;
+    if (n < 3 || clip.x0 >= clip.x1 || clip.y0 >= clip.y1) {
+        out = CentreCoverage{clip.x0, clip.y0, 0, 0, 0};
+        return true;
+    }
+    double xmin = polygon[0].x, xmax = xmin, ymin = polygon[0].y, ymax = ymin;
+    for (std::size_t v = 0; v < n; ++v) {
+        const glm::dvec2 &p = polygon[v];
+        // NaN and infinities fail too: spans() handles them.
+        if (!(std::abs(p.x) < kMaxDirectCoordinate && std::abs(p.y) < kMaxDirectCoordinate)) return false;
+        xmin = std::min(xmin, p.x);
+        xmax = std::max(xmax, p.x);
+        ymin = std::min(ymin, p.y);
+        ymax = std::max(ymax, p.y);
+    }
+    const double c = center_, m = 1.0 / 128.0;
+    const int x0 = std::max(int(std::ceil(xmin - c - m)), clip.x0), x1 = std::min(int(std::ceil(xmax - c + m)), clip.x1);
+    const int y0 = std::max(int(std::ceil(ymin - c - m)), clip.y0), y1 = std::min(int(std::ceil(ymax - c + m)), clip.y1);
+    if (x0 >= x1 || y0 >= y1) {
+        out = CentreCoverage{x0, y0, 0, 0, 0};
+        return true;
+    }
+    const int columns = x1 - x0, rows = y1 - y0;
+    if (columns * rows > kMaxDirectCentres) return false;
+
+    // Every vertex is in the fixed-point range, so under top_left every edge is fixed, under exact
+    // none is.
+    const bool snapping = rule_ == FillRule::top_left;
+    Edge edges[kMaxDirectVertices];
+    int count = 0;
+    Vertex first = rasterized_vertex(polygon[0], snapping), a = first;
+    for (std::size_t v = 0; v < n; ++v) {
+        const Vertex b = v + 1 < n ? rasterized_vertex(polygon[v + 1], snapping) : first;
+        if (oriented_edge(a, b, edges[count])) ++count;
+        a = b;
+    }
+    std::uint32_t bits = 0;
+    if (snapping) {
+        const std::int64_t ic = std::llround(c * kSubpixelScale);
+        for (int r = y0; r < y1; ++r) {
+            const std::int64_t row = std::int64_t(r) * kSubpixelScale, yc = row + ic;
+            std::int64_t nums[kMaxDirectVertices], dens[kMaxDirectVertices];
+            int active = 0;
+            for (int k = 0; k < count; ++k) {
+                const Edge &e = edges[k];
+                if (e.iyt - ic <= row && row < e.iyb - ic) {
+                    fixed_crossing(e, yc, ic, nums[active], dens[active]);
+                    ++active;
+                }
+            }
+            if (active == 0) continue;
+            for (int x = x0; x < x1; ++x) {
+                const std::int64_t at = std::int64_t(x) * kSubpixelScale;
+                unsigned left = 0;
+                for (int k = 0; k < active; ++k) left += nums[k] <= at * dens[k];
+                bits |= std::uint32_t(left & 1u) << ((r - y0) * columns + (x - x0));
+            }
+        }
+    } else {
+        for (int r = y0; r < y1; ++r) {
+            const double row = r, yc = row + c;
+            double xs[kMaxDirectVertices];
+            int active = 0;
+            for (int k = 0; k < count; ++k) {
+                const Edge &e = edges[k];
+                if (e.yt - c <= row && row < e.yb - c) xs[active++] = float_crossing(e, yc, c);
+            }
+            if (active == 0) continue;
+            for (int x = x0; x < x1; ++x) {
+                const double at = x;
+                unsigned left = 0;
+                for (int k = 0; k < active; ++k) left += xs[k] <= at;
+                bits |= std::uint32_t(left & 1u) << ((r - y0) * columns + (x - x0));
+            }
+        }
+    }
+    out = CentreCoverage{x0, y0, columns, rows, bits};
+    return true;
 }
 
 }  // namespace dvr

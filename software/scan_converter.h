@@ -32,6 +32,13 @@ struct Span {
     int x_end = 0;
 };
 
+// Pixels a small polygon covers, among the candidate box [x0, x0 + columns) x [y0, y0 + rows):
+// pixel (x, y) is covered when bit (y - y0) * columns + (x - x0) of `bits` is set.
+struct CentreCoverage {
+    int x0 = 0, y0 = 0, columns = 0, rows = 0;
+    std::uint32_t bits = 0;
+};
+
 // Where the horizontal line at height y crosses a convex polygon's outline, for scanline
 // interpolation (Gouraud shading of a whole polygon): edge k runs from vertex k to vertex k + 1
 // and is crossed at x = p_k.x + weight (p_{k+1}.x - p_k.x). Each edge is taken half-open in y,
@@ -52,6 +59,18 @@ class ScanConverter {
     // Appends the covered spans of a polygon (any simple polygon, even-odd; ours are convex),
     // clipped to `clip`, rows from top to bottom.
     void spans(const std::vector<glm::dvec2> &polygon, const PixelRect &clip, std::vector<Span> &out) const;
+
+    // The pixels of clip that a small polygon covers, the same as spans() gives: the candidate
+    // centres of its vertex box (grown by 1/128 pixel, beyond snapping and rounding) are tested one
+    // by one with spans()'s own edges, crossings and rule, without its tables and output (a
+    // projected cell smaller than a pixel covers one centre or none, and the set-up per polygon
+    // would cost more than the pixel). Returns false, writing nothing, when the box holds more
+    // than kMaxDirectCentres candidates, the polygon has more than kMaxDirectVertices vertices or a
+    // coordinate beyond kMaxDirectCoordinate: the caller then uses spans().
+    static constexpr int kMaxDirectCentres = 16;
+    static constexpr std::size_t kMaxDirectVertices = 8;
+    static constexpr double kMaxDirectCoordinate = double(std::int64_t(1) << 22);  // pixels
+    bool covered_centres(const glm::dvec2 *polygon, std::size_t n, const PixelRect &clip, CentreCoverage &out) const;
 
     // The position a vertex is rasterized at under this rule (snapped to 1/256 for top_left).
     glm::dvec2 snap(const glm::dvec2 &p) const;

@@ -1,0 +1,181 @@
+// ScanConverter::covered_centres, the direct path for small polygons, against ScanConverter::spans
+// on many random small polygons: the same pixel set, bit for bit, under both fill rules. Vertices
+// on a grid of 1/8 pixel (and 1/256 under snapping) put many pixel centres exactly on edges and
+// vertices, where only the same edge functions and the same tie rule agree; the projected cells
+// of random views are the polygons the renderer gives it.
+#include <gtest/gtest.h>
+
+#include "core/cell_geometry.h"
+#include "software/scan_converter.h"
+
+#include <cmath>
+#include <random>
+#include <set>
+#include <utility>
+#include <vector>
+
+namespace dvr {
+namespace {
+
+using PixelSet = std::set<std::pair<int, int>>;  // (y, x)
+
+PixelSet by_spans(const ScanConverter &scan, const std::vector<glm::dvec2> &polygon, const PixelRect &clip) {
+    std::vector<Span> spans;
+    scan.spans(polygon, clip, spans);
+    PixelSet set;
+    for (const Span &s : spans)
+        for (int x = s.x_begin; x < s.x_end; ++x) EXPECT_TRUE(set.insert({s.y, x}).second) << "a pixel twice";
+    return set;
+}
+
+PixelSet by_centres(const CentreCoverage &c) {
+    PixelSet set;
+    for (int r = 0; r < c.rows; ++r)
+        for (int x = 0; x < c.columns; ++x)
+            if (c.bits >> (r * c.columns + x) & 1u) set.insert({c.y0 + r, c.x0 + x});
+    EXPECT_EQ(c.bits >> (c.rows * c.columns), 0u) << "no bits beyond the candidate box";
+    return set;
+}
+
+struct Tally {
+    int direct = 0, covered = 0, fallback = 0;
+};
+
+// Compares the two on one polygon; returns whether the direct path took it.
+void compare(const ScanConverter &scan, const std::vector<glm::dvec2> &polygon, const PixelRect &clip, Tally &tally) {
+    CentreCoverage c;
+    if (!scan.covered_centres(polygon.data(), polygon.size(), clip, c)) {
+        ++tally.fallback;
+        return;
+    }
+    ++tally.direct;
+    const PixelSet expected = by_spans(scan, polygon, clip), got = by_centres(c);
+    if (!got.empty()) ++tally.covered;
+    if (expected == got) return;
+    std::string text;
+    for (const glm::dvec2 &p : polygon) text += "(" + std::to_string(p.x) + ", " + std::to_string(p.y) + ") ";
+    ADD_FAILURE() << to_string(scan.rule()) << " centre " << scan.pixel_center() << ": " << expected.size()
+                  << " pixels by spans, " << got.size() << " directly, polygon " << text;
+}
+
+constexpr FillRule kRules[] = {FillRule::top_left, FillRule::exact};
+
+TEST(DirectCoverage, RandomSmallPolygonsOnAFineGridCoverWhatSpansCovers) {
+    // Convex and non-convex (random order) polygons of 3 to 8 vertices within a box of 4.5 pixels,
+    // vertices on multiples of 1/8 pixel (pixel centres, edges through centres, vertices on them);
+    // clips that cut some of them.
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<int> eighth(0, 36), size(3, 8), origin(-2, 6);
+    const PixelRect clips[] = {{0, 0, 8, 8}, {2, 1, 5, 4}, {3, 3, 4, 4}};
+    for (FillRule rule : kRules)
+        for (double centre : {0.5, 0.0}) {
+            ScanConverter scan(rule, centre);
+            Tally tally;
+            for (int trial = 0; trial < 20000; ++trial) {
+                const glm::dvec2 o(origin(rng), origin(rng));
+                std::vector<glm::dvec2> polygon(size_t(size(rng)));
+                for (glm::dvec2 &p : polygon) p = o + glm::dvec2(eighth(rng), eighth(rng)) / 8.0;
+                for (const PixelRect &clip : clips) compare(scan, polygon, clip, tally);
+            }
+            EXPECT_GT(tally.direct, 40000) << "most of them small enough for the direct path";
+            EXPECT_GT(tally.covered, 10000);
+            EXPECT_GT(tally.fallback, 0) << "some beyond its candidate count";
+        }
+}
+
+TEST(DirectCoverage, SnappingTiesOnTheSubpixelGrid) {
+    // Vertices off the 1/256 grid by less than half a step round onto it, some onto pixel
+    // centres: the snapped edges through the centres decide, as in spans.
+    std::mt19937 rng(12);
+    std::uniform_int_distribution<int> unit(0, 3 * 256);
+    std::uniform_real_distribution<double> nudge(-0.49, 0.49);
+    std::uniform_int_distribution<int> size(3, 6);
+    const PixelRect clip{0, 0, 6, 6};
+    ScanConverter scan(FillRule::top_left, 0.5);
+    Tally tally;
+    for (int trial = 0; trial < 50000; ++trial) {
+        std::vector<glm::dvec2> polygon(size_t(size(rng)));
+        for (glm::dvec2 &p : polygon) {
+            // Half the vertices on a multiple of 1/2 pixel (centres and pixel corners).
+            const bool on_half = trial % 2 == 0;
+            const int ux = on_half ? unit(rng) / 128 * 128 : unit(rng), uy = on_half ? unit(rng) / 128 * 128 : unit(rng);
+            p = glm::dvec2(1.0 + (ux + nudge(rng)) / 256.0, 1.0 + (uy + nudge(rng)) / 256.0);
+        }
+        compare(scan, polygon, clip, tally);
+    }
+    EXPECT_GT(tally.direct, 45000);
+    EXPECT_GT(tally.covered, 10000);
+}
+
+TEST(DirectCoverage, ProjectedCellsOfRandomViewsCoverWhatSpansCovers) {
+    // The polygons the renderer gives it: cells of a sixth of a pixel to three pixels across,
+    // decomposed for random orthographic views, placed anywhere on the pixel grid (corners on
+    // multiples of 1/16 pixel half of the time).
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0), scale(0.15, 3.0), place(0.0, 6.0);
+    const PixelRect clip{0, 0, 10, 10};
+    for (FillRule rule : kRules) {
+        ScanConverter scan(rule, 0.5);
+        Tally tally;
+        for (int trial = 0; trial < 10000; ++trial) {
+            View view;
+            view.eye = glm::dvec3(unit(rng), unit(rng), unit(rng));
+            if (glm::length(view.eye) < 1e-3) continue;
+            view.target = glm::dvec3(0.0);
+            view.up = glm::normalize(glm::dvec3(unit(rng), unit(rng), unit(rng)));
+            if (std::abs(glm::dot(view.up, glm::normalize(view.eye))) > 0.99) continue;
+            view.extent = 1.0;
+            view.width = view.height = 10;
+            view.finalize();
+            const double s = scale(rng);
+            const glm::dvec2 o(place(rng), place(rng));
+            const bool on_grid = trial % 2 == 0;
+            CellBox box;
+            for (int a = 0; a < 3; ++a) box.planes[2 * a] = 0.0, box.planes[2 * a + 1] = 1.0;
+            std::array<glm::dvec2, kCellCorners> corners;
+            for (int c = 0; c < kCellCorners; ++c) {
+                const glm::dvec3 p(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+                const glm::dvec2 q(glm::dot(p, view.right()), -glm::dot(p, view.upward()));
+                corners[c] = o + s * q;
+                if (on_grid) corners[c] = glm::round(corners[c] * 16.0) / 16.0;
+            }
+            const CellProjection projection = decompose_cell(corners, classify_faces(view, box));
+            for (const ProjectedPolygon &poly : projection.polygons) {
+                std::vector<glm::dvec2> polygon;
+                for (int id : poly.vertices) polygon.push_back(projection.vertex(id));
+                compare(scan, polygon, clip, tally);
+            }
+        }
+        EXPECT_GT(tally.direct, 10000) << to_string(rule);
+        EXPECT_GT(tally.covered, 5000) << to_string(rule);
+    }
+}
+
+TEST(DirectCoverage, DeclinesWhatItDoesNotTake) {
+    ScanConverter scan(FillRule::top_left, 0.5);
+    const PixelRect clip{0, 0, 64, 64};
+    CentreCoverage c;
+    // More candidate centres than kMaxDirectCentres, a vertex beyond the fixed-point range, a
+    // vertex that is not finite, more vertices than kMaxDirectVertices: spans() decides.
+    const std::vector<glm::dvec2> big{{0.0, 0.0}, {10.0, 0.0}, {0.0, 10.0}};
+    EXPECT_FALSE(scan.covered_centres(big.data(), big.size(), clip, c));
+    const std::vector<glm::dvec2> far{{1.0, 1.0}, {1.5, 1.0}, {5e6, 1.5}};
+    EXPECT_FALSE(scan.covered_centres(far.data(), far.size(), clip, c));
+    const std::vector<glm::dvec2> nan{{1.0, 1.0}, {NAN, 1.0}, {1.5, 1.5}};
+    EXPECT_FALSE(scan.covered_centres(nan.data(), nan.size(), clip, c));
+    std::vector<glm::dvec2> many;
+    for (int k = 0; k < 9; ++k) many.push_back({2.0 + std::cos(k * 0.7), 2.0 + std::sin(k * 0.7)});
+    EXPECT_FALSE(scan.covered_centres(many.data(), many.size(), clip, c));
+    // A large polygon whose part inside the clip is small is taken.
+    const PixelRect corner{0, 0, 2, 2};
+    ASSERT_TRUE(scan.covered_centres(big.data(), big.size(), corner, c));
+    EXPECT_EQ(c.bits, 0b1111u);
+    // Two vertices or an empty clip: nothing, as spans gives.
+    ASSERT_TRUE(scan.covered_centres(big.data(), 2, clip, c));
+    EXPECT_EQ(c.bits, 0u);
+    ASSERT_TRUE(scan.covered_centres(big.data(), big.size(), PixelRect{3, 3, 3, 9}, c));
+    EXPECT_EQ(c.bits, 0u);
+}
+
+}  // namespace
+}  // namespace dvr
