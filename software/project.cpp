@@ -186,24 +186,35 @@ class VolumeScanConversion {
         for (int n = 0; n < kCellCorners; ++n) s[n] = grid_(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
     }
 
+    // The screen box of a cell's projected corners, and whether they all lie behind the eye plane
+    // (view depth <= 0) or some do ("near").
+    struct CornerBox {
+        double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+        bool behind = true, near = false;
+    };
+    static CornerBox corner_box(const std::array<glm::dvec3, kCellCorners> &s) {
+        CornerBox b;
+        for (int n = 0; n < kCellCorners; ++n) {
+            if (!(s[n].z > 0.0)) b.near = true;
+            else b.behind = false;
+            b.xmin = std::min(b.xmin, s[n].x);
+            b.xmax = std::max(b.xmax, s[n].x);
+            b.ymin = std::min(b.ymin, s[n].y);
+            b.ymax = std::max(b.ymax, s[n].y);
+        }
+        return b;
+    }
+
     // Rows [begin, end) a cell's projection may cover, or begin >= end if none, from its projected
     // corners. A cell wholly behind the eye plane covers none; one reaching behind it under
     // perspective ("near cell": its projection is unbounded) covers the whole image. Orthographic
     // projections of cut cells stay bounded: they are binned as any cell and clipped at t = 0 per pixel.
-    void cell_rows(const std::array<glm::dvec3, kCellCorners> &s, int &begin, int &end) const {
-        double ymin = 1e300, ymax = -1e300;
-        bool behind = true, near = false;
-        for (int n = 0; n < kCellCorners; ++n) {
-            if (!(s[n].z > 0.0)) near = true;
-            else behind = false;
-            ymin = std::min(ymin, s[n].y);
-            ymax = std::max(ymax, s[n].y);
-        }
-        if (behind) {
+    void cell_rows(const CornerBox &b, int &begin, int &end) const {
+        if (b.behind) {
             begin = end = 0;
             return;
         }
-        if (near && !grid_.orthographic()) {
+        if (b.near && !grid_.orthographic()) {
             begin = 0;
             end = view_.height;
             return;
@@ -213,21 +224,20 @@ class VolumeScanConversion {
         // (half of a 1/256 step) per coordinate: a margin of 1/128 (four times that) keeps every
         // row the snapped polygon may cover, at the cost of at most one empty row per side.
         const double pc = view_.pixel_center, margin = kSnapMargin;
-        begin = int(std::clamp(std::ceil(ymin - pc - margin), 0.0, double(view_.height)));
-        end = int(std::clamp(std::ceil(ymax - pc + margin), 0.0, double(view_.height)));
+        begin = int(std::clamp(std::ceil(b.ymin - pc - margin), 0.0, double(view_.height)));
+        end = int(std::clamp(std::ceil(b.ymax - pc + margin), 0.0, double(view_.height)));
+    }
+    void cell_rows(const std::array<glm::dvec3, kCellCorners> &s, int &begin, int &end) const {
+        cell_rows(corner_box(s), begin, end);
     }
 
     // Whether a pixel centre's column may lie inside the corners' bounding box (the margin of
     // cell_rows: snapping moves a corner by at most 1/512 pixel).
-    bool covers_a_column(const std::array<glm::dvec3, kCellCorners> &s) const {
-        double xmin = s[0].x, xmax = s[0].x;
-        for (const glm::dvec3 &p : s) {
-            xmin = std::min(xmin, p.x);
-            xmax = std::max(xmax, p.x);
-        }
+    bool covers_a_column(const CornerBox &b) const {
         const double pc = view_.pixel_center, margin = kSnapMargin;
-        return std::ceil(xmin - pc - margin) < std::ceil(xmax - pc + margin);
+        return std::ceil(b.xmin - pc - margin) < std::ceil(b.xmax - pc + margin);
     }
+    bool covers_a_column(const std::array<glm::dvec3, kCellCorners> &s) const { return covers_a_column(corner_box(s)); }
 
     // The bricks' transparency (and, under data interpolation, opacity: no transparent cell), so
     // that the per-cell test runs only in bricks holding both kinds of cell.
@@ -409,18 +419,20 @@ class VolumeScanConversion {
                         project_corners(c, s);
                     }
                     have_previous = true;
+                    // One box of the corners for the rows, the columns and the centres.
+                    const CornerBox box = corner_box(s);
                     int rb, re;
-                    cell_rows(s, rb, re);
+                    cell_rows(box, rb, re);
                     if (!(rb < re && rb < y1 && re > y0)) continue;
                     const bool first_band = rb >= y0;  // the band that counts the cell as visited
-                    const bool columns = covers_a_column(s);
+                    const bool columns = covers_a_column(box);
                     if (!first_band && !columns) continue;
                     if (first_band) ++ctx.stats.cells_visited;
                     if (!columns) continue;
                     // The polygons that may cover a centre of the band, before the corner values
                     // are loaded: most cells smaller than a pixel have none.
                     std::uint32_t mask = 0;
-                    const bool masked = options_.cull_polygons && centre_mask(s, ctx.clip, mask);
+                    const bool masked = options_.cull_polygons && centre_mask(box, s[0], ctx.clip, mask);
                     if (masked && mask == 0) continue;
                     load_corners(c, v);
                     std::copy(std::begin(v), std::end(v), ctx.corners.values);
@@ -536,7 +548,7 @@ class VolumeScanConversion {
             const glm::dvec2 offset = cs[0] - template_.corners[0];
             std::uint32_t mask = known_mask.value_or(0);
             CellProjection *target = &projection;
-            const bool masked = known_mask || (options_.cull_polygons && centre_mask(s, clip, mask));
+            const bool masked = known_mask || (options_.cull_polygons && centre_mask(corner_box(s), s[0], clip, mask));
             if (masked) {
                 if (mask == 0) return;
                 if constexpr (!std::is_same_v<Integrator, PolygonShading>) {
@@ -590,16 +602,13 @@ class VolumeScanConversion {
     }
 
     // Orthographic: the template polygons that may cover a pixel centre of clip in the cell whose
-    // projected corners are s, one lookup per centre in the corners' box; false (mask undecided)
-    // when the box holds more than 16 centres or the template has too many polygons to tell apart.
-    bool centre_mask(const std::array<glm::dvec3, kCellCorners> &s, const PixelRect &clip, std::uint32_t &mask) const {
+    // projected corners have the box `box` and corner 0 at `corner0`, one lookup per centre in the
+    // box; false (mask undecided) when the box holds more than 16 centres or the template has too
+    // many polygons to tell apart.
+    bool centre_mask(const CornerBox &box, const glm::dvec3 &corner0, const PixelRect &clip, std::uint32_t &mask) const {
         if (!coverage_.usable()) return false;
-        const glm::dvec2 offset = glm::dvec2(s[0].x, s[0].y) - template_.corners[0];
-        glm::dvec2 lo(s[0].x, s[0].y), hi = lo;
-        for (const glm::dvec3 &p : s) {
-            lo = glm::min(lo, glm::dvec2(p.x, p.y));
-            hi = glm::max(hi, glm::dvec2(p.x, p.y));
-        }
+        const glm::dvec2 offset = glm::dvec2(corner0.x, corner0.y) - template_.corners[0];
+        const glm::dvec2 lo(box.xmin, box.ymin), hi(box.xmax, box.ymax);
         const double pc = view_.pixel_center, m = kSnapMargin;
         const double x0 = std::max(std::ceil(lo.x - pc - m), double(clip.x0));
         const double x1 = std::min(std::ceil(hi.x - pc + m), double(clip.x1));

@@ -55,6 +55,7 @@ TemplateCoverage::TemplateCoverage(const CellProjection &t, double margin, int g
     if (!(lo.x <= hi.x && lo.y <= hi.y)) return;
     origin_ = lo - margin;
     step_ = glm::max((hi - lo + 2.0 * margin) / double(grid), glm::dvec2(1e-300));
+    inverse_step_ = 1.0 / step_;
     grid_ = grid;
     masks_.assign(std::size_t(grid) * grid, 0);
     for (int gy = 0; gy < grid; ++gy)
@@ -68,14 +69,6 @@ TemplateCoverage::TemplateCoverage(const CellProjection &t, double margin, int g
             masks_[std::size_t(gy) * grid + gx] = mask;
         }
     usable_ = true;
-}
-
-std::uint32_t TemplateCoverage::at(const glm::dvec2 &q) const {
-    const glm::dvec2 g = (q - origin_) / step_;
-    // Outside the grown box (NaN included: the comparisons fail) no polygon is near.
-    if (!(g.x >= -1e-9 && g.y >= -1e-9 && g.x <= grid_ + 1e-9 && g.y <= grid_ + 1e-9)) return 0;
-    const int gx = std::clamp(int(g.x), 0, grid_ - 1), gy = std::clamp(int(g.y), 0, grid_ - 1);
-    return masks_[std::size_t(gy) * grid_ + gx];
 }
 
 }  // namespace dvr
