@@ -5,6 +5,7 @@
 #include "gl/leak_check_pinning.h"
 #include "gl/osmesa_library.h"
 #include "gl/program_cache.h"
+#include "gl/volume_residency.h"
 
 // After glad (GL/osmesa.h would otherwise pull in the system GL/gl.h).
 #include <EGL/egl.h>
@@ -144,7 +145,8 @@ struct GlContext::Impl {
     OSMesaContext osmesa = nullptr;
     std::vector<unsigned char> buffer;  // the default framebuffer, w*h*4 bytes
     int width = 1, height = 1;
-    ProgramCache programs;  // goes before the context is destroyed, deleting nothing
+    ProgramCache programs;     // goes before the context is destroyed, deleting nothing
+    VolumeResidency volumes;   // the same
 
     ~Impl() {
         if (egl_context != EGL_NO_CONTEXT) {
@@ -327,6 +329,8 @@ GlContext::~GlContext() {
 bool GlContext::is_current() const { return t_current == this; }
 
 ProgramCache &GlContext::programs() { return impl_->programs; }
+
+VolumeResidency &GlContext::volumes() { return impl_->volumes; }
 
 GlContext *GlContext::current() { return t_current; }
 

@@ -11,6 +11,7 @@
 namespace dvr::gl {
 
 class ProgramCache;
+class VolumeResidency;
 
 // The provider of the context (spec key backend.context).
 using GlContextKind = ::dvr::GlContext;
@@ -60,6 +61,9 @@ class GlContext {
     const GlContextInfo &info() const { return info_; }
     // The programs built in this context, kept for its later renderings (gl/program_cache.h).
     ProgramCache &programs();
+    // The volume textures and occupancy grids made in this context, kept for its later renderings
+    // of the same volume (gl/volume_residency.h).
+    VolumeResidency &volumes();
     // The GlContext current on this thread, or nullptr.
     static GlContext *current();
 

@@ -17,6 +17,7 @@
 #include "gl/occupancy.h"
 #include "gl/program_cache.h"
 #include "gl/screen_mapping.h"
+#include "gl/volume_residency.h"
 #include "gl/volume_textures.h"
 
 namespace dvr::gl {
@@ -61,9 +62,21 @@ void render_raycast(const RenderSpec &spec, const Volume &volume, Frame &frame) 
 
     // Skipping needs a grid of at least one cell per axis (a flat volume has no bricks).
     const bool skipping = spec.backend.empty_space_skipping && glm::all(glm::greaterThan(volume.cell_dims(), glm::ivec3(0)));
-    std::optional<Occupancy> occupancy;
-    if (skipping) occupancy.emplace(classify_occupancy(spec, volume));
-    std::string defines = variant_defines(spec, content, occupancy ? &*occupancy : nullptr);
+    // A volume small enough is kept in the context with its texture and grid (gl/volume_residency.h):
+    // a frame rendered again uploads and classifies nothing.
+    VolumeResidency *kept = VolumeResidency::keeps(volume) ? &current_volume_residency() : nullptr;
+    if (kept) kept->use(volume);
+    std::optional<Occupancy> made;
+    const Occupancy *occupancy = nullptr;
+    if (skipping) {
+        GLint max_block = 0;
+        glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &max_block);
+        if (kept)
+            occupancy = &kept->occupancy(spec, max_block);
+        else
+            occupancy = &made.emplace(classify_occupancy(spec, volume, max_block));
+    }
+    std::string defines = variant_defines(spec, content, occupancy);
     // Under data interpolation each sample evaluates the transfer function: compiled in when small.
     const bool compiled_tf = content == TextureContent::scalar &&
                              int(spec.transfer_function.points().size()) <= g_compiled_points;
@@ -108,8 +121,12 @@ void render_raycast(const RenderSpec &spec, const Volume &volume, Frame &frame) 
 
     // One brick stays uploaded; several are uploaded in turn for each tile (memory for one at a time).
     Texture resident;
-    if (bricks.size() == 1)
-        resident = upload_brick(volume, bricks[0], content, spec.transfer_function, kVolumeUnit);
+    if (bricks.size() == 1) {
+        if (kept)
+            kept->brick_texture(bricks[0], content, spec.transfer_function, kVolumeUnit);
+        else
+            resident = upload_brick(volume, bricks[0], content, spec.transfer_function, kVolumeUnit);
+    }
 
     frame.image = Image(view.width, view.height);
     for (const Tile &tile : tiles) {

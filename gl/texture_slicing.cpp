@@ -15,6 +15,7 @@
 #include "gl/occupancy.h"
 #include "gl/program_cache.h"
 #include "gl/screen_mapping.h"
+#include "gl/volume_residency.h"
 #include "gl/volume_textures.h"
 
 namespace dvr::gl {
@@ -192,10 +193,16 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
     // Skipping needs a grid of at least one cell per axis (a flat volume has no bricks).
     const bool skipping =
         spec.backend.empty_space_skipping && glm::all(glm::greaterThan(volume.cell_dims(), glm::ivec3(0)));
+    // A volume small enough is kept in the context with its texture and grid (gl/volume_residency.h).
+    VolumeResidency *kept = VolumeResidency::keeps(volume) ? &current_volume_residency() : nullptr;
+    if (kept) kept->use(volume);
     std::optional<OccupiedSliceBounds> occupied;
     if (skipping) {
         // The grid only decides on the CPU here: no uniform block to fit.
-        const Occupancy occupancy = classify_occupancy(spec, volume, std::numeric_limits<long long>::max());
+        const long long no_limit = std::numeric_limits<long long>::max();
+        std::optional<Occupancy> made;
+        const Occupancy &occupancy =
+            kept ? kept->occupancy(spec, no_limit) : made.emplace(classify_occupancy(spec, volume, no_limit));
         occupied.emplace(view, volume, occupancy, algorithm.step);
         frame.backend_info["empty_space_skipping"] = occupancy.to_json();
     }
@@ -255,8 +262,12 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
 
     GlFramebuffer target(tiles.front().width, tiles.front().height, spec.backend.framebuffer);
     Texture resident;
-    if (bricks.size() == 1)
-        resident = upload_brick(volume, bricks[0], content, spec.transfer_function, kVolumeUnit);
+    if (bricks.size() == 1) {
+        if (kept)
+            kept->brick_texture(bricks[0], content, spec.transfer_function, kVolumeUnit);
+        else
+            resident = upload_brick(volume, bricks[0], content, spec.transfer_function, kVolumeUnit);
+    }
     GLuint query = 0;
     glGenQueries(1, &query);
     std::int64_t fragments = 0, slices_skipped = 0, draws = 0;
