@@ -110,13 +110,17 @@ bool transparent_at_boundary(const Volume &volume, const TransferFunction &tf) {
     return true;
 }
 
-ExpectedOrder expected_step_order(Preset preset, bool boundary_transparent) {
+ExpectedOrder expected_step_order(Preset preset, SamplingOrigin origin, bool boundary_transparent) {
     ExpectedOrder e;
     switch (preset) {
         case Preset::raycast:
         case Preset::volume_texture:
             e.applies = true;
-            if (boundary_transparent) {
+            if (origin == SamplingOrigin::midpoint) {
+                e.order = 2.0;
+                e.reason = "midpoint rule whose segments tile each ray from its entry to its exit: no first-order "
+                           "term at the volume's surface, transparent or not";
+            } else if (boundary_transparent) {
                 e.order = 2.0;
                 e.reason = "left Riemann sum whose integrand vanishes where every ray enters and leaves (the "
                            "volume's surface is transparent): the first-order term cancels (Euler-Maclaurin)";

@@ -43,7 +43,7 @@ struct ExpectedOrder {
     std::string reason;
 };
 
-// The order a step sweep of this preset should show on this scene.
-ExpectedOrder expected_step_order(Preset preset, bool boundary_transparent);
+// The order a step sweep of this preset under this sampling origin should show on this scene.
+ExpectedOrder expected_step_order(Preset preset, SamplingOrigin origin, bool boundary_transparent);
 
 }  // namespace dvr

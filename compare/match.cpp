@@ -211,7 +211,7 @@ MatchResult match_image(const RenderSpec &spec, const Volume &volume, const Imag
         if (uses_step(a.sampling)) {
             for (double factor : {0.5, 2.0})
                 changes.push_back({"step", [factor, base_step](RenderSpec &c) { c.algorithm.step = factor * base_step; }});
-            const SamplingOrigin other = a.sampling_origin == SamplingOrigin::entry ? SamplingOrigin::eye : SamplingOrigin::entry;
+            const SamplingOrigin other = a.sampling_origin == SamplingOrigin::entry ? SamplingOrigin::eye : SamplingOrigin::entry;  // midpoint: entry
             changes.push_back({"sampling_origin", [other](RenderSpec &c) { c.algorithm.sampling_origin = other; }});
             if (start.view.projection == Projection::perspective)
                 changes.push_back({"opacity_correction",

@@ -432,7 +432,15 @@ StudyResult run_study(const StudyFile &study, const StudyRunOptions &options) {
         vr.preset = enum_from_string<Preset>(v.algorithm.value("preset", "raycast"), v.where + ".preset");
         for (const StudyAxis &a : v.grid) vr.swept.push_back(a.key);
         vr.sweeps_step = vr.swept.size() == 1 && vr.swept[0] == "step";
-        vr.expected = expected_step_order(vr.preset, result.boundary_transparent);
+        // The variant's sampling origin, as its points resolved it (the rule depends on it).
+        SamplingOrigin origin = preset_defaults(vr.preset).sampling_origin;
+        for (const StudyPointResult &p : result.points)
+            if (p.variant == static_cast<int>(vi)) {
+                origin = enum_from_string<SamplingOrigin>(p.resolved["algorithm"]["sampling_origin"].get<std::string>(),
+                                                          v.where + ".sampling_origin");
+                break;
+            }
+        vr.expected = expected_step_order(vr.preset, origin, result.boundary_transparent);
         if (vr.sweeps_step) {
             std::vector<double> steps, errors;
             for (const StudyPointResult &p : result.points)

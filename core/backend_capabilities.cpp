@@ -186,6 +186,21 @@ std::vector<CapabilityRule> make_table() {
                                         to_string(s.algorithm.preset));
                  }, "`early_termination` is given"});
     t.back().schema_requires = on_key("algorithm.early_termination", json{{"type", "null"}});
+    // The midpoint rule places each ray's samples from its own entry: slices are planes.
+    t.push_back({sw, {P::volume_texture}, "algorithm.sampling_origin",
+                 [](const RenderSpec &s, const Volume &) { return s.algorithm.sampling_origin == SamplingOrigin::midpoint; },
+                 [](const RenderSpec &, const Volume &) {
+                     return std::string("midpoint places each ray's samples from its own entry; texture slices are "
+                                        "planes at k * step from the eye or from the entry: use \"eye\" or \"entry\"");
+                 }, "`sampling_origin` is `midpoint`"});
+    t.back().schema_requires = on_key("algorithm.sampling_origin", json{{"not", {{"const", "midpoint"}}}});
+    t.push_back({gl, {P::raycast}, "algorithm.sampling_origin",
+                 [](const RenderSpec &s, const Volume &) { return s.algorithm.sampling_origin == SamplingOrigin::midpoint; },
+                 [](const RenderSpec &, const Volume &) {
+                     return std::string("gl's ray caster samples from the entry or the eye; the midpoint rule is "
+                                        "the software base's: use backend software, or \"entry\" or \"eye\"");
+                 }, "`sampling_origin` is `midpoint`"});
+    t.back().schema_requires = on_key("algorithm.sampling_origin", json{{"not", {{"const", "midpoint"}}}});
     t.push_back({gl, {P::volume_texture}, "algorithm.sampling_origin",
                  [](const RenderSpec &s, const Volume &) { return s.algorithm.sampling_origin != SamplingOrigin::eye; },
                  [](const RenderSpec &, const Volume &) {

@@ -230,7 +230,9 @@ class Estimator {
         double dt = alg_.step;
         if (alg_.sampling == Sampling::slices && spec_.view.projection == Projection::perspective)
             dt = alg_.step / glm::dot(ray.direction, spec_.view.direction());
-        const double t0 = alg_.sampling_origin == SamplingOrigin::entry ? iv.t_entry : 0.0;
+        const double t0 = alg_.sampling_origin == SamplingOrigin::eye ? 0.0
+                          : alg_.sampling_origin == SamplingOrigin::midpoint ? iv.t_entry + 0.5 * std::min(dt, iv.t_exit - iv.t_entry)
+                                                                             : iv.t_entry;
         const int axis = principal_axis(spec_.view.direction(), volume_.spacing);
         // GL ray casting and texture slicing sample the whole box: no cell is skipped there.
         const bool skips = !(gl_ && sampled);

@@ -30,7 +30,7 @@ constexpr const char *kPresetNames[] = {"raycast",    "raycast_cellface",    "vo
 constexpr const char *kInterpolationNames[] = {"data", "color"};
 constexpr const char *kScanConversionNames[] = {"volume", "polygon"};
 constexpr const char *kSamplingNames[] = {"cell_face", "regular", "slices", "object_slices", "splat"};
-constexpr const char *kSamplingOriginNames[] = {"entry", "eye"};
+constexpr const char *kSamplingOriginNames[] = {"entry", "eye", "midpoint"};
 constexpr const char *kCellFaceRuleNames[] = {"average_data", "average_color", "preintegrated",
                                              "preintegrated_table"};
 constexpr const char *kColorInterpolationNames[] = {"associated", "separate"};

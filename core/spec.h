@@ -54,7 +54,7 @@ enum class Preset { raycast, raycast_cellface, volume_texture, shear_warp, coher
 enum class Interpolation { data, color };
 enum class ScanConversion { volume, polygon };
 enum class Sampling { cell_face, regular, slices, object_slices, splat };
-enum class SamplingOrigin { entry, eye };
+enum class SamplingOrigin { entry, eye, midpoint };
 enum class CellFaceRule { average_data, average_color, preintegrated, preintegrated_table };
 enum class ColorInterpolation { associated, separate };
 enum class OpacityCorrection { per_ray, none };

@@ -291,7 +291,13 @@ KeyDescription algorithm_description() {
                           kPreset),
         with_default_text(choice<SamplingOrigin>("sampling_origin",
                                                  "Where regular samples start: at the ray's volume `entry`, "
-                                                 "or at the `eye` (planes parallel to the image)."),
+                                                 "or at the `eye` (planes parallel to the image); each sample "
+                                                 "stands for the step after it. `midpoint` (ray casting's "
+                                                 "regular sampling only): half a step after the entry, each "
+                                                 "sample standing for the step around it and the last one "
+                                                 "for the rest of the ray to its exit -- the midpoint rule, "
+                                                 "second order where the volume's faces are not transparent "
+                                                 "(docs/rendering-model.md (6))."),
                           kPreset),
         with_range(with_default_text(key("step", KeyType::number,
                                          "Distance between samples (regular sampling, slices)."),

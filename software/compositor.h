@@ -25,6 +25,7 @@ template <typename Acc>
 struct PixelState {
     glm::vec<4, Acc> accumulated{Acc(0)};
     double t_entry = 0.0;
+    double t_exit = 0.0;  // the ray's exit from the volume box (with t_entry, on the first fragment)
     glm::ivec3 last_cell{-1};
     int cells_entered = 0;  // maintained only when an observer needs it
     bool has_entry = false;

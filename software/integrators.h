@@ -12,6 +12,7 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -22,6 +23,7 @@ struct Fragment {
     int x = 0, y = 0;
     Ray ray;
     double t_entry = 0.0;  // the ray's entry into the volume box
+    double t_exit = 0.0;   // and its exit
     FrontBack front_back;
     glm::ivec3 cell{0};
     const CellBox *box = nullptr;
@@ -44,6 +46,20 @@ inline Step point_sample_step(double t, double spacing, const Sample<float> &s, 
     return step;
 }
 
+// The step of one point sample at t standing for [t_front, t_back] of `length` (the midpoint rule's
+// samples), its opacity corrected to that length.
+inline Step interval_sample_step(double t, double t_front, double t_back, const Sample<float> &s, float length,
+                                 float unit) {
+    float alpha = segment_alpha(s.opacity, length, unit);
+    Step step;
+    step.t = t;
+    step.t_front = t_front;
+    step.t_back = t_back;
+    step.sample = glm::vec4(s.rgb, alpha);
+    step.color = glm::dvec4(glm::dvec3(s.rgb * alpha), alpha);
+    return step;
+}
+
 // The step of one ray segment [t_front, t_back] with associated colour c; its position is the back
 // point, its sample the colour c / alpha (0 where alpha is 0) and alpha.
 inline Step segment_step(double t_front, double t_back, const glm::dvec4 &c) {
@@ -58,7 +74,12 @@ inline Step segment_step(double t_front, double t_back, const glm::dvec4 &c) {
 }
 
 // Regular sampling (raycast, volume texture slices): samples at t_k = t_0 + k dt_ray with
-// t_front <= t_k < t_back, each standing for a segment of `length` (left Riemann sum).
+// t_front <= t_k < t_back, each standing for a segment of `length` after it (left Riemann sum); under
+// sampling_origin midpoint, t_0 = t_entry + dt / 2 (or the chord's midpoint, for a chord shorter than
+// dt) and each sample stands for [t_k - dt / 2,
+// t_k + dt / 2], the last one for [t_k - dt / 2, t_exit] (the midpoint rule: the segments tile the
+// ray from its entry to its exit, so its error is second order in dt even where the volume's faces
+// are not transparent, where the left sum's is first order).
 class RegularSampling {
   public:
     RegularSampling(const Classifier &classifier, const View &view, const AlgorithmSpec &algorithm)
@@ -72,8 +93,12 @@ class RegularSampling {
     void integrate(const Fragment &f, Emit &&emit) const {
         const FrontBack &fb = f.front_back;
         if (!(fb.t_back > fb.t_front)) return;
-        double t0 = origin_ == SamplingOrigin::entry ? f.t_entry : 0.0;
+        const bool midpoint = origin_ == SamplingOrigin::midpoint;
+        double t0 = origin_ == SamplingOrigin::eye ? 0.0 : f.t_entry;
         double dt = dt_, length = dt_;
+        // (Rays only: the spec refuses midpoint for slices.) A chord shorter than dt: one sample at
+        // its midpoint, standing for all of it.
+        if (midpoint) t0 += 0.5 * std::min(dt, f.t_exit - f.t_entry);
         if (slices_ && view_.projection == Projection::perspective) {
             // Slices are planes perpendicular to d at k*dt from the eye: dt / cos(theta) apart
             // along this ray.
@@ -93,6 +118,15 @@ class RegularSampling {
             Sample<float> s = f.tf_piece != TransferFunction::kNoPiece
                                   ? classifier_.classify_in_piece(trilinear(f.corners->values, p), f.tf_piece)
                                   : classifier_.at(*f.corners, p);
+            if (midpoint) {
+                // The last sample (the next would be at or past the exit) stands for the rest of the ray.
+                const double front = std::max(t - 0.5 * dt, f.t_entry);
+                const bool last = !(t + dt < f.t_exit);
+                const double back = last ? f.t_exit : t + 0.5 * dt;
+                const float len = last ? float(f.t_exit - front) : float(length);
+                if (!emit(interval_sample_step(t, front, back, s, len, unit_))) return;
+                continue;
+            }
             if (!emit(point_sample_step(t, dt, s, float(length), unit_))) return;
         }
     }

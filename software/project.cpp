@@ -862,6 +862,7 @@ class VolumeScanConversion {
         if (!px.has_entry) {
             std::optional<Interval> iv = intersect_box(ray, box_);
             px.t_entry = iv ? std::min(iv->t_entry, fb.t_front) : fb.t_front;
+            px.t_exit = iv ? std::max(iv->t_exit, fb.t_back) : fb.t_back;
             px.has_entry = true;
         }
         Fragment f;
@@ -869,6 +870,7 @@ class VolumeScanConversion {
         f.y = y;
         f.ray = ray;
         f.t_entry = px.t_entry;
+        f.t_exit = px.t_exit;
         f.front_back = fb;
         f.cell = c;
         f.box = &box;

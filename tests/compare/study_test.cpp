@@ -120,9 +120,10 @@ TEST(ConvergenceOrder, TheBoundaryDecidesTheExpectedOrder) {
     Volume ml = generate_volume(blob);
     TransferFunction none({{0.0, {1, 1, 1}, 0.0}, {1.0, {1, 1, 1}, 0.0}}, 1.0);
     EXPECT_TRUE(transparent_at_boundary(ml, none));
-    EXPECT_EQ(expected_step_order(Preset::raycast, true).order, 2.0);
-    EXPECT_EQ(expected_step_order(Preset::raycast, false).order, 1.0);
-    EXPECT_FALSE(expected_step_order(Preset::coherent_projection, false).applies);
+    EXPECT_EQ(expected_step_order(Preset::raycast, SamplingOrigin::entry, true).order, 2.0);
+    EXPECT_EQ(expected_step_order(Preset::raycast, SamplingOrigin::entry, false).order, 1.0);
+    EXPECT_EQ(expected_step_order(Preset::raycast, SamplingOrigin::midpoint, false).order, 2.0);
+    EXPECT_FALSE(expected_step_order(Preset::coherent_projection, SamplingOrigin::entry, false).applies);
 }
 
 // ---- study files ---------------------------------------------------------------------------------
