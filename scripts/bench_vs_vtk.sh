@@ -9,14 +9,15 @@
 # each of GL_STEPS with empty-space skipping off and on, and with early termination at 1 - 1/255
 # (VTK GPU's threshold; the image then stays within 1/255 per channel of the full composite).
 # Usage: scripts/bench_vs_vtk.sh [BUILD_DIR] [REPETITIONS]
-#   (environment STEPS, default 1,0.5,0.25,0.125; GL_STEPS, default 0.5; SPECS, default the three)
-# Beside the spec's own algorithm at STEPS, raycast_cellface with the pre-integration table and with
-# the exact rule it stands in for (data interpolation).
+#   (environment STEPS, default 1,0.5,0.25,0.2,0.125; GL_STEPS, default 0.5; SPECS, default the three)
+# Beside the spec's own algorithm at STEPS, the same under sampling_origin midpoint (ray casting),
+# and raycast_cellface with the pre-integration table and with the exact rule it stands in for (data
+# interpolation).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 repetitions=${2:-3}
-steps=${STEPS:-1,0.5,0.25,0.125}
+steps=${STEPS:-1,0.5,0.25,0.2,0.125}
 gl_steps=${GL_STEPS:-0.5}
 specs=${SPECS:-examples/specs/stent_bench.json examples/specs/mri_head_top.json examples/specs/imide_raycast.json}
 have_gl=0
@@ -46,6 +47,10 @@ preset = algorithm.pop("preset", "raycast")
 algorithm.pop("step", None)
 variants = [{"preset": preset, "grid": {"step": steps}}]
 if algorithm: variants[0]["algorithm"] = algorithm
+if preset == "raycast" and algorithm.get("sampling_origin", "entry") == "entry":
+    # The midpoint rule beside the left sum, at the same steps.
+    variants.append({"name": "raycast midpoint", "preset": preset,
+                     "algorithm": dict(algorithm, sampling_origin="midpoint"), "grid": {"step": steps}})
 if preset == "raycast" and algorithm.get("interpolation", "data") == "data":
     # One segment per cell: the pre-integration table, and the exact rule it stands in for.
     for rule in ("preintegrated_table", "preintegrated"):
