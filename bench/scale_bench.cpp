@@ -4,7 +4,8 @@
 // log-log axes: time against N, time against contributing fragments, time against pixels. Prints a
 // table (a command that prints figures, not a timed test). Peak memory is the process's resident high
 // water mark, reset before each render through /proc/self/clear_refs (it includes the volume), also
-// printed as a multiple of the volume's size. Usage: scale_bench [MAX_N] [MIN_N] [--volumes]
+// printed as a multiple of the volume's size, and the cells visited (projected and tested against
+// the pixel centres: not transparent, reaching the image). Usage: scale_bench [MAX_N] [MIN_N] [--volumes]
 // (--volumes: the volume series alone, without the image series).
 #include "bench/convergence_scene.h"
 #include "compare/render_job.h"
@@ -47,7 +48,7 @@ double fitted_exponent(const std::vector<double> &x, const std::vector<double> &
 
 struct Row {
     int n, pixels;
-    double seconds, fragments, volume_mb, peak_mb;
+    double seconds, fragments, volume_mb, peak_mb, cells_visited;
 };
 
 Row measure(int n, int image) {
@@ -64,7 +65,8 @@ Row measure(int n, int image) {
         r = render_spec(spec, volume, 0);
         best = std::min(best, r.frame.stats.seconds);
     }
-    return {n, image * image, best, static_cast<double>(r.frame.stats.fragments), volume_mb, peak_resident_mb()};
+    return {n,         image * image,       best, static_cast<double>(r.frame.stats.fragments), volume_mb,
+            peak_resident_mb(), static_cast<double>(r.frame.stats.cells_visited)};
 }
 
 }  // namespace
@@ -80,12 +82,13 @@ int main(int argc, char **argv) {
     }
     std::vector<Row> by_volume, by_image;
     auto print = [](const Row &r, const std::string &image) {
-        fmt::print("{:>6} {:>10} {:>10.3f} {:>12.0f} {:>14.3e} {:>10.1f} {:>10.1f} {:>8.2f}\n", r.n, image, r.seconds,
-                   r.fragments, r.fragments / r.seconds, r.volume_mb, r.peak_mb, r.peak_mb / r.volume_mb);
+        fmt::print("{:>6} {:>10} {:>10.3f} {:>12.0f} {:>14.3e} {:>10.1f} {:>10.1f} {:>8.2f} {:>13.0f}\n", r.n, image,
+                   r.seconds, r.fragments, r.fragments / r.seconds, r.volume_mb, r.peak_mb, r.peak_mb / r.volume_mb,
+                   r.cells_visited);
         std::fflush(stdout);
     };
-    fmt::print("{:>6} {:>10} {:>10} {:>12} {:>14} {:>10} {:>10} {:>8}\n", "N", "image", "seconds", "fragments",
-               "fragments/s", "volume MB", "peak MB", "peak/vol");
+    fmt::print("{:>6} {:>10} {:>10} {:>12} {:>14} {:>10} {:>10} {:>8} {:>13}\n", "N", "image", "seconds", "fragments",
+               "fragments/s", "volume MB", "peak MB", "peak/vol", "cells visited");
     for (int n = min_n; n <= max_n; n *= 2) {
         by_volume.push_back(measure(n, 512));
         print(by_volume.back(), "512^2");

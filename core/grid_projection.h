@@ -37,13 +37,24 @@ class GridProjection {
     // with a corner at depth <= 0 reaches behind the eye plane (orthographic views too).
     glm::dvec3 operator()(int i, int j, int k) const {
         if (orthographic_) {
-            if (in_table(0, i) && in_table(1, j) && in_table(2, k))
-                return base_ + ((steps_[0][i] + steps_[1][j]) + steps_[2][k]);
+            if (in_table(0, i) && in_table(1, j) && in_table(2, k)) return orthographic_point(i, j, k);
             return base_ + ((double(i) * axis_[0] + double(j) * axis_[1]) + double(k) * axis_[2]);
         }
         ScreenPoint s = view_->project(volume_->grid_point(i, j, k));
         return {s.x, s.y, s.view_depth};
     }
+    // The same for an orthographic view and a grid point of the volume (0 <= i <= dims.x, ...),
+    // with no test: the cell walk's inner loop, four times per cell.
+    glm::dvec3 orthographic_point(int i, int j, int k) const {
+        return orthographic_point(steps_[0][std::size_t(i)], steps_[1][std::size_t(j)], steps_[2][std::size_t(k)]);
+    }
+    // The same from the table entries of the three indices (a row of cells fetches those of j and
+    // k once), in the same order of additions.
+    glm::dvec3 orthographic_point(const glm::dvec3 &si, const glm::dvec3 &sj, const glm::dvec3 &sk) const {
+        return base_ + ((si + sj) + sk);
+    }
+    // Orthographic: the table of axis a, steps(a)[n] = n * (the screen step of one grid spacing).
+    const glm::dvec3 *steps(int a) const { return steps_[a].data(); }
 
   private:
     bool in_table(int a, int n) const { return n >= 0 && static_cast<std::size_t>(n) < steps_[a].size(); }

@@ -158,8 +158,20 @@ class VolumeScanConversion {
         }
         CellBox box = cell_box(volume_, glm::ivec3(0));
         template_ = decompose_cell(corners, classify_faces(view_, box));
-        // The margin of the box tests, plus the rounding of a cell's offset from the template.
-        coverage_ = TemplateCoverage(template_, kSnapMargin + 1e-6);
+        // Which polygons may cover a centre: those within the rounding of a cell's offset from the
+        // template (far below 1e-6 pixel), plus the snapping under top_left (volume scan
+        // conversion under `exact` scan converts the positions given). A polygon holds a grid box
+        // when it holds it grown by that margin (for polygon shading, which covers by triangles,
+        // none is said to). Grid boxes of about a 96th of a pixel for cells up to 4 pixels across,
+        // so that few centres of a small cell fall in a box no polygon holds alone.
+        constexpr bool shading = std::is_same_v<Integrator, PolygonShading>;
+        const double margin = shading || spec_.algorithm.fill_rule == FillRule::top_left ? kSnapMargin + 1e-6 : 1e-6;
+        const double inside_margin = shading ? -1.0 : margin;
+        glm::dvec2 lo = corners[0], hi = corners[0];
+        for (const glm::dvec2 &p : corners) lo = glm::min(lo, p), hi = glm::max(hi, p);
+        const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+        const int grid = extent <= 4.0 ? std::clamp(int(std::ceil(extent * 96.0)), 32, 128) : 32;
+        coverage_ = TemplateCoverage(template_, margin, inside_margin, grid);
     }
 
     bool transparent(const float (&v)[8]) const {
@@ -203,6 +215,36 @@ class VolumeScanConversion {
             b.ymax = std::max(b.ymax, s[n].y);
         }
         return b;
+    }
+
+    // The box of the four corners n of a cell with n & 1 == side (the face at i or at i + 1).
+    static CornerBox face_box(const std::array<glm::dvec3, kCellCorners> &s, int side) {
+        const glm::dvec3 &a = s[side], &b = s[side + 2], &c = s[side + 4], &d = s[side + 6];
+        CornerBox f;
+        f.xmin = std::min(std::min(a.x, b.x), std::min(c.x, d.x));
+        f.xmax = std::max(std::max(a.x, b.x), std::max(c.x, d.x));
+        f.ymin = std::min(std::min(a.y, b.y), std::min(c.y, d.y));
+        f.ymax = std::max(std::max(a.y, b.y), std::max(c.y, d.y));
+        const bool ahead = (a.z > 0.0) | (b.z > 0.0) | (c.z > 0.0) | (d.z > 0.0);
+        const bool all_ahead = (a.z > 0.0) & (b.z > 0.0) & (c.z > 0.0) & (d.z > 0.0);
+        f.behind = !ahead;
+        f.near = !all_ahead;
+        return f;
+    }
+    static CornerBox joined(const CornerBox &p, const CornerBox &q) {
+        return {std::min(p.xmin, q.xmin), std::max(p.xmax, q.xmax), std::min(p.ymin, q.ymin),
+                std::max(p.ymax, q.ymax), p.behind && q.behind, p.near || q.near};
+    }
+
+    // The pixel centres a box may hold, each side rounded outwards by the margin (the snapping):
+    // x in [x0, x1), y in [y0, y1), not clipped.
+    struct CentreRange {
+        double x0, x1, y0, y1;
+    };
+    CentreRange centre_range(const CornerBox &b) const {
+        const double pc = view_.pixel_center, margin = kSnapMargin;
+        return {std::ceil(b.xmin - pc - margin), std::ceil(b.xmax - pc + margin), std::ceil(b.ymin - pc - margin),
+                std::ceil(b.ymax - pc + margin)};
     }
 
     // Rows [begin, end) a cell's projection may cover, or begin >= end if none, from its projected
@@ -337,6 +379,15 @@ class VolumeScanConversion {
         else bin(bins_.narrow);
     }
 
+    // Orthographic: what cell_coverage found of one cell over the candidate centres of its box,
+    // [x0, x0 + columns) x [y0, ...), bit (y - y0) * columns + (x - x0).
+    struct CellCoverage {
+        int x0 = 0, y0 = 0, columns = 0;
+        std::uint32_t near = 0;  // the polygons that may cover one of the centres (centre_mask's mask)
+        std::array<std::uint32_t, TemplateCoverage::kMaxPolygons> covered{};  // per polygon, the centres it covers
+        std::uint32_t any = 0;   // the centres some polygon covers
+    };
+
     // What one band works with: its rows, its pixels' state and rays, its statistics.
     struct BandContext {
         PixelRect clip;
@@ -348,6 +399,7 @@ class VolumeScanConversion {
         CellProjection covering;  // the polygons of projection that may cover a pixel centre
         // Orthographic: per mask of template polygons, a projection holding those polygons.
         std::vector<CellProjection> by_mask = std::vector<CellProjection>(std::size_t(1) << TemplateCoverage::kMaxPolygons);
+        CellCoverage cell_coverage;
     };
 
     // Orthographic views: the cells of a band, in visibility order, listed from the grid
@@ -392,6 +444,12 @@ class VolumeScanConversion {
                 const IndexRange ir =
                     affine_candidates(base.y + k * ay[2] + j * ay[1], ay[0], cell_lo, cell_hi, low, high, cells.x);
                 bool have_previous = false;  // s holds the corners of the previous cell of the row
+                // The grid projection's table entries of the row's j and k (corner n at j + (n >> 1 & 1),
+                // k + (n >> 2)), and the box of the previous cell's face shared with the next.
+                const glm::dvec3 *si = grid_.steps(0);
+                const glm::dvec3 sj[2] = {grid_.steps(1)[j], grid_.steps(1)[j + 1]};
+                const glm::dvec3 sk[2] = {grid_.steps(2)[k], grid_.steps(2)[k + 1]};
+                CornerBox shared_face;
                 for (int in = 0; in < ir.end - ir.begin; ++in) {
                     const int i = i_up ? ir.begin + in : ir.end - 1 - in;
                     const glm::ivec3 c(i, j, k);
@@ -411,32 +469,42 @@ class VolumeScanConversion {
                     // as the grid projection is a function of the grid index alone.
                     const int fresh = i_up ? 1 : 0;
                     if (have_previous) {
-                        for (int n = 0; n < kCellCorners; ++n)
-                            if ((n & 1) != fresh) s[n] = s[n ^ 1];
-                        for (int n = 0; n < kCellCorners; ++n)
-                            if ((n & 1) == fresh) s[n] = grid_(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+                        for (int n = 1 - fresh; n < kCellCorners; n += 2) s[n] = s[n ^ 1];
                     } else {
-                        project_corners(c, s);
+                        for (int n = 1 - fresh; n < kCellCorners; n += 2)
+                            s[n] = grid_.orthographic_point(si[i + (n & 1)], sj[(n >> 1) & 1], sk[n >> 2]);
+                        shared_face = face_box(s, 1 - fresh);
                     }
+                    for (int n = fresh; n < kCellCorners; n += 2)
+                        s[n] = grid_.orthographic_point(si[i + (n & 1)], sj[(n >> 1) & 1], sk[n >> 2]);
                     have_previous = true;
-                    // One box of the corners for the rows, the columns and the centres.
-                    const CornerBox box = corner_box(s);
-                    int rb, re;
-                    cell_rows(box, rb, re);
+                    // One box of the corners, and one rounding of its sides to pixel centres, for
+                    // the rows, the columns and the candidate centres (the expressions of
+                    // cell_rows and covers_a_column). The box of the face shared with the previous
+                    // cell is that cell's: minima and maxima are exact, in any grouping.
+                    const CornerBox fresh_face = face_box(s, fresh);
+                    const CornerBox box = joined(shared_face, fresh_face);
+                    shared_face = fresh_face;
+                    if (box.behind) continue;
+                    const CentreRange range = centre_range(box);
+                    const int rb = int(std::clamp(range.y0, 0.0, double(view_.height)));
+                    const int re = int(std::clamp(range.y1, 0.0, double(view_.height)));
                     if (!(rb < re && rb < y1 && re > y0)) continue;
                     const bool first_band = rb >= y0;  // the band that counts the cell as visited
-                    const bool columns = covers_a_column(box);
+                    const bool columns = range.x0 < range.x1;
                     if (!first_band && !columns) continue;
                     if (first_band) ++ctx.stats.cells_visited;
                     if (!columns) continue;
-                    // The polygons that may cover a centre of the band, before the corner values
-                    // are loaded: most cells smaller than a pixel have none.
-                    std::uint32_t mask = 0;
-                    const bool masked = options_.cull_polygons && centre_mask(box, s[0], ctx.clip, mask);
-                    if (masked && mask == 0) continue;
+                    // The pixels the cell's polygons cover (or, for polygon shading, the polygons
+                    // that may cover a centre), found before the corner values are loaded: most
+                    // cells smaller than a pixel cover none.
+                    CellCoverage &coverage = ctx.cell_coverage;
+                    const bool decided = options_.cull_polygons && cell_coverage(range, s, ctx.clip, coverage);
+                    if (decided && (std::is_same_v<Integrator, PolygonShading> ? coverage.near : coverage.any) == 0)
+                        continue;
                     load_corners(c, v);
                     std::copy(std::begin(v), std::end(v), ctx.corners.values);
-                    render_cell(c, s, ctx, masked ? std::optional<std::uint32_t>(mask) : std::nullopt);
+                    render_cell(c, s, ctx, decided ? &coverage : nullptr);
                 }
             }
         }
@@ -491,10 +559,10 @@ class VolumeScanConversion {
     }
 
     // Procedure composite sub-volume for one cell (its corner values in ctx.corners, its projected
-    // corners in s): decompose it into projected polygons and scan convert them. `known_mask`:
-    // centre_mask's answer when the caller has it.
+    // corners in s): decompose it into projected polygons and scan convert them. `known`:
+    // cell_coverage's answer when the caller has it (orthographic views).
     void render_cell(const glm::ivec3 &c, const std::array<glm::dvec3, kCellCorners> &s, BandContext &ctx,
-                     std::optional<std::uint32_t> known_mask = std::nullopt) const {
+                     const CellCoverage *known = nullptr) const {
         const PixelRect &clip = ctx.clip;
         CellCorners &corners = ctx.corners;
         CellProjection &projection = ctx.projection;
@@ -517,6 +585,23 @@ class VolumeScanConversion {
                 tf_piece = classifier_.transfer_function().float_piece(lo, hi);
             }
         };
+
+        if constexpr (!std::is_same_v<Integrator, PolygonShading>) {
+            if (known) {
+                // The pixels of each polygon, in the polygons' order and each one's rows from top
+                // to bottom, as its spans give them (a cut orthographic cell is drawn as any other).
+                if (known->any == 0) return;
+                set_up();
+                for (std::size_t n = 0; n < template_.polygons.size(); ++n)
+                    for (std::uint32_t bits = known->covered[n]; bits != 0; bits &= bits - 1) {
+                        const int at = std::countr_zero(bits);
+                        polygon_fragment(template_.polygons[n], known->x0 + at % known->columns,
+                                         known->y0 + at / known->columns, c, box, corners, tf_piece, clip, ctx.rays,
+                                         ctx.pixels, ctx.stats);
+                    }
+                return;
+            }
+        }
 
         bool near = false;
         std::array<glm::dvec2, kCellCorners> cs;
@@ -546,9 +631,9 @@ class VolumeScanConversion {
         const CellProjection *covering = &projection;
         if (grid_.orthographic()) {
             const glm::dvec2 offset = cs[0] - template_.corners[0];
-            std::uint32_t mask = known_mask.value_or(0);
+            std::uint32_t mask = known ? known->near : 0;
             CellProjection *target = &projection;
-            const bool masked = known_mask || (options_.cull_polygons && centre_mask(corner_box(s), s[0], clip, mask));
+            const bool masked = known || (options_.cull_polygons && centre_mask(corner_box(s), s[0], clip, mask));
             if (masked) {
                 if (mask == 0) return;
                 if constexpr (!std::is_same_v<Integrator, PolygonShading>) {
@@ -625,6 +710,62 @@ class VolumeScanConversion {
         return true;
     }
 
+    // Orthographic: the pixels of clip each polygon of the cell covers, the same as its spans, over
+    // the candidate centres of centre_mask; false (undecided) where centre_mask is. A centre in a
+    // grid box that one polygon holds alone is that polygon's (it covers it, no other may);
+    // elsewhere each polygon that may cover it is tested there by the scan converter.
+    bool cell_coverage(const CentreRange &range, const std::array<glm::dvec3, kCellCorners> &s, const PixelRect &clip,
+                       CellCoverage &out) const {
+        if (!coverage_.usable()) return false;
+        const glm::dvec2 offset = glm::dvec2(s[0].x, s[0].y) - template_.corners[0];
+        const double pc = view_.pixel_center;
+        const double x0 = std::max(range.x0, double(clip.x0)), x1 = std::min(range.x1, double(clip.x1));
+        const double y0 = std::max(range.y0, double(clip.y0)), y1 = std::min(range.y1, double(clip.y1));
+        out.near = out.any = 0;
+        if (!(x0 < x1 && y0 < y1)) return x0 >= x1 || y0 >= y1;  // NaN: undecided
+        if ((x1 - x0) * (y1 - y0) > 16.0) return false;
+        out.x0 = int(x0);
+        out.y0 = int(y0);
+        out.columns = int(x1 - x0);
+        out.covered.fill(0);
+        int at = 0;
+        for (double y = y0; y < y1; ++y)
+            for (double x = x0; x < x1; ++x, ++at) {
+                const TemplateCoverage::Centre e = coverage_.centre(glm::dvec2(x + pc, y + pc) - offset);
+                out.near |= e.near;
+                if (e.inside >= 0) {
+                    out.covered[std::size_t(e.inside)] |= std::uint32_t(1) << at;
+                    continue;
+                }
+                for (std::uint32_t bits = e.near; bits != 0; bits &= bits - 1) {
+                    const int n = std::countr_zero(bits);
+                    if (covers_centre(template_.polygons[std::size_t(n)], s, offset, int(x), int(y)))
+                        out.covered[std::size_t(n)] |= std::uint32_t(1) << at;
+                }
+            }
+        for (std::uint32_t bits : out.covered) out.any |= bits;
+        return true;
+    }
+
+    // Whether the scan converter covers pixel (x, y) by template polygon `poly` translated to the
+    // cell whose projected corners are s: its spans clipped to that one pixel.
+    bool covers_centre(const ProjectedPolygon &poly, const std::array<glm::dvec3, kCellCorners> &s,
+                       const glm::dvec2 &offset, int x, int y) const {
+        thread_local std::vector<glm::dvec2> points;
+        points.resize(poly.vertices.size());
+        for (std::size_t k = 0; k < points.size(); ++k) {
+            const int id = poly.vertices[k];
+            points[k] = id < kCellCorners ? glm::dvec2(s[id].x, s[id].y) : template_.crossings[id - kCellCorners] + offset;
+        }
+        const PixelRect pixel{x, y, x + 1, y + 1};
+        CentreCoverage covered;
+        if (scan_.covered_centres(points.data(), points.size(), pixel, covered)) return covered.bits != 0;
+        thread_local std::vector<Span> spans;
+        spans.clear();
+        scan_.spans(points, pixel, spans);
+        return !spans.empty();
+    }
+
     // Copies into `out` the polygons of `projection` that may cover a pixel centre inside clip, in
     // their order, with the vertices they use; false when there are none. When every polygon
     // qualifies `out` holds only the count (projection itself is used).
@@ -672,25 +813,33 @@ class VolumeScanConversion {
             scan_polygon(poly, vertex, c, box, corners, tf_piece, clip, rays, pixels, stats);
     }
 
+    // The fragment of projected polygon `poly` at covered pixel (x, y): its front and back points,
+    // integrated and composited.
+    void polygon_fragment(const ProjectedPolygon &poly, int x, int y, const glm::ivec3 &c, const CellBox &box,
+                          const CellCorners &corners, int tf_piece, const PixelRect &clip,
+                          const std::vector<Ray> &rays, std::vector<PixelState<Acc>> &pixels,
+                          BandStats &stats) const {
+        const size_t at = size_t(y - clip.y0) * view_.width + x;
+        PixelState<Acc> &px = pixels[at];
+        if (px.terminated) return;
+        const Ray &ray = rays[at];
+        FrontBack fb = front_back(ray, poly.front_face, poly.back_face, box);
+        if (!(fb.t_front >= 0.0)) {
+            // An orthographic cell cut by the eye plane: only t >= 0 counts.
+            if (!(fb.t_back > 0.0)) return;
+            fb.t_front = 0.0;
+            fb.local_front = local_point(ray, 0.0, box);
+        }
+        composite_fragment(x, y, ray, fb, c, box, corners, tf_piece, px, stats);
+    }
+
     // One projected polygon of volume_scan_conversion, its vertex positions given by vertex(id).
     template <typename VertexPosition>
     void scan_polygon(const ProjectedPolygon &poly, VertexPosition &&vertex, const glm::ivec3 &c, const CellBox &box,
                       const CellCorners &corners, int tf_piece, const PixelRect &clip, const std::vector<Ray> &rays,
                       std::vector<PixelState<Acc>> &pixels, BandStats &stats) const {
-        const int W = view_.width;
         auto fragment = [&](int x, int y) {
-            const size_t at = size_t(y - clip.y0) * W + x;
-            PixelState<Acc> &px = pixels[at];
-            if (px.terminated) return;
-            const Ray &ray = rays[at];
-            FrontBack fb = front_back(ray, poly.front_face, poly.back_face, box);
-            if (!(fb.t_front >= 0.0)) {
-                // An orthographic cell cut by the eye plane: only t >= 0 counts.
-                if (!(fb.t_back > 0.0)) return;
-                fb.t_front = 0.0;
-                fb.local_front = local_point(ray, 0.0, box);
-            }
-            composite_fragment(x, y, ray, fb, c, box, corners, tf_piece, px, stats);
+            polygon_fragment(poly, x, y, c, box, corners, tf_piece, clip, rays, pixels, stats);
         };
         // A polygon with few candidate centres (a cell about a pixel across or smaller): its
         // centres tested directly, the same pixels in the same order as its spans.

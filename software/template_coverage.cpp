@@ -37,9 +37,48 @@ bool meets(const std::vector<glm::dvec2> &p, const glm::dvec2 &lo, const glm::dv
     return true;
 }
 
+// Whether convex polygon p holds the closed box [lo, hi] strictly inside: every corner of the box
+// on the inner side of every edge, by more than the rounding of the test itself. A polygon too
+// thin for a sure orientation, or not convex, holds nothing.
+bool holds(const std::vector<glm::dvec2> &p, const glm::dvec2 &lo, const glm::dvec2 &hi) {
+    const size_t n = p.size();
+    if (n < 3) return false;
+    glm::dvec2 plo = p[0], phi = p[0];
+    double scale = 0.0;
+    for (const glm::dvec2 &v : p) {
+        plo = glm::min(plo, v);
+        phi = glm::max(phi, v);
+        scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
+    }
+    if (!(plo.x < lo.x && hi.x < phi.x && plo.y < lo.y && hi.y < phi.y)) return false;
+    double area2 = 0.0;
+    for (size_t k = 1; k + 1 < n; ++k) {
+        const glm::dvec2 a = p[k] - p[0], b = p[k + 1] - p[0];
+        area2 += a.x * b.y - a.y * b.x;
+    }
+    const double extent = std::max(phi.x - plo.x, phi.y - plo.y);
+    if (!(std::abs(area2) > 1e-9 * extent * extent)) return false;
+    const double orientation = area2 > 0.0 ? 1.0 : -1.0;
+    // Convex: every turn the same way.
+    for (size_t k = 0; k < n; ++k) {
+        const glm::dvec2 a = p[(k + 1) % n] - p[k], b = p[(k + 2) % n] - p[(k + 1) % n];
+        if (orientation * (a.x * b.y - a.y * b.x) < 0.0) return false;
+    }
+    const glm::dvec2 corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
+    for (size_t k = 0; k < n; ++k) {
+        const glm::dvec2 &a = p[k], &b = p[(k + 1) % n];
+        const glm::dvec2 v = orientation * glm::dvec2(b.y - a.y, a.x - b.x);  // outward
+        if (v.x == 0.0 && v.y == 0.0) continue;                                // a repeated vertex
+        const double slack = 1e-12 * (std::abs(v.x) + std::abs(v.y)) * (scale + 1.0);
+        for (const glm::dvec2 &c : corners)
+            if (!(glm::dot(v, c - a) < -slack)) return false;
+    }
+    return true;
+}
+
 }  // namespace
 
-TemplateCoverage::TemplateCoverage(const CellProjection &t, double margin, int grid) {
+TemplateCoverage::TemplateCoverage(const CellProjection &t, double margin, double inside_margin, int grid) {
     const int count = int(t.polygons.size());
     if (count == 0 || count > kMaxPolygons || grid < 1) return;
     std::vector<std::vector<glm::dvec2>> polygons(count);
@@ -57,16 +96,24 @@ TemplateCoverage::TemplateCoverage(const CellProjection &t, double margin, int g
     step_ = glm::max((hi - lo + 2.0 * margin) / double(grid), glm::dvec2(1e-300));
     inverse_step_ = 1.0 / step_;
     grid_ = grid;
-    masks_.assign(std::size_t(grid) * grid, 0);
+    entries_.assign(std::size_t(grid) * grid, 0);
     for (int gy = 0; gy < grid; ++gy)
         for (int gx = 0; gx < grid; ++gx) {
+            const glm::dvec2 g0 = origin_ + step_ * glm::dvec2(gx, gy), g1 = origin_ + step_ * glm::dvec2(gx + 1, gy + 1);
             // The grid box grown by the margin: a polygon within margin of a centre in the box meets it.
-            const glm::dvec2 b0 = origin_ + step_ * glm::dvec2(gx, gy) - margin;
-            const glm::dvec2 b1 = origin_ + step_ * glm::dvec2(gx + 1, gy + 1) + margin;
+            const glm::dvec2 b0 = g0 - margin, b1 = g1 + margin;
             std::uint32_t mask = 0;
-            for (int n = 0; n < count; ++n)
-                if (polygons[n].size() >= 3 && meets(polygons[n], b0, b1)) mask |= std::uint32_t(1) << n;
-            masks_[std::size_t(gy) * grid + gx] = mask;
+            int inside = -1;
+            for (int n = 0; n < count; ++n) {
+                if (polygons[n].size() < 3 || !meets(polygons[n], b0, b1)) continue;
+                mask |= std::uint32_t(1) << n;
+                if (inside_margin >= 0.0 && inside < 0 && holds(polygons[n], g0 - inside_margin, g1 + inside_margin))
+                    inside = n;
+            }
+            // Only a polygon alone near the box: then no other polygon covers a centre there, whether
+            // or not the decomposition's polygons overlap.
+            if (inside >= 0 && mask != std::uint32_t(1) << inside) inside = -1;
+            entries_[std::size_t(gy) * grid + gx] = inside >= 0 ? std::uint8_t(kHeld | inside) : std::uint8_t(mask);
         }
     usable_ = true;
 }

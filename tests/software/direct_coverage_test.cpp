@@ -2,11 +2,14 @@
 // on many random small polygons: the same pixel set, bit for bit, under both fill rules. Vertices
 // on a grid of 1/8 pixel (and 1/256 under snapping) put many pixel centres exactly on edges and
 // vertices, where only the same edge functions and the same tie rule agree; the projected cells
-// of random views are the polygons the renderer gives it.
+// of random views are the polygons the renderer gives it. And TemplateCoverage's answers for
+// translated cells against the scan converter: a polygon that covers a centre is among those
+// near it, and a polygon said to hold a centre covers it, alone.
 #include <gtest/gtest.h>
 
 #include "core/cell_geometry.h"
 #include "software/scan_converter.h"
+#include "software/template_coverage.h"
 
 #include <cmath>
 #include <random>
@@ -148,6 +151,81 @@ TEST(DirectCoverage, ProjectedCellsOfRandomViewsCoverWhatSpansCovers) {
         }
         EXPECT_GT(tally.direct, 10000) << to_string(rule);
         EXPECT_GT(tally.covered, 5000) << to_string(rule);
+    }
+}
+
+// A cell of a random orthographic view, s pixels across, its corners relative to the origin.
+CellProjection random_cell(std::mt19937 &rng, double s) {
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (;;) {
+        View view;
+        view.eye = glm::dvec3(unit(rng), unit(rng), unit(rng));
+        view.up = glm::normalize(glm::dvec3(unit(rng), unit(rng), unit(rng)));
+        if (glm::length(view.eye) < 1e-3 || std::abs(glm::dot(view.up, glm::normalize(view.eye))) > 0.99) continue;
+        view.target = glm::dvec3(0.0);
+        view.extent = 1.0;
+        view.width = view.height = 10;
+        view.finalize();
+        CellBox box;
+        for (int a = 0; a < 3; ++a) box.planes[2 * a] = 0.0, box.planes[2 * a + 1] = 1.0;
+        std::array<glm::dvec2, kCellCorners> corners;
+        for (int c = 0; c < kCellCorners; ++c) {
+            const glm::dvec3 p(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+            corners[c] = s * glm::dvec2(glm::dot(p, view.right()), -glm::dot(p, view.upward()));
+        }
+        return decompose_cell(corners, classify_faces(view, box));
+    }
+}
+
+TEST(TemplateCoverage, HeldCentresAreCoveredByThatPolygonAloneAndCoveringPolygonsAreNear) {
+    // The renderer's margins: the offset's rounding (1e-6), plus the snapping (1/128 pixel) under
+    // top_left; the same for a held box.
+    std::mt19937 rng(14);
+    std::uniform_real_distribution<double> scale(0.2, 4.0), place(0.0, 1.0);
+    for (FillRule rule : kRules) {
+        ScanConverter scan(rule, 0.5);
+        const double margin = rule == FillRule::top_left ? 1.0 / 128.0 + 1e-6 : 1e-6;
+        int held = 0, tested = 0;
+        for (int trial = 0; trial < 300; ++trial) {
+            const CellProjection t = random_cell(rng, scale(rng));
+            const TemplateCoverage coverage(t, margin, margin, 32 + trial % 97);
+            ASSERT_TRUE(coverage.usable());
+            for (int shift = 0; shift < 40; ++shift) {
+                // The cell translated by o; its polygons' vertices are the template's plus o. Half
+                // the offsets on a grid of 1/32 pixel, for centres on the template's grid lines.
+                glm::dvec2 o(3.0 + place(rng), 3.0 + place(rng));
+                if (shift % 2 == 0) o = glm::round(o * 32.0) / 32.0;
+                const PixelRect clip{0, 0, 12, 12};
+                std::vector<PixelSet> sets;
+                for (const ProjectedPolygon &poly : t.polygons) {
+                    std::vector<glm::dvec2> polygon;
+                    for (int id : poly.vertices) polygon.push_back(t.vertex(id) + o);
+                    sets.push_back(by_spans(scan, polygon, clip));
+                }
+                for (int y = 0; y < 12; ++y)
+                    for (int x = 0; x < 12; ++x) {
+                        const TemplateCoverage::Centre e = coverage.centre(glm::dvec2(x + 0.5, y + 0.5) - o);
+                        int covering = 0;
+                        for (std::size_t n = 0; n < t.polygons.size(); ++n) {
+                            const bool covers = sets[n].count({y, x}) > 0;
+                            covering += covers;
+                            ++tested;
+                            if (covers) {
+                                EXPECT_TRUE(e.near >> n & 1u) << "a covering polygon left out, " << to_string(rule);
+                            }
+                            if (e.inside == int(n)) {
+                                EXPECT_TRUE(covers) << "a held centre not covered, " << to_string(rule);
+                            }
+                        }
+                        if (e.inside >= 0) {
+                            ++held;
+                            EXPECT_EQ(covering, 1) << "a held centre covered by another polygon too";
+                        }
+                    }
+            }
+        }
+        EXPECT_GT(held, 20000) << to_string(rule);
+        EXPECT_GT(tested, 100000) << to_string(rule);
     }
 }
 
