@@ -194,13 +194,6 @@ std::vector<CapabilityRule> make_table() {
                                         "planes at k * step from the eye or from the entry: use \"eye\" or \"entry\"");
                  }, "`sampling_origin` is `midpoint`"});
     t.back().schema_requires = on_key("algorithm.sampling_origin", json{{"not", {{"const", "midpoint"}}}});
-    t.push_back({gl, {P::raycast}, "algorithm.sampling_origin",
-                 [](const RenderSpec &s, const Volume &) { return s.algorithm.sampling_origin == SamplingOrigin::midpoint; },
-                 [](const RenderSpec &, const Volume &) {
-                     return std::string("gl's ray caster samples from the entry or the eye; the midpoint rule is "
-                                        "the software base's: use backend software, or \"entry\" or \"eye\"");
-                 }, "`sampling_origin` is `midpoint`"});
-    t.back().schema_requires = on_key("algorithm.sampling_origin", json{{"not", {{"const", "midpoint"}}}});
     t.push_back({gl, {P::volume_texture}, "algorithm.sampling_origin",
                  [](const RenderSpec &s, const Volume &) { return s.algorithm.sampling_origin != SamplingOrigin::eye; },
                  [](const RenderSpec &, const Volume &) {

@@ -29,10 +29,11 @@ constexpr int kVolumeUnit = 0, kScalarUnit = 1, kValueUnit = 2, kPreviousUnit = 
 // The spec's choices as the shader's compile-time constants (shaders/raycast_fragment.glsl).
 std::string variant_defines(const RenderSpec &spec, TextureContent content, const Occupancy *occupancy) {
     const AlgorithmSpec &a = spec.algorithm;
-    return fmt::format("#define DVR_PERSPECTIVE {}\n#define DVR_FROM_ENTRY {}\n#define DVR_EARLY_TERMINATION {}\n"
-                       "#define DVR_INTERPOLATION {}\n",
+    return fmt::format("#define DVR_PERSPECTIVE {}\n#define DVR_FROM_ENTRY {}\n#define DVR_MIDPOINT {}\n"
+                       "#define DVR_EARLY_TERMINATION {}\n#define DVR_INTERPOLATION {}\n",
                        int(spec.view.projection == Projection::perspective),
-                       int(a.sampling_origin == SamplingOrigin::entry), int(a.early_termination.has_value()),
+                       int(a.sampling_origin != SamplingOrigin::eye), int(a.sampling_origin == SamplingOrigin::midpoint),
+                       int(a.early_termination.has_value()),
                        interpolation_mode(content)) +
            occupancy_defines(occupancy);
 }
@@ -102,7 +103,7 @@ void render_raycast(const RenderSpec &spec, const Volume &volume, Frame &frame) 
     set_box(p, "u_box_lower", "u_box_upper", volume.box(DataModel::cell));
     glUniform1f(glGetUniformLocation(p, "u_step"), float(algorithm.step));
     glUniform1i(glGetUniformLocation(p, "u_sampling_from_entry"),
-                algorithm.sampling_origin == SamplingOrigin::entry);
+                algorithm.sampling_origin != SamplingOrigin::eye);
     {
         // The shader's orthographic t starts at the target's plane; the samples from the eye lie
         // at k step from the eye plane, i.e. at -phase + k' step there (phase in double here).

@@ -7,6 +7,8 @@
 // branch on a uniform masked, both sides, per sample; a compiled-out branch costs nothing.
 //   DVR_PERSPECTIVE         1: rays from the eye; 0: orthographic
 //   DVR_FROM_ENTRY          1: t_0 = t_entry; 0: t_0 = 0 (the eye)
+//   DVR_MIDPOINT            1: the midpoint rule (sampling_origin midpoint): t_0 = t_entry + step/2,
+//                           the last sample standing for the rest of the ray to its exit
 //   DVR_EARLY_TERMINATION   1: stop once acc.a >= u_early_termination
 //   DVR_SKIPPING            1: advance across occupancy bricks marked transparent (u_occupancy)
 uniform int u_perspective;
@@ -20,7 +22,7 @@ uniform vec3 u_box_lower, u_box_upper;      // the volume's box (cell model)
 uniform vec3 u_brick_lower, u_brick_upper;  // this pass's brick
 uniform vec3 u_texture_scale, u_texture_offset;
 uniform float u_step;
-uniform int u_sampling_from_entry;          // 1: t_0 = t_entry; 0: t_0 = 0 (the eye)
+uniform int u_sampling_from_entry;          // 1: t_0 = t_entry (or t_entry + step/2); 0: t_0 = 0 (the eye)
 uniform float u_eye_phase;                  // orthographic: D - step floor(D / step), D = |target - eye|
 uniform float u_early_termination;          // with DVR_EARLY_TERMINATION
 uniform int u_has_previous;
@@ -47,6 +49,15 @@ bool intersect_box(vec3 o, vec3 d, vec3 lower, vec3 upper, float t_min, out floa
     }
     t0 = max(t0, t_min);
     return t1 > t0;
+}
+
+// The length sample k stands for: the step; under the midpoint rule, for the last sample (the next
+// one at or past the ray's exit), the rest of the ray, from half a step before it (docs/rendering-model.md (6)).
+float sample_length(float t0, int k, float t_entry, float t_exit) {
+#if DVR_MIDPOINT
+    if (!(t0 + float(k + 1) * u_step < t_exit)) return t_exit - max(t0 + float(k) * u_step - 0.5 * u_step, t_entry);
+#endif
+    return u_step;
 }
 
 void main() {
@@ -80,6 +91,9 @@ void main() {
     float t0 = t_entry;
 #else
     float t0 = t0_eye;
+#endif
+#if DVR_MIDPOINT
+    t0 = t_entry + 0.5 * min(u_step, t_exit - t_entry);  // a chord shorter than the step: its midpoint
 #endif
     float lo = max(t_entry, b_entry), hi = min(t_exit, b_exit);
     // The first k with t_k >= lo (ceil, then corrected for rounding).
@@ -117,7 +131,7 @@ void main() {
         // This sample, then each one before t_leave (the outer loop repeats the tests that end
         // the inner one and finds the same t and p).
         for (;;) {
-            vec4 c = classify_sample(p * u_texture_scale + u_texture_offset, u_step);
+            vec4 c = classify_sample(p * u_texture_scale + u_texture_offset, sample_length(t0, k, t_entry, t_exit));
             acc.rgb += (1.0 - acc.a) * c.rgb;
             acc.a += (1.0 - acc.a) * c.a;
             ++k;
@@ -137,7 +151,7 @@ void main() {
         float t = t0 + float(k) * u_step;
         if (t >= hi) break;
         vec3 p = origin + t * dir;
-        vec4 c = classify_sample(p * u_texture_scale + u_texture_offset, u_step);
+        vec4 c = classify_sample(p * u_texture_scale + u_texture_offset, sample_length(t0, k, t_entry, t_exit));
         acc.rgb += (1.0 - acc.a) * c.rgb;
         acc.a += (1.0 - acc.a) * c.a;
         ++k;

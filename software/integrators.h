@@ -121,7 +121,7 @@ class RegularSampling {
             if (midpoint) {
                 // The last sample (the next would be at or past the exit) stands for the rest of the ray.
                 const double front = std::max(t - 0.5 * dt, f.t_entry);
-                const bool last = !(t + dt < f.t_exit);
+                const bool last = !(t0 + (kf + 1.0) * dt < f.t_exit);  // as the next sample's t
                 const double back = last ? f.t_exit : t + 0.5 * dt;
                 const float len = last ? float(f.t_exit - front) : float(length);
                 if (!emit(interval_sample_step(t, front, back, s, len, unit_))) return;

@@ -51,7 +51,6 @@ TEST(BackendCapabilities, GlRefusalsNameTheSpecFileAndKey) {
         {scene("coherent_projection", "gl", {{"early_termination", 0.95}}), "scene.json: algorithm.early_termination:"},
         {scene("volume_texture", "gl", {{"sampling_origin", "entry"}}), "scene.json: algorithm.sampling_origin:"},
         {scene("splatting", "gl", {{"splat_order", "sheet"}}), "scene.json: algorithm.splat_order:"},
-        {scene("raycast", "gl", {{"sampling_origin", "midpoint"}}), "scene.json: algorithm.sampling_origin: gl's ray caster"},
     };
     for (const Case &c : cases) {
         SCOPED_TRACE(c.spec.dump());
@@ -64,6 +63,7 @@ TEST(BackendCapabilities, TheMidpointRuleIsForRaysNotSlices) {
                   .rfind("scene.json: algorithm.sampling_origin: midpoint places each ray's samples", 0),
               0u);
     EXPECT_EQ(refusal(scene("raycast", "software", {{"sampling_origin", "midpoint"}})), "");
+    EXPECT_EQ(refusal(scene("raycast", "gl", {{"sampling_origin", "midpoint"}})), "");
 }
 
 TEST(BackendCapabilities, TheIntermediateImageIsOrthographicAndCollectsNoMetrics) {

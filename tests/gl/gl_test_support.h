@@ -234,8 +234,34 @@ inline std::vector<glm::dvec4> oracle_raycast(const RenderSpec &spec, const Volu
     std::vector<OracleSample> samples;
     if (auto hit = oracle_box(ray, v.box(DataModel::cell))) {
         auto [t_entry, t_exit] = *hit;
-        double t0 = spec.algorithm.sampling_origin == SamplingOrigin::entry ? t_entry : 0.0,
-               step = spec.algorithm.step;
+        const SamplingOrigin origin = spec.algorithm.sampling_origin;
+        const double step = spec.algorithm.step;
+        double t0 = origin == SamplingOrigin::eye ? 0.0 : t_entry;
+        if (origin == SamplingOrigin::midpoint) {
+            // The midpoint rule: samples from half a step after the entry, the last one standing
+            // for the rest of the ray (its length depends on which sample is last: each choice the
+            // GPU's rounding may make near the exit is composited on its own).
+            t0 += 0.5 * std::min(step, t_exit - t_entry);
+            std::vector<double> certain, near_exit;
+            for (long k = 0;; ++k) {
+                double t = t0 + k * step;
+                if (t >= t_exit + 1e-4) break;
+                (std::abs(t - t_exit) < 1e-4 ? near_exit : certain).push_back(t);
+            }
+            std::vector<glm::dvec4> results;
+            for (size_t extra = 0; extra <= near_exit.size(); ++extra) {
+                std::vector<double> ts = certain;
+                ts.insert(ts.end(), near_exit.begin(), near_exit.begin() + extra);
+                std::vector<OracleSample> chosen;
+                for (size_t n = 0; n < ts.size(); ++n) {
+                    const double length = n + 1 < ts.size() ? step : t_exit - std::max(ts[n] - 0.5 * step, t_entry);
+                    chosen.push_back({oracle_sample(spec, v, ray.origin + ts[n] * ray.direction, length), false});
+                }
+                for (const glm::dvec4 &r : oracle_composite(chosen, spec.algorithm.early_termination))
+                    results.push_back(r);
+            }
+            return results;
+        }
         for (long k = std::max(0L, long(std::ceil((t_entry - t0) / step)) - 1);; ++k) {
             double t = t0 + k * step;
             if (t < t_entry - 1e-4) continue;

@@ -139,6 +139,7 @@ INSTANTIATE_TEST_SUITE_P(
                       SkipCase{Look::down_an_axis, Interpolation::data, SamplingOrigin::eye, "axis_data_eye"},
                       SkipCase{Look::oblique, Interpolation::data, SamplingOrigin::entry, "oblique_data_entry"},
                       SkipCase{Look::oblique, Interpolation::color, SamplingOrigin::eye, "oblique_color_eye"},
+                      SkipCase{Look::oblique, Interpolation::data, SamplingOrigin::midpoint, "oblique_data_midpoint"},
                       SkipCase{Look::perspective, Interpolation::data, SamplingOrigin::entry,
                                "perspective_data_entry"},
                       SkipCase{Look::perspective, Interpolation::color, SamplingOrigin::entry,

@@ -77,14 +77,18 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{GlContextKind::egl, Projection::orthographic, Interpolation::color,
                            ColorInterpolation::separate, SamplingOrigin::entry},
                       Case{GlContextKind::egl, Projection::perspective, Interpolation::data,
-                           ColorInterpolation::associated, SamplingOrigin::eye}),
+                           ColorInterpolation::associated, SamplingOrigin::eye},
+                      Case{GlContextKind::egl, Projection::orthographic, Interpolation::data,
+                           ColorInterpolation::associated, SamplingOrigin::midpoint},
+                      Case{GlContextKind::egl, Projection::perspective, Interpolation::color,
+                           ColorInterpolation::associated, SamplingOrigin::midpoint}),
     [](const auto &info) {
         const Case &c = info.param;
         return std::string(context_kind_name(c.kind)) + "_" + to_string(c.projection) + "_" +
                (c.interpolation == Interpolation::data                    ? "data"
                 : c.color_interpolation == ColorInterpolation::associated ? "associated"
                                                                           : "separate") +
-               "_from_" + (c.origin == SamplingOrigin::entry ? "entry" : "eye");
+               "_from_" + to_string(c.origin);
     });
 
 TEST(Raycaster, EarlyTerminationOnlyWhenAsked) {
