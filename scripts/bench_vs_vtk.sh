@@ -6,10 +6,10 @@
 # (scripts/vtk/vtk_peers.sh), and the ratios of the two targets: the fastest software setting within
 # 0.1/255 over VTK fixed-point's time (<= 1 is the target), and the fastest GL ray caster setting
 # at or under VTK GPU's error over VTK GPU's time (<= 0.5 is the target). The GL ray caster runs at
-# each of GL_STEPS with empty-space skipping off and on, and with early termination at 1 - 1/255
+# each of GL_STEPS with empty-space skipping off and on, under the midpoint rule, and with early termination at 1 - 1/255
 # (VTK GPU's threshold; the image then stays within 1/255 per channel of the full composite).
 # Usage: scripts/bench_vs_vtk.sh [BUILD_DIR] [REPETITIONS]
-#   (environment STEPS, default 1,0.5,0.25,0.2,0.125; GL_STEPS, default 0.5; SPECS, default the three)
+#   (environment STEPS, default 1,0.5,0.25,0.2,0.125; GL_STEPS, default 0.5,0.75; SPECS, default the three)
 # Beside the spec's own algorithm at STEPS, the same under sampling_origin midpoint (ray casting),
 # and raycast_cellface with the pre-integration table and with the exact rule it stands in for (data
 # interpolation).
@@ -18,7 +18,7 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 repetitions=${2:-3}
 steps=${STEPS:-1,0.5,0.25,0.2,0.125}
-gl_steps=${GL_STEPS:-0.5}
+gl_steps=${GL_STEPS:-0.5,0.75}
 specs=${SPECS:-examples/specs/stent_bench.json examples/specs/mri_head_top.json examples/specs/imide_raycast.json}
 have_gl=0
 # (grep reads the whole schema: with -q it could stop early and fail the pipe under pipefail)
@@ -62,6 +62,8 @@ if have_gl == "1" and preset == "raycast":
     variants.append({"name": "raycast gl, early termination 1 - 1/255", "preset": "raycast",
                      "algorithm": dict(algorithm, early_termination=1 - 1 / 255), "backend": "gl",
                      "grid": {"step": gl_steps}})
+    variants.append({"name": "raycast gl midpoint", "preset": "raycast", "backend": "gl",
+                     "algorithm": dict(algorithm, sampling_origin="midpoint"), "grid": {"step": gl_steps}})
 print(json.dumps({"scene": os.path.abspath(spec), "reference": {"tolerance": 1e-6},
                   "repetitions": int(repetitions), "threads": 0, "variants": variants}, indent=2))
 PY
