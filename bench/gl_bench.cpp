@@ -6,7 +6,7 @@
 // triangles, or uploads the splats), draws and reads the image back. The *Frame benchmarks take
 // the frame's size and whether its programs are built again every frame (as before they were
 // kept in the context) or kept. GlRaycastMriTop times the ray caster on the MRI head from the top
-// (examples/specs/mri_head_top.json) at steps 0.5, 2 and 8, with and without early termination
+// (examples/specs/mri_head_top.json) at steps 0.5, 0.6, 0.7, 2 and 8, with and without early termination
 // and empty-space skipping, and counts every thread's CPU time per frame (process_cpu_s).
 #include <benchmark/benchmark.h>
 
@@ -184,7 +184,7 @@ BENCHMARK(GlVolumeTextureFrame)->ArgsProduct({{128, 512}, {0, 1}})->ArgNames({"s
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK(GlCoherentProjectionFrame)->ArgsProduct({{128}, {0, 1}})->ArgNames({"size", "rebuild"})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
-BENCHMARK(GlRaycastMriTop)->ArgsProduct({{500, 2000, 8000}, {0, 1}, {1, 0}})
+BENCHMARK(GlRaycastMriTop)->ArgsProduct({{500, 600, 700, 2000, 8000}, {0, 1}, {1, 0}})
     ->ArgNames({"step_milli", "early", "skipping"})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(SoftwareRaycast)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);

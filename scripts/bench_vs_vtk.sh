@@ -8,8 +8,10 @@
 # at or under VTK GPU's error over VTK GPU's time (<= 0.5 is the target). The GL ray caster runs at
 # each of GL_STEPS with empty-space skipping off and on, under the midpoint rule, and with early termination at 1 - 1/255
 # (VTK GPU's threshold; the image then stays within 1/255 per channel of the full composite).
+# The GL steps default to 0.5, 0.6, 0.7 and 0.75: on the MRI head from the top the fastest setting
+# within VTK GPU's error is one of the larger ones (docs/speed.md).
 # Usage: scripts/bench_vs_vtk.sh [BUILD_DIR] [REPETITIONS]
-#   (environment STEPS, default 1,0.5,0.25,0.2,0.125; GL_STEPS, default 0.5,0.75; SPECS, default the three)
+#   (environment STEPS, default 1,0.5,0.25,0.2,0.125; GL_STEPS, default 0.5,0.6,0.7,0.75; SPECS, default the three)
 # Beside the spec's own algorithm at STEPS, the same under sampling_origin midpoint (ray casting),
 # and raycast_cellface with the pre-integration table and with the exact rule it stands in for (data
 # interpolation).
@@ -18,7 +20,7 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 repetitions=${2:-3}
 steps=${STEPS:-1,0.5,0.25,0.2,0.125}
-gl_steps=${GL_STEPS:-0.5,0.75}
+gl_steps=${GL_STEPS:-0.5,0.6,0.7,0.75}
 specs=${SPECS:-examples/specs/stent_bench.json examples/specs/mri_head_top.json examples/specs/imide_raycast.json}
 have_gl=0
 # (grep reads the whole schema: with -q it could stop early and fail the pipe under pipefail)
