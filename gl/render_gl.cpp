@@ -15,6 +15,7 @@
 #include "gl/raycaster.h"
 #include "gl/splatting.h"
 #include "gl/texture_slicing.h"
+#include "gl/volume_residency.h"
 
 namespace dvr {
 
@@ -104,6 +105,7 @@ Frame render_gl(const RenderSpec &spec, const Volume &volume) {
     // The default framebuffer is never drawn into (every renderer has its own framebuffer object).
     auto context = gl::GlContext::create(spec.backend.context, std::min(spec.view.width, 1024),
                                          std::min(spec.view.height, 1024), spec.backend.gallium_driver);
+    context->volumes().set_enabled(false);  // one rendering: nothing to keep the volume for
     return render_in_context(spec, volume, *context);
 }
 

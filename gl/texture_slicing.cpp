@@ -194,7 +194,8 @@ void render_texture_slicing(const RenderSpec &spec, const Volume &volume, Frame 
     const bool skipping =
         spec.backend.empty_space_skipping && glm::all(glm::greaterThan(volume.cell_dims(), glm::ivec3(0)));
     // A volume small enough is kept in the context with its texture and grid (gl/volume_residency.h).
-    VolumeResidency *kept = VolumeResidency::keeps(volume) ? &current_volume_residency() : nullptr;
+    VolumeResidency *kept = &current_volume_residency();
+    if (!kept->keeps(volume)) kept = nullptr;
     if (kept) kept->use(volume);
     std::optional<OccupiedSliceBounds> occupied;
     if (skipping) {

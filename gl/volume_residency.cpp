@@ -36,7 +36,7 @@ void evict_oldest(std::vector<Entry> &entries, std::size_t capacity) {
 }  // namespace
 
 void VolumeResidency::use(const Volume &volume) {
-    if (!keeps(volume)) throw std::logic_error("VolumeResidency: the volume is too large to keep");
+    if (!keeps(volume)) throw std::logic_error("VolumeResidency: asked to keep a volume it does not keep");
     const Volume &v = volume_;
     if (have_volume_ && volume.dims == v.dims && same_bits(volume.spacing, v.spacing) &&
         same_bits(volume.origin, v.origin) && volume.values.size() == v.values.size() &&

@@ -27,9 +27,13 @@ class VolumeResidency {
     // Textures and occupancy grids kept at most for the kept volume (the least recently used goes).
     static constexpr std::size_t kCapacity = 4;
 
-    // Whether a volume of `values` values, or `volume`, is small enough to be kept.
-    static bool keeps(std::size_t values) { return values <= kMaxKeptBytes / sizeof(float); }
-    static bool keeps(const Volume &volume) { return keeps(volume.values.size()); }
+    // Whether a volume of `values` values is small enough to be kept.
+    static bool small_enough(std::size_t values) { return values <= kMaxKeptBytes / sizeof(float); }
+    // Whether this context keeps `volume`: small enough, and keeping not turned off.
+    bool keeps(const Volume &volume) const { return enabled_ && small_enough(volume.values.size()); }
+    // Off for a context made for one rendering (render_gl without a context): a copy kept for no
+    // later frame would only cost its memory and the time to make it.
+    void set_enabled(bool enabled) { enabled_ = enabled; }
 
     // Makes `volume` the kept one, for the calls below: a grid or any value unequal (in bits) to the
     // kept copy's drops every texture and grid and keeps a copy of this one. Requires keeps(volume).
@@ -72,6 +76,7 @@ class VolumeResidency {
         Occupancy occupancy;
         std::uint64_t last_use = 0;
     };
+    bool enabled_ = true;
     bool have_volume_ = false;
     Volume volume_;  // the copy the textures and grids derive from
     std::vector<TextureEntry> textures_;

@@ -137,12 +137,15 @@ INSTANTIATE_TEST_SUITE_P(Gl, GlVolumeResidency,
                          [](const auto &info) { return info.param.name; });
 
 TEST(GlVolumeResidencyLimits, KeepsOnlyVolumesUnderItsBound) {
-    EXPECT_TRUE(VolumeResidency::keeps(small_volume()));
     // 256 MiB of float values: the MRI head (7.1 M values) is kept, a 512^3 volume is not.
-    EXPECT_TRUE(VolumeResidency::keeps(std::size_t(181) * 217 * 181));
-    EXPECT_TRUE(VolumeResidency::keeps(VolumeResidency::kMaxKeptBytes / sizeof(float)));
-    EXPECT_FALSE(VolumeResidency::keeps(VolumeResidency::kMaxKeptBytes / sizeof(float) + 1));
-    EXPECT_FALSE(VolumeResidency::keeps(std::size_t(512) * 512 * 512));
+    EXPECT_TRUE(VolumeResidency::small_enough(std::size_t(181) * 217 * 181));
+    EXPECT_TRUE(VolumeResidency::small_enough(VolumeResidency::kMaxKeptBytes / sizeof(float)));
+    EXPECT_FALSE(VolumeResidency::small_enough(VolumeResidency::kMaxKeptBytes / sizeof(float) + 1));
+    EXPECT_FALSE(VolumeResidency::small_enough(std::size_t(512) * 512 * 512));
+    VolumeResidency residency;
+    EXPECT_TRUE(residency.keeps(small_volume()));
+    residency.set_enabled(false);
+    EXPECT_FALSE(residency.keeps(small_volume()));
 }
 
 }  // namespace
