@@ -190,7 +190,11 @@ class VolumeScanConversion {
     }
 
     void load_corners(const glm::ivec3 &c, float (&v)[8]) const {
-        for (int n = 0; n < 8; ++n) v[n] = volume_.at(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
+        // One index, then the corners' strides (volume_.at of each corner, without its index sums).
+        const float *p = volume_.values.data() + volume_.index(c.x, c.y, c.z);
+        const std::size_t row = std::size_t(volume_.dims.x), plane = row * std::size_t(volume_.dims.y);
+        v[0] = p[0], v[1] = p[1], v[2] = p[row], v[3] = p[row + 1];
+        v[4] = p[plane], v[5] = p[plane + 1], v[6] = p[plane + row], v[7] = p[plane + row + 1];
     }
 
     // Screen positions and view depths of cell c's corners (corner n at c + (n & 1, n >> 1 & 1, n >> 2)).
@@ -751,18 +755,23 @@ class VolumeScanConversion {
     // cell whose projected corners are s: its spans clipped to that one pixel.
     bool covers_centre(const ProjectedPolygon &poly, const std::array<glm::dvec3, kCellCorners> &s,
                        const glm::dvec2 &offset, int x, int y) const {
-        thread_local std::vector<glm::dvec2> points;
-        points.resize(poly.vertices.size());
-        for (std::size_t k = 0; k < points.size(); ++k) {
-            const int id = poly.vertices[k];
-            points[k] = id < kCellCorners ? glm::dvec2(s[id].x, s[id].y) : template_.crossings[id - kCellCorners] + offset;
-        }
+        auto vertex = [&](int id) {
+            return id < kCellCorners ? glm::dvec2(s[id].x, s[id].y) : template_.crossings[id - kCellCorners] + offset;
+        };
         const PixelRect pixel{x, y, x + 1, y + 1};
-        CentreCoverage covered;
-        if (scan_.covered_centres(points.data(), points.size(), pixel, covered)) return covered.bits != 0;
+        const std::size_t n = poly.vertices.size();
+        if (n <= ScanConverter::kMaxDirectVertices) {
+            glm::dvec2 points[ScanConverter::kMaxDirectVertices];
+            for (std::size_t k = 0; k < n; ++k) points[k] = vertex(poly.vertices[k]);
+            CentreCoverage covered;
+            if (scan_.covered_centres(points, n, pixel, covered)) return covered.bits != 0;
+        }
+        thread_local std::vector<glm::dvec2> polygon;
         thread_local std::vector<Span> spans;
+        polygon.clear();
+        for (int id : poly.vertices) polygon.push_back(vertex(id));
         spans.clear();
-        scan_.spans(points, pixel, spans);
+        scan_.spans(polygon, pixel, spans);
         return !spans.empty();
     }
 
