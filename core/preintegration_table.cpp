@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace dvr {
@@ -47,6 +48,21 @@ double second_moment_weight(double d, double e) {
         return d * (1.0 / 3.0 - d * (0.25 - d * (0.1 - d * (1.0 / 36.0 - d * (1.0 / 168.0 - d * (1.0 / 960.0))))));
     return (2.0 - e * (2.0 + d * (2.0 + d))) / (d * d);
 }
+
+// Four floats in one register (GCC's and Clang's vector extension), for the float path.
+using Float4 = float __attribute__((vector_size(16)));
+inline Float4 load4(const float *p) {
+    Float4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+// The series' coefficients of (-D)^j, j = 0..7, for alpha / D, w1 / D and w2 / D in lanes 0, 1, 2:
+// 1 / (j + 1)!, 1 / (j! (j + 2)) and 1 / (j! (j + 3)).
+constexpr Float4 kSeries[8] = {
+    {1.0f, 1.0f / 2.0f, 1.0f / 3.0f, 0.0f},          {1.0f / 2.0f, 1.0f / 3.0f, 1.0f / 4.0f, 0.0f},
+    {1.0f / 6.0f, 1.0f / 8.0f, 1.0f / 10.0f, 0.0f},  {1.0f / 24.0f, 1.0f / 30.0f, 1.0f / 36.0f, 0.0f},
+    {1.0f / 120.0f, 1.0f / 144.0f, 1.0f / 168.0f, 0.0f}, {1.0f / 720.0f, 1.0f / 840.0f, 1.0f / 960.0f, 0.0f},
+    {1.0f / 5040.0f, 1.0f / 5760.0f, 1.0f / 6480.0f, 0.0f}, {1.0f / 40320.0f, 1.0f / 45360.0f, 1.0f / 50400.0f, 0.0f}};
 
 }  // namespace
 
@@ -147,6 +163,26 @@ PreintegrationTable::PreintegrationTable(const TransferFunction &tf, double lo, 
         const double a = std::max(lo, p >= 0 ? scalars[p] : lo), b = std::min(hi, p + 1 < points ? scalars[p + 1] : hi);
         piece_gap_.push_back(gap_of(a < b ? 0.5 * (a + b) : std::clamp(a, lo, hi)));
     }
+    // The float path's per-piece constants.
+    inverse_unit_ = float(1.0 / tf.opacity_unit_length());
+    for (double x : scalars) scalars_f_.push_back(float(x));
+    for (int p = -1; p < points; ++p) {
+        FloatPiece fp;
+        const std::vector<ControlPoint> &cps = tf.points();
+        if (p >= 0 && p + 1 < points && scalars[p + 1] > scalars[p]) {
+            fp.scalar = float(scalars[p]);
+            fp.opacity = float(cps[p].opacity);
+            fp.slope = float((cps[p + 1].opacity - cps[p].opacity) / (scalars[p + 1] - scalars[p]));
+        } else if (points > 0) {  // constant below the first point and from the last
+            fp.opacity = float(p < 0 ? cps.front().opacity : cps[std::min(p, points - 1)].opacity);
+        }
+        const int g = piece_gap_[size_t(p + 1)];
+        fp.gap_start = float(breaks_[g]);
+        fp.gap_scale = float(scale_[g]);
+        fp.gap_parts = float((breaks_[g + 1] - breaks_[g]) * scale_[g]);
+        fp.first_node = float(first_node_[g]);
+        float_pieces_.push_back(fp);
+    }
     const int n = size_;
     const double unit = tf.opacity_unit_length();
     auto node = [&](int k) { return node_scalars[k]; };
@@ -228,6 +264,14 @@ PreintegrationTable::PreintegrationTable(const TransferFunction &tf, double lo, 
             entries_[size_t(j) * n + i] = quadratic(m0, m0 - m1, m0 - 2.0 * m1 + m2);
         }
     }
+    // The float path's copy: each entry's a, b and c padded to four floats, for 4-wide arithmetic.
+    float_entries_.assign(entries_.size() * 12, 0.0f);
+    for (size_t k = 0; k < entries_.size(); ++k)
+        for (int ch = 0; ch < 3; ++ch) {
+            float_entries_[12 * k + ch] = entries_[k].a[ch];
+            float_entries_[12 * k + 4 + ch] = entries_[k].b[ch];
+            float_entries_[12 * k + 8 + ch] = entries_[k].c[ch];
+        }
 }
 
 int PreintegrationTable::gap_of(double f) const {
@@ -261,6 +305,105 @@ glm::dvec4 PreintegrationTable::piece_segment(double f_front, double f_back, dou
     const glm::dvec3 a(a0 + wx * (a1 - a0)), b(b0 + wx * (b1 - b0)), q(q0 + wx * (q1 - q0));
     const glm::dvec3 c = glm::clamp(a * alpha + b * w1 + q * w2, 0.0, alpha);
     return glm::dvec4(c, alpha);
+}
+
+[[gnu::always_inline]] inline glm::vec4 PreintegrationTable::piece_segment_float(float f_front, float f_back, float length, int piece) const {
+    const FloatPiece &fp = float_pieces_[size_t(piece + 1)];
+    const float o0 = fp.opacity + fp.slope * (f_front - fp.scalar), o1 = fp.opacity + fp.slope * (f_back - fp.scalar);
+    // The mean of -ln(1 - o) over [o0, o1], as mean_log_transparency: -ln(1 - m) plus the series in
+    // r = half-width / (1 - m), here to r^6 (for r < 1/8 the omitted terms are below 3e-8 of the
+    // mean, which is at least the half-width).
+    const float m = 0.5f * (o0 + o1), transparency = 1.0f - m;
+    const float r = 0.5f * std::abs(o1 - o0) / transparency;
+    if (!(r < 0.125f) || !(std::max(o0, o1) < 1.0f))
+        return glm::vec4(piece_segment(f_front, f_back, length, piece));
+    // -ln(1 - m) as log2(1 - m) ln 2: the rounding of 1 - m (3e-8 absolute) moves it by at most
+    // 6e-8 / (1 - m) absolute, so D by L / unit times that, a change of alpha below 1e-7 per unit
+    // length for m < 1/2 (a series for small m would be exact relative to m, at the price of a
+    // branch the data cannot predict).
+    const float log_transparency = -0.69314718f * std::log2(transparency);
+    const float r2 = r * r;
+    const float mean = log_transparency + r2 * (1.0f / 6.0f + r2 * (1.0f / 20.0f + r2 * (1.0f / 42.0f)));
+    const float d = length * mean * inverse_unit_;
+    if (!(d > 0.0f)) return glm::vec4(0.0f);
+    // W = (alpha, w1, w2): alpha = 1 - e^-D and the weights w_k = D sum_j (-D)^j / (j! (j + k + 1)),
+    // k = 1, 2, by these series below D = 1/2, the three in the lanes of one 4-wide polynomial in
+    // Estrin's scheme (pairs of terms, then powers of D^2: a third of Horner's chain of dependent
+    // operations; the first omitted term, j = 8, is below 1e-8 of each sum there), else from e^-D, where the
+    // closed forms' cancellation costs at most 1e-6 of w2.
+    Float4 w;
+    if (d < 0.5f) {
+        const Float4 dv = {d, d, d, d}, d2 = dv * dv, d4 = d2 * d2;
+        const Float4 p01 = kSeries[0] - kSeries[1] * dv, p23 = kSeries[2] - kSeries[3] * dv;
+        const Float4 p45 = kSeries[4] - kSeries[5] * dv, p67 = kSeries[6] - kSeries[7] * dv;
+        w = dv * ((p01 + d2 * p23) + d4 * (p45 + d2 * p67));
+    } else if (d < std::numeric_limits<float>::infinity()) {
+        const float e = std::exp2(-1.44269504f * d);
+        w = Float4{1.0f - e, (1.0f - e * (1.0f + d)) / d, (2.0f - e * (2.0f + d * (2.0f + d))) / (d * d), 0.0f};
+    } else {
+        w = Float4{1.0f, 0.0f, 0.0f, 0.0f};
+    }
+    // The bilinear lookup, as piece_segment's, in float (a grid coordinate below 2^10 keeps its
+    // fraction to 6e-5, whose weight moves the colour by that fraction of a grid interval's change),
+    // 4-wide over (r, g, b, -).
+    auto coordinate = [&](float f) {
+        const float u = (f - fp.gap_start) * fp.gap_scale;
+        return fp.first_node + (u > 0.0f ? std::min(u, fp.gap_parts) : 0.0f);  // NaN to the gap's start
+    };
+    const float x = coordinate(f_front), y = coordinate(f_back);
+    const int i = std::min(int(x), size_ - 2), j = std::min(int(y), size_ - 2);
+    const float wx = x - float(i), wy = y - float(j);
+    const Float4 wa = {w[0], w[0], w[0], w[0]}, wb = {w[1], w[1], w[1], w[1]}, wc = {w[2], w[2], w[2], w[2]};
+    auto colour = [&](int front, int back) {
+        const float *e = &float_entries_[(size_t(front) * size_t(size_) + size_t(back)) * 12];
+        return load4(e) * wa + load4(e + 4) * wb + load4(e + 8) * wc;
+    };
+    const Float4 c00 = colour(i, j), c01 = colour(i, j + 1), c10 = colour(i + 1, j), c11 = colour(i + 1, j + 1);
+    const Float4 c0 = c00 + wy * (c01 - c00), c1 = c10 + wy * (c11 - c10), c = c0 + wx * (c1 - c0);
+    const float alpha = w[0];
+    return glm::vec4(std::clamp(c[0], 0.0f, alpha), std::clamp(c[1], 0.0f, alpha), std::clamp(c[2], 0.0f, alpha), alpha);
+}
+
+int PreintegrationTable::piece_of_float(float f) const {
+    // A count without branches over the few points of a typical transfer function.
+    if (scalars_f_.size() <= 16) {
+        int count = 0;
+        for (float x : scalars_f_) count += x <= f ? 1 : 0;
+        return count - 1;
+    }
+    return int(std::upper_bound(scalars_f_.begin(), scalars_f_.end(), f) - scalars_f_.begin()) - 1;
+}
+
+glm::vec4 PreintegrationTable::segment_float(float f_front, float f_back, float length, int piece) const {
+    if (!(length > 0.0f)) return glm::vec4(0.0f);
+    if (piece != TransferFunction::kNoPiece) return piece_segment_float(f_front, f_back, length, piece);
+    const int first = piece_of_float(f_front), last = piece_of_float(f_back);
+    if (first == last) return piece_segment_float(f_front, f_back, length, first);
+    // As segment(): one part per piece, composited front to back, each part's length in
+    // proportion to its scalar range.
+    const float per_scalar = length / std::abs(f_back - f_front);
+    glm::vec4 sum(0.0f);
+    auto add = [&](float a, float b, int p) {
+        const glm::vec4 part = piece_segment_float(a, b, std::abs(b - a) * per_scalar, p);
+        sum += (1.0f - sum.a) * part;
+    };
+    float x = f_front;
+    if (f_back > f_front) {
+        for (int p = first; p < last; ++p) {
+            const float end = scalars_f_[size_t(p + 1)];
+            if (end > x) add(x, end, p);
+            x = std::max(x, end);
+        }
+        if (f_back > x) add(x, f_back, last);
+    } else {
+        for (int p = first; p > last; --p) {
+            const float end = scalars_f_[size_t(p)];
+            if (end < x) add(x, end, p);
+            x = std::min(x, end);
+        }
+        if (f_back < x) add(x, f_back, last);
+    }
+    return sum;
 }
 
 glm::dvec4 PreintegrationTable::segment(double f_front, double f_back, double length, int piece) const {

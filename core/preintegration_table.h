@@ -66,19 +66,43 @@ class PreintegrationTable {
     glm::dvec4 segment(double f_front, double f_back, double length,
                        int piece = TransferFunction::kNoPiece) const;
 
+    // segment() in float, the fast path of `preintegration_arithmetic: float32`: per piece, the
+    // piece's opacity line, its extinction's mean (one log2, none for a small opacity) and the
+    // weights of the quadratic (by their series below an optical depth of 1/2, else from one exp2)
+    // in float, and the bilinear lookup in float; a segment crossing control points cut at them as
+    // segment() cuts it. A part whose opacity changes across it by more than a quarter of its
+    // transparency (where the mean's series does not hold) or reaches 1 takes the double path.
+    glm::vec4 segment_float(float f_front, float f_back, float length,
+                            int piece = TransferFunction::kNoPiece) const;
+
   private:
     struct Entry {
         glm::vec3 a, b, c;  // colour c(u) ~ a + b u + c u^2, u the fraction of the optical depth from the front
     };
     const Entry &entry(int front, int back) const { return entries_[size_t(front) * size_ + back]; }
 
-    // segment() for a segment inside one piece.
+    // segment() and segment_float() for a segment inside one piece.
     glm::dvec4 piece_segment(double f_front, double f_back, double length, int piece) const;
+    glm::vec4 piece_segment_float(float f_front, float f_back, float length, int piece) const;
+    // The piece holding f as ExtinctionIntegral::piece_of, over the control points' scalars in float.
+    int piece_of_float(float f) const;
     // The gap (between breakpoints) holding f, and the grid coordinate of f in gap g (clamped to it).
     int gap_of(double f) const;
     double coordinate(double f, int g) const;
 
+    // What piece_segment_float needs of one transfer-function piece, at p + 1: its opacity line
+    // o(f) = opacity + slope (f - scalar), and its gap's start, nodes per scalar unit, parts and
+    // first node.
+    struct FloatPiece {
+        float scalar = 0.0f, opacity = 0.0f, slope = 0.0f;
+        float gap_start = 0.0f, gap_scale = 0.0f, gap_parts = 0.0f, first_node = 0.0f;
+    };
+
     ExtinctionIntegral extinction_;
+    std::vector<FloatPiece> float_pieces_;
+    std::vector<float> scalars_f_;
+    std::vector<float> float_entries_;  // entries_ for the float path: a, b, c, each padded to 4 floats
+    float inverse_unit_ = 1.0f;
     std::vector<double> breaks_, scale_;  // the grid's breakpoints; nodes per scalar unit in each gap
     std::vector<int> first_node_;         // each gap's first node
     std::vector<int> piece_gap_;          // the gap of each transfer-function piece p, at p + 1

@@ -40,6 +40,7 @@ constexpr const char *kPolygonalizationNames[] = {"quad", "tri_diag_02", "tri_di
 constexpr const char *kFillRuleNames[] = {"top_left", "exact"};
 constexpr const char *kAccumulatorNames[] = {"float32", "float64"};
 constexpr const char *kFootprintNames[] = {"table", "exact"};
+constexpr const char *kPreintegrationArithmeticNames[] = {"float64", "float32"};
 constexpr const char *kSplatOrderNames[] = {"voxel", "sheet"};
 constexpr const char *kBackendNames[] = {"software", "gl"};
 constexpr const char *kGlContextNames[] = {"egl", "osmesa"};
@@ -62,6 +63,7 @@ Names names_of(Polygonalization) { return kPolygonalizationNames; }
 Names names_of(FillRule) { return kFillRuleNames; }
 Names names_of(Accumulator) { return kAccumulatorNames; }
 Names names_of(Footprint) { return kFootprintNames; }
+Names names_of(PreintegrationArithmetic) { return kPreintegrationArithmeticNames; }
 Names names_of(SplatOrder) { return kSplatOrderNames; }
 Names names_of(BackendName) { return kBackendNames; }
 Names names_of(GlContext) { return kGlContextNames; }
@@ -96,6 +98,7 @@ const char *to_string(Polygonalization v) { return name_of(v); }
 const char *to_string(FillRule v) { return name_of(v); }
 const char *to_string(Accumulator v) { return name_of(v); }
 const char *to_string(Footprint v) { return name_of(v); }
+const char *to_string(PreintegrationArithmetic v) { return name_of(v); }
 const char *to_string(SplatOrder v) { return name_of(v); }
 const char *to_string(BackendName v) { return name_of(v); }
 const char *to_string(GlContext v) { return name_of(v); }
@@ -132,6 +135,7 @@ DVR_INSTANTIATE_ENUM(Polygonalization)
 DVR_INSTANTIATE_ENUM(FillRule)
 DVR_INSTANTIATE_ENUM(Accumulator)
 DVR_INSTANTIATE_ENUM(Footprint)
+DVR_INSTANTIATE_ENUM(PreintegrationArithmetic)
 DVR_INSTANTIATE_ENUM(SplatOrder)
 DVR_INSTANTIATE_ENUM(BackendName)
 DVR_INSTANTIATE_ENUM(GlContext)
@@ -318,6 +322,7 @@ AlgorithmSpec parse_algorithm(const KeyReader &top, PresetContext &preset) {
     a.footprint = enum_key<Footprint>(r, d, "footprint");
     a.footprint_table_size = static_cast<int>(integer_key(r, d, "footprint_table_size"));
     a.preintegration_table_size = static_cast<int>(integer_key(r, d, "preintegration_table_size"));
+    a.preintegration_arithmetic = enum_key<PreintegrationArithmetic>(r, d, "preintegration_arithmetic");
     a.splat_order = enum_key<SplatOrder>(r, d, "splat_order");
     a.intermediate_image = r.boolean("intermediate_image", d.member("intermediate_image").default_value.get<bool>());
     a.accumulator = read_enum(r, "accumulator", n.accumulator);
@@ -839,6 +844,7 @@ json algorithm_json(const AlgorithmSpec &a) {
                 {"footprint", to_string(a.footprint)},
                 {"footprint_table_size", a.footprint_table_size},
                 {"preintegration_table_size", a.preintegration_table_size},
+                {"preintegration_arithmetic", to_string(a.preintegration_arithmetic)},
                 {"splat_order", to_string(a.splat_order)},
                 {"intermediate_image", a.intermediate_image},
                 {"accumulator", to_string(a.accumulator)},

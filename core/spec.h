@@ -62,6 +62,7 @@ enum class Polygonalization { quad, tri_diag_02, tri_diag_13, coherent, hardware
 enum class FillRule { top_left, exact };
 enum class Accumulator { float32, float64 };
 enum class Footprint { table, exact };
+enum class PreintegrationArithmetic { float64, float32 };
 enum class SplatOrder { voxel, sheet };
 
 const char *to_string(Preset);
@@ -76,6 +77,7 @@ const char *to_string(Polygonalization);
 const char *to_string(FillRule);
 const char *to_string(Accumulator);
 const char *to_string(Footprint);
+const char *to_string(PreintegrationArithmetic);
 const char *to_string(SplatOrder);
 
 struct AlgorithmSpec {
@@ -95,6 +97,8 @@ struct AlgorithmSpec {
     Footprint footprint = Footprint::table;
     int footprint_table_size = 256;  // radial samples of the footprint table
     int preintegration_table_size = 256;  // nodes per axis of the pre-integration table
+    // The arithmetic of a segment under the pre-integration table: double, or the float fast path.
+    PreintegrationArithmetic preintegration_arithmetic = PreintegrationArithmetic::float64;
     SplatOrder splat_order = SplatOrder::voxel;
     bool intermediate_image = false;  // shear-warp: render to the sheared intermediate image, then warp
     Accumulator accumulator = Accumulator::float32;

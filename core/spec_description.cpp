@@ -354,6 +354,15 @@ KeyDescription algorithm_description() {
                                               NumberRange::between(8, 1024)),
                                    Preset::raycast_cellface),
                        "algorithm.cell_face_rule", {"preintegrated_table"}, "`cell_face_rule: preintegrated_table`"),
+        used_only_when(only_preset(choice<PreintegrationArithmetic>(
+                                       "preintegration_arithmetic", defaults.preintegration_arithmetic,
+                                       "raycast_cellface: the arithmetic of a segment under the "
+                                       "pre-integration table: `float64` (double), or `float32`, a "
+                                       "fast path with the optical depth, its weights and the lookup in "
+                                       "float (within 3e-6 per channel of `float64` on a segment for the "
+                                       "bundled transfer functions)."),
+                                   Preset::raycast_cellface),
+                       "algorithm.cell_face_rule", {"preintegrated_table"}, "`cell_face_rule: preintegrated_table`"),
         only_preset(choice<SplatOrder>("splat_order", defaults.splat_order,
                                        "Splatting: each `voxel` composited in depth order, or a `sheet` buffer "
                                        "per grid plane (Westover)."),

@@ -17,8 +17,17 @@ namespace dvr {
 // colour C = rgb * alpha.
 struct Step {
     double t = 0.0, t_front = 0.0, t_back = 0.0;
-    glm::vec4 sample{0.0f};  // (r, g, b, alpha), not premultiplied
+    glm::vec4 sample{0.0f};  // (r, g, b, alpha), not premultiplied; see sample_from_color
     glm::dvec4 color{0.0};   // associated
+    // The sample is color / alpha (0 where alpha is 0), made only for an observer: a segment's
+    // three divisions are then not paid per fragment when nothing looks at them.
+    bool sample_from_color = false;
+
+    glm::vec4 observed_sample() const {
+        if (!sample_from_color) return sample;
+        const glm::dvec3 rgb = color.a > 0.0 ? glm::dvec3(color) / color.a : glm::dvec3(0.0);
+        return glm::vec4(glm::vec3(rgb), float(color.a));
+    }
 };
 
 template <typename Acc>
@@ -57,7 +66,7 @@ struct Compositor {
             e.t_back = step.t_back;
             e.t_entry = px.t_entry;
             e.cells_entered = px.cells_entered;
-            e.sample = step.sample;
+            e.sample = step.observed_sample();
             e.absolute = glm::vec4(color);
             e.accumulated_before = glm::vec4(before);
             observer->on_step(e);

@@ -61,15 +61,14 @@ inline Step interval_sample_step(double t, double t_front, double t_back, const 
 }
 
 // The step of one ray segment [t_front, t_back] with associated colour c; its position is the back
-// point, its sample the colour c / alpha (0 where alpha is 0) and alpha.
+// point, its sample the colour c / alpha (0 where alpha is 0) and alpha, made when observed.
 inline Step segment_step(double t_front, double t_back, const glm::dvec4 &c) {
     Step step;
     step.t = t_back;
     step.t_front = t_front;
     step.t_back = t_back;
-    glm::dvec3 rgb = c.a > 0.0 ? glm::dvec3(c) / c.a : glm::dvec3(0.0);
-    step.sample = glm::vec4(glm::vec3(rgb), float(c.a));
     step.color = c;
+    step.sample_from_color = true;
     return step;
 }
 
@@ -148,7 +147,8 @@ class CellFaceSampling {
     // `table`: the pre-integration table of rule preintegrated_table (data interpolation), else null.
     CellFaceSampling(const Classifier &classifier, const AlgorithmSpec &algorithm,
                      const PreintegrationTable *table = nullptr)
-        : classifier_(classifier), rule_(algorithm.cell_face_rule), table_(table) {}
+        : classifier_(classifier), rule_(algorithm.cell_face_rule), table_(table),
+          float_table_(algorithm.preintegration_arithmetic == PreintegrationArithmetic::float32) {}
 
     static std::string to_string() { return "cell_face"; }
 
@@ -162,6 +162,11 @@ class CellFaceSampling {
             // range, so the cell's transfer-function piece (f.tf_piece) holds for both.
             const float f0 = trilinear(f.corners->values, glm::vec3(fb.local_front));
             const float f1 = trilinear(f.corners->values, glm::vec3(fb.local_back));
+            if (float_table_) {
+                const glm::vec4 c = table_->segment_float(f0, f1, float(length), f.tf_piece);
+                emit(segment_step(fb.t_front, fb.t_back, glm::dvec4(c)));
+                return;
+            }
             emit(segment_step(fb.t_front, fb.t_back, table_->segment(f0, f1, length, f.tf_piece)));
             return;
         }
@@ -184,6 +189,7 @@ class CellFaceSampling {
     const Classifier &classifier_;
     CellFaceRule rule_;
     const PreintegrationTable *table_;
+    bool float_table_;  // preintegration_arithmetic float32: the table's float path
 };
 
 // Object-aligned slices (shear-warp, docs/rendering-model.md (15)): samples where the ray crosses the grid planes

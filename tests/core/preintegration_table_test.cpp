@@ -151,5 +151,56 @@ TEST(PreintegrationTable, EmptyTransparentAndOpaqueSegments) {
     EXPECT_NEAR(s.b, 1.0, 1e-7);
 }
 
+// The largest differences of the float path (segment_float) from the double one (segment) on the
+// same segments (their ends and length rounded to float first, as the renderer passes them):
+// lengths up to a cell's diagonal, scalar changes up to `spread` of the range; every 4th segment
+// up to 40 cells long, for optical depths far beyond the series' range.
+Errors float_against_double(const TransferFunction &tf, double lo, double hi, double spread, int count = 40000) {
+    PreintegrationTable table(tf, lo, hi, 256);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Errors e;
+    for (int k = 0; k < count; ++k) {
+        const float f0 = float(lo + (hi - lo) * u(rng));
+        const float f1 = float(std::clamp(f0 + (2.0 * u(rng) - 1.0) * spread * (hi - lo), lo, hi));
+        const float length = float((k % 4 == 3 ? 40.0 : std::sqrt(3.0)) * u(rng));
+        const glm::dvec4 exact = table.segment(f0, f1, length);
+        const glm::vec4 fast = table.segment_float(f0, f1, length);
+        for (int c = 0; c < 3; ++c) e.colour = std::max(e.colour, std::abs(exact[c] - double(fast[c])));
+        e.alpha = std::max(e.alpha, std::abs(exact.a - double(fast.a)));
+    }
+    return e;
+}
+
+TEST(PreintegrationTable, FloatPathWithinItsBoundOfTheDoublePath) {
+    // The float path's errors: its opacity line, logarithm, series and lookup in float (a few
+    // ulps of float, 6e-8 each, on results below 1; the rounding of 1 - m moves the optical depth
+    // by up to 6e-8 L / unit, L up to 40 here) and the cancellation of its closed forms above an
+    // optical depth of 1/2 (up to 1e-6 of the weights). Measured: at most 1.2e-6 (harsh), 1.1e-6
+    // (MRI), 9.2e-7 (stent). Bound 3e-6 per channel, a tenth of the table's own error against the
+    // exact rule on the bundled transfer functions (MatchesTheExactRule...) and under 1 % of 0.1/255.
+    for (double spread : {1e-3, 0.05, 1.0}) {
+        for (const auto &[tf, hi] : {std::pair{stent_tf(), 3000.0}, std::pair{mri_tf(), 255.0}, std::pair{harsh_tf(), 1.0}}) {
+            Errors e = float_against_double(tf, 0.0, hi, spread);
+            EXPECT_LT(e.colour, 3e-6) << "range " << hi << ", spread " << spread;
+            EXPECT_LT(e.alpha, 3e-6) << "range " << hi << ", spread " << spread;
+        }
+    }
+}
+
+TEST(PreintegrationTable, FloatPathEmptyTransparentAndOpaqueSegments) {
+    const TransferFunction tf = harsh_tf();
+    PreintegrationTable table(tf, 0.0, 1.0, 64);
+    EXPECT_EQ(table.segment_float(0.4f, 0.6f, 0.0f), glm::vec4(0.0f));
+    EXPECT_EQ(table.segment_float(0.0f, 0.05f, 1.0f), glm::vec4(0.0f));  // opacity 0 below 0.1
+    TransferFunction opaque({{0.0, {0.5, 0.25, 1.0}, 1.0}}, 1.0);
+    PreintegrationTable full(opaque, 0.0, 1.0, 16);
+    const glm::vec4 s = full.segment_float(0.2f, 0.7f, 0.5f);
+    EXPECT_EQ(s.a, 1.0f);
+    EXPECT_NEAR(s.r, 0.5f, 1e-6f);
+    EXPECT_NEAR(s.g, 0.25f, 1e-6f);
+    EXPECT_NEAR(s.b, 1.0f, 1e-6f);
+}
+
 }  // namespace
 }  // namespace dvr

@@ -11,8 +11,10 @@
 namespace dvr {
 namespace {
 
-Frame render(RenderSpec spec, const Volume &volume, CellFaceRule rule, const ProjectOptions &options = {}) {
+Frame render(RenderSpec spec, const Volume &volume, CellFaceRule rule, const ProjectOptions &options = {},
+             PreintegrationArithmetic arithmetic = PreintegrationArithmetic::float64) {
     spec.algorithm.cell_face_rule = rule;
+    spec.algorithm.preintegration_arithmetic = arithmetic;
     return project_volume_scan_conversion(spec, volume, options);
 }
 
@@ -39,6 +41,35 @@ TEST(PreintegratedTable, ImagesWithinTheirBoundOfTheExactRule) {
     EXPECT_GT(worst, 0.0);  // the table was used: not the exact rule again
 }
 
+TEST(PreintegratedTable, FloatArithmeticWithinItsBoundOfTheDoubleAndTheExactRule) {
+    // preintegration_arithmetic float32: each segment within 3e-6 per channel of the double path
+    // (tests/core/preintegration_table_test.cpp); over a ray through at most 9 + 8 + 7 cells the
+    // differences add, each weighted by the transmittance before it: 24 * 3e-6 = 7.2e-5, plus the
+    // compositing's float rounding (24 steps of a few ulps of 1, 1e-5 in all). Bound 8.2e-5 against
+    // the double path; against the exact rule that plus the double path's 2.6e-4.
+    std::mt19937 rng(9);
+    Volume volume = test::random_volume({9, 8, 7}, {1, 1, 1}, {0, 0, 0}, 17);
+    double worst_double = 0.0, worst_exact = 0.0;
+    for (Projection projection : {Projection::orthographic, Projection::perspective})
+        for (int view = 0; view < 3; ++view) {
+            RenderSpec spec = test::base_spec(volume, Preset::raycast_cellface, projection,
+                                              18.0 * test::random_direction(rng), 40);
+            Frame exact = render(spec, volume, CellFaceRule::preintegrated);
+            Frame table = render(spec, volume, CellFaceRule::preintegrated_table);
+            Frame fast = render(spec, volume, CellFaceRule::preintegrated_table, {}, PreintegrationArithmetic::float32);
+            ASSERT_EQ(table.stats.fragments, fast.stats.fragments);
+            for (size_t n = 0; n < fast.image.pixels.size(); ++n)
+                for (int c = 0; c < 4; ++c) {
+                    const double f = fast.image.pixels[n][c];
+                    worst_double = std::max(worst_double, std::abs(f - double(table.image.pixels[n][c])));
+                    worst_exact = std::max(worst_exact, std::abs(f - double(exact.image.pixels[n][c])));
+                }
+        }
+    EXPECT_LT(worst_double, 8.2e-5);
+    EXPECT_LT(worst_exact, 2.6e-4 + 8.2e-5);
+    EXPECT_GT(worst_double, 0.0);  // the float path was taken
+}
+
 TEST(PreintegratedTable, SameBitsForAnyThreadCount) {
     std::mt19937 rng(78);
     Volume volume = test::random_volume({9, 8, 7}, {1, 1, 1}, {0, 0, 0}, 6);
@@ -50,11 +81,13 @@ TEST(PreintegratedTable, SameBitsForAnyThreadCount) {
     ProjectOptions two;  // 5-row bands, which split cells' projections at other rows
     two.threads = 2;
     two.band_rows = 5;
-    Frame a = render(spec, volume, CellFaceRule::preintegrated_table, one);
-    Frame b = render(spec, volume, CellFaceRule::preintegrated_table, two);
-    ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
-    for (size_t n = 0; n < a.image.pixels.size(); ++n)
-        for (int c = 0; c < 4; ++c) ASSERT_EQ(a.image.pixels[n][c], b.image.pixels[n][c]);
+    for (PreintegrationArithmetic arithmetic : {PreintegrationArithmetic::float64, PreintegrationArithmetic::float32}) {
+        Frame a = render(spec, volume, CellFaceRule::preintegrated_table, one, arithmetic);
+        Frame b = render(spec, volume, CellFaceRule::preintegrated_table, two, arithmetic);
+        ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
+        for (size_t n = 0; n < a.image.pixels.size(); ++n)
+            for (int c = 0; c < 4; ++c) ASSERT_EQ(a.image.pixels[n][c], b.image.pixels[n][c]) << to_string(arithmetic);
+    }
 }
 
 }  // namespace
