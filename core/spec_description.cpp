@@ -360,7 +360,9 @@ KeyDescription algorithm_description() {
                                        "pre-integration table: `float64` (double), or `float32`, a "
                                        "fast path with the optical depth, its weights and the lookup in "
                                        "float (within 3e-6 per channel of `float64` on a segment for the "
-                                       "bundled transfer functions)."),
+                                       "bundled transfer functions) and, under orthographic views, the "
+                                       "front and back points of a projected polygon's pixels stepped "
+                                       "from its first pixel's."),
                                    Preset::raycast_cellface),
                        "algorithm.cell_face_rule", {"preintegrated_table"}, "`cell_face_rule: preintegrated_table`"),
         only_preset(choice<SplatOrder>("splat_order", defaults.splat_order,

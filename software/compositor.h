@@ -50,12 +50,8 @@ struct Compositor {
     bool composite(PixelState<Acc> &px, int x, int y, const glm::ivec3 &cell, const Step &step) const {
         // A step's opacity is a probability, and "over" keeps the accumulated one in [0, 1] and
         // never lowers it (front-to-back order is what makes the early-termination test valid).
-        DVR_DCHECK_IN_RANGE(step.color.a, 0.0, 1.0);
         glm::vec<4, Acc> before = px.accumulated;
-        glm::vec<4, Acc> color(step.color);
-        px.accumulated = before + (Acc(1) - before.a) * color;
-        DVR_DCHECK_GE(px.accumulated.a, before.a);
-        DVR_DCHECK_LE(px.accumulated.a, Acc(1));
+        glm::vec<4, Acc> color = over(px, step.color);
         if (observer) {
             CompositeEvent e;
             e.x = x;
@@ -71,11 +67,35 @@ struct Compositor {
             e.accumulated_before = glm::vec4(before);
             observer->on_step(e);
         }
+        return !terminates(px);
+    }
+
+    // composite() of a step no observer looks at: the same sums, the same bits.
+    template <typename Acc>
+    bool composite_unobserved(PixelState<Acc> &px, const glm::dvec4 &c) const {
+        over(px, c);
+        return !terminates(px);
+    }
+
+  private:
+    // "over" of the associated colour c into the pixel; returns c in the accumulator's precision.
+    template <typename Acc>
+    static glm::vec<4, Acc> over(PixelState<Acc> &px, const glm::dvec4 &c) {
+        DVR_DCHECK_IN_RANGE(c.a, 0.0, 1.0);
+        const glm::vec<4, Acc> before = px.accumulated;
+        const glm::vec<4, Acc> color(c);
+        px.accumulated = before + (Acc(1) - before.a) * color;
+        DVR_DCHECK_GE(px.accumulated.a, before.a);
+        DVR_DCHECK_LE(px.accumulated.a, Acc(1));
+        return color;
+    }
+    template <typename Acc>
+    bool terminates(PixelState<Acc> &px) const {
         if (early_termination && px.accumulated.a >= Acc(*early_termination)) {
             px.terminated = true;
-            return false;
+            return true;
         }
-        return true;
+        return false;
     }
 };
 

@@ -151,6 +151,8 @@ class CellFaceSampling {
           float_table_(algorithm.preintegration_arithmetic == PreintegrationArithmetic::float32) {}
 
     static std::string to_string() { return "cell_face"; }
+    // Whether segments come from the table's float path (preintegration_arithmetic float32).
+    bool float_table() const { return table_ && float_table_; }
 
     template <typename Emit>
     void integrate(const Fragment &f, Emit &&emit) const {
@@ -158,21 +160,24 @@ class CellFaceSampling {
         double length = fb.t_back - fb.t_front;
         if (!(length > 0.0)) return;
         if (table_) {
-            // The scalar at the two ends in float, as the regular samples: within the cell's corner
-            // range, so the cell's transfer-function piece (f.tf_piece) holds for both.
-            const float f0 = trilinear(f.corners->values, glm::vec3(fb.local_front));
-            const float f1 = trilinear(f.corners->values, glm::vec3(fb.local_back));
-            if (float_table_) {
-                const glm::vec4 c = table_->segment_float(f0, f1, float(length), f.tf_piece);
-                emit(segment_step(fb.t_front, fb.t_back, glm::dvec4(c)));
-                return;
-            }
-            emit(segment_step(fb.t_front, fb.t_back, table_->segment(f0, f1, length, f.tf_piece)));
+            emit(segment_step(fb.t_front, fb.t_back, table_segment(*f.corners, fb, length, f.tf_piece)));
             return;
         }
         SegmentEnds ends = segment_ends(*f.corners, fb.local_front, fb.local_back);
         emit(segment_step(fb.t_front, fb.t_back, cell_face_segment(rule_, classifier_, ends, length)));
     }
+
+    // The associated RGBA of a segment of length > 0 under the pre-integration table (float_table()
+    // or not), as integrate() composites it; volume scan conversion calls it directly where no
+    // observer looks at the steps. The scalar at the two ends in float, as the regular samples:
+    // within the cell's corner range, so the cell's transfer-function piece (tf_piece) holds for both.
+    glm::dvec4 table_segment(const CellCorners &corners, const FrontBack &fb, double length, int tf_piece) const {
+        const float f0 = trilinear(corners.values, glm::vec3(fb.local_front));
+        const float f1 = trilinear(corners.values, glm::vec3(fb.local_back));
+        if (float_table_) return glm::dvec4(table_->segment_float(f0, f1, float(length), tf_piece));
+        return table_->segment(f0, f1, length, tf_piece);
+    }
+    bool has_table() const { return table_ != nullptr; }
 
     SegmentEnds segment_ends(const CellCorners &corners, const glm::dvec3 &front, const glm::dvec3 &back) const {
         SegmentEnds ends;

@@ -96,6 +96,11 @@ class VolumeScanConversion {
         compositor_.early_termination = spec.algorithm.early_termination;
         need_cells_ = options.observer && options.observer->needs_cells_entered();
         listed_ = grid_.orthographic() && !options.bin_orthographic;
+        if constexpr (std::is_same_v<Integrator, CellFaceSampling>) {
+            if (grid_.orthographic() && integrator.float_table()) make_point_steps();
+            // No observer: the table's segments go straight to the compositor.
+            direct_table_ = integrator.has_table() && !options.observer;
+        }
     }
 
     Frame render() {
@@ -149,6 +154,32 @@ class VolumeScanConversion {
     }
 
   private:
+    // The float path of the pre-integration table under an orthographic view: over a projected
+    // polygon the front and back points are affine in the pixel position, so each pixel's come from
+    // the polygon's first fragment's (exact) plus (x - x_first, y - y_first) times the change per
+    // pixel of t and of the local point on each face. That change is the same for every cell (one
+    // direction, one grid spacing): the ray origin moves by `shift` per pixel, t on a face of axis a
+    // by -shift_a / d_a, and the point's coordinate b by shift_b + dt d_b, over the spacing. Its rounding (about 1e-16 of the image plane's
+    // coordinates, 1e-14 world units per pixel) stays far below the float in which the segment is
+    // evaluated; the face's own coordinate stays exactly its side.
+    void make_point_steps() {
+        const glm::dvec3 origin = view_.image_plane_point(0.0, 0.0);
+        const glm::dvec3 shift_x = view_.image_plane_point(1.0, 0.0) - origin;
+        const glm::dvec3 shift_y = view_.image_plane_point(0.0, 1.0) - origin;
+        const glm::dvec3 d = view_.direction();
+        for (int face = 0; face < kCellFaces; ++face) {
+            const int a = face_axis(face);
+            PointStep &step = point_steps_[face];
+            step.dt_dx = d[a] != 0.0 ? -shift_x[a] / d[a] : 0.0;
+            step.dt_dy = d[a] != 0.0 ? -shift_y[a] / d[a] : 0.0;
+            for (int b = 0; b < 3; ++b) {
+                step.dlocal_dx[b] = b == a ? 0.0 : (shift_x[b] + step.dt_dx * d[b]) / volume_.spacing[b];
+                step.dlocal_dy[b] = b == a ? 0.0 : (shift_y[b] + step.dt_dy * d[b]) / volume_.spacing[b];
+            }
+        }
+        stepped_points_ = true;
+    }
+
     // Orthographic views: every cell's decomposition is the first cell's, translated.
     void make_template() {
         std::array<glm::dvec2, kCellCorners> corners;
@@ -596,13 +627,15 @@ class VolumeScanConversion {
                 // to bottom, as its spans give them (a cut orthographic cell is drawn as any other).
                 if (known->any == 0) return;
                 set_up();
-                for (std::size_t n = 0; n < template_.polygons.size(); ++n)
+                for (std::size_t n = 0; n < template_.polygons.size(); ++n) {
+                    PointAnchor anchor;
                     for (std::uint32_t bits = known->covered[n]; bits != 0; bits &= bits - 1) {
                         const int at = std::countr_zero(bits);
                         polygon_fragment(template_.polygons[n], known->x0 + at % known->columns,
                                          known->y0 + at / known->columns, c, box, corners, tf_piece, clip, ctx.rays,
-                                         ctx.pixels, ctx.stats);
+                                         ctx.pixels, ctx.stats, anchor);
                     }
+                }
                 return;
             }
         }
@@ -822,22 +855,59 @@ class VolumeScanConversion {
             scan_polygon(poly, vertex, c, box, corners, tf_piece, clip, rays, pixels, stats);
     }
 
+    // stepped_points_: a projected polygon's first fragment's front and back points (exact), from
+    // which its other fragments' step.
+    struct PointAnchor {
+        FrontBack points;
+        int x = 0, y = 0;
+        bool set = false;
+    };
+
     // The fragment of projected polygon `poly` at covered pixel (x, y): its front and back points,
-    // integrated and composited.
+    // integrated and composited. `anchor`: the polygon's, shared by the calls for its pixels.
     void polygon_fragment(const ProjectedPolygon &poly, int x, int y, const glm::ivec3 &c, const CellBox &box,
                           const CellCorners &corners, int tf_piece, const PixelRect &clip,
                           const std::vector<Ray> &rays, std::vector<PixelState<Acc>> &pixels,
-                          BandStats &stats) const {
+                          BandStats &stats, PointAnchor &anchor) const {
         const size_t at = size_t(y - clip.y0) * view_.width + x;
         PixelState<Acc> &px = pixels[at];
         if (px.terminated) return;
         const Ray &ray = rays[at];
-        FrontBack fb = front_back(ray, poly.front_face, poly.back_face, box);
+        FrontBack fb;
+        if (stepped_points_) {
+            if (!anchor.set) {
+                anchor.points = front_back(ray, poly.front_face, poly.back_face, box);
+                anchor.x = x, anchor.y = y, anchor.set = true;
+            }
+            const PointStep &front = point_steps_[std::size_t(poly.front_face)];
+            const PointStep &back = point_steps_[std::size_t(poly.back_face)];
+            const FrontBack &a = anchor.points;
+            const double kx = double(x - anchor.x), ky = double(y - anchor.y);
+            fb.t_front = a.t_front + kx * front.dt_dx + ky * front.dt_dy;
+            fb.t_back = a.t_back + kx * back.dt_dx + ky * back.dt_dy;
+            fb.local_front = glm::clamp(a.local_front + kx * front.dlocal_dx + ky * front.dlocal_dy, 0.0, 1.0);
+            fb.local_back = glm::clamp(a.local_back + kx * back.dlocal_dx + ky * back.dlocal_dy, 0.0, 1.0);
+        } else {
+            fb = front_back(ray, poly.front_face, poly.back_face, box);
+        }
         if (!(fb.t_front >= 0.0)) {
             // An orthographic cell cut by the eye plane: only t >= 0 counts.
             if (!(fb.t_back > 0.0)) return;
             fb.t_front = 0.0;
             fb.local_front = local_point(ray, 0.0, box);
+        }
+        if constexpr (std::is_same_v<Integrator, CellFaceSampling>) {
+            if (direct_table_) {
+                // composite_fragment's steps for the table, without a Fragment or a Step: the same
+                // segment, the same sums, so the same bits.
+                ++stats.fragments;
+                const double length = fb.t_back - fb.t_front;
+                if (!(length > 0.0)) return;
+                const glm::dvec4 color = integrator_.table_segment(corners, fb, length, tf_piece);
+                if ((++stats.steps & 4095) == 0 && cancellation_requested()) return;
+                compositor_.composite_unobserved(px, color);
+                return;
+            }
         }
         composite_fragment(x, y, ray, fb, c, box, corners, tf_piece, px, stats);
     }
@@ -847,8 +917,9 @@ class VolumeScanConversion {
     void scan_polygon(const ProjectedPolygon &poly, VertexPosition &&vertex, const glm::ivec3 &c, const CellBox &box,
                       const CellCorners &corners, int tf_piece, const PixelRect &clip, const std::vector<Ray> &rays,
                       std::vector<PixelState<Acc>> &pixels, BandStats &stats) const {
+        PointAnchor anchor;
         auto fragment = [&](int x, int y) {
-            polygon_fragment(poly, x, y, c, box, corners, tf_piece, clip, rays, pixels, stats);
+            polygon_fragment(poly, x, y, c, box, corners, tf_piece, clip, rays, pixels, stats, anchor);
         };
         // A polygon with few candidate centres (a cell about a pixel across or smaller): its
         // centres tested directly, the same pixels in the same order as its spans.
@@ -1062,6 +1133,14 @@ class VolumeScanConversion {
     Compositor compositor_;
     bool need_cells_ = false;
     bool listed_ = false;  // orthographic: bands list their cells (no bins)
+    // make_point_steps: the change per pixel along a span of t and the local point on each face.
+    struct PointStep {
+        double dt_dx = 0.0, dt_dy = 0.0;
+        glm::dvec3 dlocal_dx{0.0}, dlocal_dy{0.0};
+    };
+    std::array<PointStep, kCellFaces> point_steps_{};
+    bool stepped_points_ = false;
+    bool direct_table_ = false;  // the pre-integration table's segments composited without Fragment and Step
     CellProjection template_;
     TemplateCoverage coverage_;  // orthographic: which template polygons may cover a centre where
     VisibilityOrder order_;

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 namespace dvr {
@@ -68,6 +70,39 @@ TEST(PreintegratedTable, FloatArithmeticWithinItsBoundOfTheDoubleAndTheExactRule
     EXPECT_LT(worst_double, 8.2e-5);
     EXPECT_LT(worst_exact, 2.6e-4 + 8.2e-5);
     EXPECT_GT(worst_double, 0.0);  // the float path was taken
+}
+
+// Counts the steps it sees; asks for no cell counts.
+class CountingObserver : public CompositeObserver {
+  public:
+    void on_step(const CompositeEvent &) override { ++steps; }
+    bool needs_cells_entered() const override { return false; }
+    std::atomic<std::int64_t> steps{0};
+};
+
+TEST(PreintegratedTable, SameBitsWithAndWithoutAnObserver) {
+    // Without an observer the table's segments go straight to the compositor (no Fragment, no
+    // Step); with one they take the integrator's general path. Both must give the same bits, in
+    // double and in float, under both projections.
+    std::mt19937 rng(21);
+    Volume volume = test::random_volume({9, 8, 7}, {1, 1, 1}, {0, 0, 0}, 23);
+    for (Projection projection : {Projection::orthographic, Projection::perspective})
+        for (PreintegrationArithmetic arithmetic : {PreintegrationArithmetic::float64, PreintegrationArithmetic::float32}) {
+            RenderSpec spec = test::base_spec(volume, Preset::raycast_cellface, projection,
+                                              18.0 * test::random_direction(rng), 40);
+            CountingObserver observer;
+            ProjectOptions observed;
+            observed.observer = &observer;
+            Frame plain = render(spec, volume, CellFaceRule::preintegrated_table, {}, arithmetic);
+            Frame seen = render(spec, volume, CellFaceRule::preintegrated_table, observed, arithmetic);
+            EXPECT_GT(observer.steps.load(), 0);
+            EXPECT_EQ(observer.steps.load(), seen.stats.steps);
+            EXPECT_EQ(plain.stats.fragments, seen.stats.fragments);
+            EXPECT_EQ(plain.stats.steps, seen.stats.steps);
+            for (size_t n = 0; n < plain.image.pixels.size(); ++n)
+                for (int c = 0; c < 4; ++c)
+                    ASSERT_EQ(plain.image.pixels[n][c], seen.image.pixels[n][c]) << to_string(arithmetic);
+        }
 }
 
 TEST(PreintegratedTable, SameBitsForAnyThreadCount) {
