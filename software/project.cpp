@@ -434,7 +434,7 @@ class VolumeScanConversion {
         CellProjection covering;  // the polygons of projection that may cover a pixel centre
         // Orthographic: per mask of template polygons, a projection holding those polygons.
         std::vector<CellProjection> by_mask = std::vector<CellProjection>(std::size_t(1) << TemplateCoverage::kMaxPolygons);
-        CellCoverage cell_coverage;
+        CellCoverage cell_coverage{};
     };
 
     // Orthographic views: the cells of a band, in visibility order, listed from the grid
