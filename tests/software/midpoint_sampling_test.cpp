@@ -13,6 +13,7 @@
 #include "software/project.h"
 #include "software/render_software.h"
 #include "test_scenes.h"
+#include "thread_counts.h"
 
 namespace dvr {
 namespace {
@@ -124,17 +125,10 @@ TEST(MidpointSampling, SameBitsForAnyThreadCount) {
     for (Projection projection : {Projection::orthographic, Projection::perspective}) {
         RenderSpec spec = test::base_spec(volume, Preset::raycast, projection, 18.0 * test::random_direction(rng), 64);
         spec.algorithm.sampling_origin = SamplingOrigin::midpoint;
-        ProjectOptions one;  // one band: the whole image
-        one.threads = 1;
-        one.band_rows = 64;
-        ProjectOptions two;  // 5-row bands, which split cells' projections at other rows
-        two.threads = 2;
-        two.band_rows = 5;
-        const Frame a = project_volume_scan_conversion(spec, volume, one);
-        const Frame b = project_volume_scan_conversion(spec, volume, two);
-        ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
-        for (size_t n = 0; n < a.image.pixels.size(); ++n)
-            for (int c = 0; c < 4; ++c) ASSERT_EQ(a.image.pixels[n][c], b.image.pixels[n][c]);
+        const test::ThreadCounts threads = test::thread_counts(spec.view.height);
+        const Frame a = project_volume_scan_conversion(spec, volume, threads.one);
+        const Frame b = project_volume_scan_conversion(spec, volume, threads.two);
+        test::expect_same_bits(a.image, b.image, to_string(projection));
     }
 }
 

@@ -2,6 +2,7 @@
 // its bits for any thread count.
 #include "software/project.h"
 #include "test_scenes.h"
+#include "thread_counts.h"
 
 #include <gtest/gtest.h>
 
@@ -110,18 +111,11 @@ TEST(PreintegratedTable, SameBitsForAnyThreadCount) {
     Volume volume = test::random_volume({9, 8, 7}, {1, 1, 1}, {0, 0, 0}, 6);
     RenderSpec spec = test::base_spec(volume, Preset::raycast_cellface, Projection::perspective,
                                       18.0 * test::random_direction(rng), 64);
-    ProjectOptions one;  // one band: the whole image
-    one.threads = 1;
-    one.band_rows = 64;
-    ProjectOptions two;  // 5-row bands, which split cells' projections at other rows
-    two.threads = 2;
-    two.band_rows = 5;
+    const test::ThreadCounts threads = test::thread_counts(spec.view.height);
     for (PreintegrationArithmetic arithmetic : {PreintegrationArithmetic::float64, PreintegrationArithmetic::float32}) {
-        Frame a = render(spec, volume, CellFaceRule::preintegrated_table, one, arithmetic);
-        Frame b = render(spec, volume, CellFaceRule::preintegrated_table, two, arithmetic);
-        ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
-        for (size_t n = 0; n < a.image.pixels.size(); ++n)
-            for (int c = 0; c < 4; ++c) ASSERT_EQ(a.image.pixels[n][c], b.image.pixels[n][c]) << to_string(arithmetic);
+        Frame a = render(spec, volume, CellFaceRule::preintegrated_table, threads.one, arithmetic);
+        Frame b = render(spec, volume, CellFaceRule::preintegrated_table, threads.two, arithmetic);
+        test::expect_same_bits(a.image, b.image, to_string(arithmetic));
     }
 }
 

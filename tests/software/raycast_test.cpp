@@ -4,6 +4,7 @@
 #include "software/project.h"
 #include "core/volume_io.h"
 #include "test_scenes.h"
+#include "thread_counts.h"
 
 #include <gtest/gtest.h>
 
@@ -152,17 +153,10 @@ TEST(Raycast, SameBitsForAnyThreadCount) {
     std::mt19937 rng(77);
     Volume volume = test::random_volume({9, 8, 7}, {1, 1, 1}, {0, 0, 0}, 5);
     RenderSpec spec = test::base_spec(volume, Preset::raycast, Projection::perspective, 18.0 * test::random_direction(rng), 64);
-    ProjectOptions one;  // one band: the whole image
-    one.threads = 1;
-    one.band_rows = 64;
-    ProjectOptions two;  // 5-row bands, which split cells' projections at other rows
-    two.threads = 2;
-    two.band_rows = 5;
-    Frame a = project_volume_scan_conversion(spec, volume, one);
-    Frame b = project_volume_scan_conversion(spec, volume, two);
-    ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
-    for (size_t n = 0; n < a.image.pixels.size(); ++n)
-        for (int c = 0; c < 4; ++c) ASSERT_EQ(a.image.pixels[n][c], b.image.pixels[n][c]);
+    const test::ThreadCounts threads = test::thread_counts(spec.view.height);
+    Frame a = project_volume_scan_conversion(spec, volume, threads.one);
+    Frame b = project_volume_scan_conversion(spec, volume, threads.two);
+    test::expect_same_bits(a.image, b.image);
 }
 
 }  // namespace
