@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
-#include <cstring>
 #include <random>
 
 #include "gl/framebuffer.h"
@@ -63,11 +62,6 @@ RenderSpec culling_spec(const Volume &volume, Projection projection, int width, 
 Frame render_on(int threads, const RenderSpec &spec, const Volume &volume) {
     tbb::task_arena arena(threads);
     return arena.execute([&] { return render_gl(spec, volume); });
-}
-
-bool same_bits(const Image &a, const Image &b) {
-    return a.width == b.width && a.height == b.height &&
-           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(a.pixels[0])) == 0;
 }
 
 // Renders spec with culling and without and checks that nothing but the triangle count moved.

@@ -7,11 +7,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <glm/glm.hpp>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/image.h"
 #include "core/spec.h"
 #include "core/volume.h"
 #include "gl/context.h"
@@ -33,6 +36,23 @@ inline const std::string &no_context_reason() {
         return why;
     }();
     return reason;
+}
+
+// An EGL context, or an OSMesa one where EGL cannot be made; null when neither can.
+inline std::unique_ptr<GlContext> some_context(int width = 32, int height = 28) {
+    for (GlContextKind kind : {GlContextKind::egl, GlContextKind::osmesa}) {
+        try {
+            return GlContext::create(kind, width, height);
+        } catch (const std::exception &) {
+        }
+    }
+    return nullptr;
+}
+
+// The same image, bit for bit (size and every channel's bits).
+inline bool same_bits(const Image &a, const Image &b) {
+    return a.width == b.width && a.height == b.height && a.pixels.size() == b.pixels.size() &&
+           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(a.pixels[0])) == 0;
 }
 
 #define DVR_REQUIRE_SOME_GL_CONTEXT()                                                         \

@@ -5,8 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
-
 #include "gl/render_gl.h"
 #include "gl_test_support.h"
 
@@ -14,21 +12,6 @@ namespace dvr::gl {
 namespace {
 
 using namespace testing;
-
-bool same_bits(const Image &a, const Image &b) {
-    return a.pixels.size() == b.pixels.size() &&
-           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(a.pixels[0])) == 0;
-}
-
-std::unique_ptr<GlContext> some_context() {
-    for (GlContextKind kind : {GlContextKind::egl, GlContextKind::osmesa}) {
-        try {
-            return GlContext::create(kind, 32, 28);
-        } catch (const std::exception &) {
-        }
-    }
-    return nullptr;
-}
 
 TEST(GlProgramCache, ARenderingAgainBuildsNothingAndGivesTheSameBits) {
     DVR_REQUIRE_SOME_GL_CONTEXT();

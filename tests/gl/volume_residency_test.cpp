@@ -6,8 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
-
 #include "gl/context.h"
 #include "gl/render_gl.h"
 #include "gl_test_support.h"
@@ -16,21 +14,6 @@ namespace dvr::gl {
 namespace {
 
 using namespace testing;
-
-bool same_bits(const Image &a, const Image &b) {
-    return a.pixels.size() == b.pixels.size() &&
-           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(a.pixels[0])) == 0;
-}
-
-std::unique_ptr<GlContext> some_context() {
-    for (GlContextKind kind : {GlContextKind::egl, GlContextKind::osmesa}) {
-        try {
-            return GlContext::create(kind, 32, 28);
-        } catch (const std::exception &) {
-        }
-    }
-    return nullptr;
-}
 
 // The image a context that has rendered nothing else gives.
 Image fresh_image(const RenderSpec &spec, const Volume &volume) {
