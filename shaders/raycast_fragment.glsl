@@ -60,6 +60,14 @@ float sample_length(float t0, int k, float t_entry, float t_exit) {
     return u_step;
 }
 
+// acc with sample k at p composited behind it, front to back in float (5).
+vec4 composite_sample(vec4 acc, vec3 p, float t0, int k, float t_entry, float t_exit) {
+    vec4 c = classify_sample(p * u_texture_scale + u_texture_offset, sample_length(t0, k, t_entry, t_exit));
+    acc.rgb += (1.0 - acc.a) * c.rgb;
+    acc.a += (1.0 - acc.a) * c.a;
+    return acc;
+}
+
 void main() {
     ivec2 f = ivec2(gl_FragCoord.xy);
     vec4 acc = u_has_previous != 0 ? texelFetch(u_previous, f, 0) : vec4(0.0);
@@ -131,9 +139,7 @@ void main() {
         // This sample, then each one before t_leave (the outer loop repeats the tests that end
         // the inner one and finds the same t and p).
         for (;;) {
-            vec4 c = classify_sample(p * u_texture_scale + u_texture_offset, sample_length(t0, k, t_entry, t_exit));
-            acc.rgb += (1.0 - acc.a) * c.rgb;
-            acc.a += (1.0 - acc.a) * c.a;
+            acc = composite_sample(acc, p, t0, k, t_entry, t_exit);
             ++k;
 #if DVR_EARLY_TERMINATION
             if (acc.a >= u_early_termination) break;
@@ -151,9 +157,7 @@ void main() {
         float t = t0 + float(k) * u_step;
         if (t >= hi) break;
         vec3 p = origin + t * dir;
-        vec4 c = classify_sample(p * u_texture_scale + u_texture_offset, sample_length(t0, k, t_entry, t_exit));
-        acc.rgb += (1.0 - acc.a) * c.rgb;
-        acc.a += (1.0 - acc.a) * c.a;
+        acc = composite_sample(acc, p, t0, k, t_entry, t_exit);
         ++k;
     }
 #endif
