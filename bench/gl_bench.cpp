@@ -51,16 +51,22 @@ const Volume &stent_volume(RenderSpec &spec) {
     return volume;
 }
 
+// A context of `kind` for a benchmark's frames; null, with the benchmark
+// skipped and the reason given, when it cannot be made.
+std::unique_ptr<gl::GlContext> make_context(benchmark::State &state, GlContext kind) {
+    try {
+        return gl::GlContext::create(kind, 64, 64);
+    } catch (const std::exception &e) {
+        state.SkipWithError(e.what());
+        return nullptr;
+    }
+}
+
 void gl_benchmark(benchmark::State &state, Preset preset, GlContext kind) {
     RenderSpec spec = stent_spec(preset, BackendName::gl);
     const Volume &volume = stent_volume(spec);
-    std::unique_ptr<gl::GlContext> context;
-    try {
-        context = gl::GlContext::create(kind, 64, 64);
-    } catch (const std::exception &e) {
-        state.SkipWithError(e.what());
-        return;
-    }
+    std::unique_ptr<gl::GlContext> context = make_context(state, kind);
+    if (!context) return;
     std::int64_t fragments = 0, cells = 0;
     for (auto _ : state) {
         Frame frame = render_gl(spec, volume, *context);
@@ -80,13 +86,8 @@ void frame_benchmark(benchmark::State &state, Preset preset) {
     spec.view.width = spec.view.height = int(state.range(0));
     const bool rebuild = state.range(1) != 0;
     const Volume &volume = stent_volume(spec);
-    std::unique_ptr<gl::GlContext> context;
-    try {
-        context = gl::GlContext::create(GlContext::egl, 64, 64);
-    } catch (const std::exception &e) {
-        state.SkipWithError(e.what());
-        return;
-    }
+    std::unique_ptr<gl::GlContext> context = make_context(state, GlContext::egl);
+    if (!context) return;
     render_gl(spec, volume, *context);  // warm: the first frame builds the programs either way
     for (auto _ : state) {
         if (rebuild) context->programs().clear();
@@ -118,13 +119,8 @@ void mri_top_benchmark(benchmark::State &state) {
     if (state.range(1) != 0) spec.algorithm.early_termination = 1.0 - 1.0 / 255.0;
     spec.backend.empty_space_skipping = state.range(2) != 0;
     resolve_with_volume(spec, volume);
-    std::unique_ptr<gl::GlContext> context;
-    try {
-        context = gl::GlContext::create(GlContext::egl, 64, 64);
-    } catch (const std::exception &e) {
-        state.SkipWithError(e.what());
-        return;
-    }
+    std::unique_ptr<gl::GlContext> context = make_context(state, GlContext::egl);
+    if (!context) return;
     render_gl(spec, volume, *context);  // warm-up, as VTK's harness renders once first
     const double cpu_start = process_cpu_seconds();
     for (auto _ : state) {
