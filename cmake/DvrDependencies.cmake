@@ -7,6 +7,7 @@ find_package(fmt CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(BZip2 REQUIRED)
 find_package(pugixml CONFIG REQUIRED)  # the .vti loader
 find_package(Threads REQUIRED)
 

@@ -4,6 +4,7 @@
 #include <teem/nrrd.h>
 #include <fcntl.h>
 #include <unistd.h>
+#include <bzlib.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -377,11 +379,50 @@ std::mutex &teem_mutex() {
     return mutex;
 }
 
-// How the header says the data is stored, for the data that is read here rather than by teem.
+// How the header says the data is stored: for the data that is read here rather than by teem, and
+// for the check that the data the header describes is there before teem allocates room for it.
 struct NrrdStorage {
     bool gzip_attached = false;  // gzip encoding, data in the same file right after the header
     int endian = 0;              // airEndianLittle, airEndianBig, or 0 (unknown: 1-byte types)
+    const NrrdEncoding *encoding = nullptr;
+    std::vector<std::string> data_files;  // the detached data files, in order; empty: attached data
+    unsigned line_skip = 0;
+    long byte_skip = 0;  // -1: the data ends the file (raw only)
 };
+
+// The detached data files of a header read by teem, as teem opens them: a name that is not absolute
+// is relative to the header's directory. The "data file: FORMAT MIN MAX STEP" form holds one integer
+// conversion (teem checks it as it reads the header); the loop stops at the first file that is not
+// there, so a header naming two billion files costs one failed stat.
+std::vector<std::string> nrrd_data_files(const std::string &path, const NrrdIoState &nio) {
+    const auto resolve = [&](const std::string &name) {
+        if (name.empty() || name[0] == '/' || !nio.path) return name;
+        return std::string(nio.path) + "/" + name;
+    };
+    std::vector<std::string> files;
+    if (nio.dataFNFormat) {
+        const std::string format = nio.dataFNFormat;
+        const std::size_t percent = format.find('%');
+        std::size_t end = percent == std::string::npos ? percent : percent + 1;
+        while (end != std::string::npos && end < format.size() && std::isdigit(static_cast<unsigned char>(format[end])))
+            ++end;
+        if (end == std::string::npos || end >= format.size() || format[end] != 'd' ||
+            format.find('%', end) != std::string::npos)
+            throw_input_error(path, "data file format \"{}\": expected one %d conversion (such as %03d)", format);
+        if (nio.dataFNStep == 0) throw_input_error(path, "data file format \"{}\": the step is 0", format);
+        for (long long i = nio.dataFNMin; nio.dataFNStep > 0 ? i <= nio.dataFNMax : i >= nio.dataFNMax;
+             i += nio.dataFNStep) {
+            char name[4096];
+            std::snprintf(name, sizeof(name), format.c_str(), static_cast<int>(i));
+            files.push_back(resolve(name));
+            std::error_code ec;
+            if (!fs::is_regular_file(files.back(), ec)) break;
+        }
+    } else {
+        for (unsigned i = 0; i < nio.dataFNArr->len; ++i) files.push_back(resolve(nio.dataFN[i]));
+    }
+    return files;
+}
 
 NrrdPtr nrrd_read(const std::string &path, bool header_only, std::size_t data_bytes = 0,
                   NrrdStorage *storage = nullptr) {
@@ -396,9 +437,13 @@ NrrdPtr nrrd_read(const std::string &path, bool header_only, std::size_t data_by
         throw_input_error(path, "{} (the header describes {} bytes of data)", cause, data_bytes);
     }
     if (storage) {
-        storage->gzip_attached = nio->encoding == nrrdEncodingGzip && nio->dataFNArr->len == 0 &&
+        storage->data_files = nrrd_data_files(path, *nio);
+        storage->gzip_attached = nio->encoding == nrrdEncodingGzip && storage->data_files.empty() &&
                                  nio->lineSkip == 0 && nio->byteSkip == 0;
         storage->endian = nio->endian;
+        storage->encoding = nio->encoding;
+        storage->line_skip = nio->lineSkip;
+        storage->byte_skip = nio->dataFSkip ? 0 : nio->byteSkip;
     }
     return nrrd;
 }
@@ -425,6 +470,119 @@ std::vector<unsigned char> read_nrrd_gzip_data(const std::string &path, std::siz
         throw_input_error(path, "the gzip data holds {} bytes; the header describes {} (expected {})",
                           stream.total, data_bytes, data_bytes);
     return stream.bytes;
+}
+
+// The bytes one data file offers after its skipped lines, and where they start. For a compressed
+// encoding, the bytes it decompresses to, counted in a 64 KiB buffer up to `enough`.
+struct DataRegion {
+    std::size_t start = 0;
+    std::size_t bytes = 0;
+};
+
+DataRegion nrrd_data_region(const std::string &header_path, const std::string &file, std::size_t offset,
+                            unsigned line_skip) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+        throw_input_error(header_path, "the data file {} it names cannot be opened (file not found or unreadable)",
+                          file);
+    in.seekg(static_cast<std::streamoff>(offset));
+    DataRegion region{offset, 0};
+    for (unsigned line = 0; line < line_skip; ++line) {
+        in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+        if (!in) break;
+    }
+    if (in) region.start = static_cast<std::size_t>(in.tellg());
+    std::error_code ec;
+    const auto size = fs::file_size(file, ec);
+    if (!ec && in && size > region.start) region.bytes = size - region.start;
+    return region;
+}
+
+std::size_t gz_decoded_bytes(const std::string &file, std::size_t start, std::size_t enough) {
+    const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return 0;
+    if (::lseek(fd, static_cast<off_t>(start), SEEK_SET) < 0) {
+        ::close(fd);
+        return 0;
+    }
+    gzFile gz = gzdopen(fd, "rb");  // owns fd from here
+    if (!gz) {
+        ::close(fd);
+        return 0;
+    }
+    std::vector<unsigned char> scratch(1 << 16);
+    std::size_t total = 0;
+    while (total < enough) {
+        const int got = gzread(gz, scratch.data(), static_cast<unsigned>(scratch.size()));
+        if (got <= 0) break;
+        total += static_cast<std::size_t>(got);
+    }
+    gzclose(gz);
+    return total;
+}
+
+std::size_t bz2_decoded_bytes(const std::string &file, std::size_t start, std::size_t enough) {
+    FILE *f = std::fopen(file.c_str(), "rb");
+    if (!f) return 0;
+    std::size_t total = 0;
+    int status = BZ_OK;
+    if (std::fseek(f, static_cast<long>(start), SEEK_SET) == 0) {
+        BZFILE *bz = BZ2_bzReadOpen(&status, f, 0, 0, nullptr, 0);
+        std::vector<char> scratch(1 << 16);
+        while (status == BZ_OK && total < enough) {
+            const int got = BZ2_bzRead(&status, bz, scratch.data(), static_cast<int>(scratch.size()));
+            if (got > 0) total += static_cast<std::size_t>(got);
+        }
+        int closed = BZ_OK;
+        BZ2_bzReadClose(&closed, bz);
+    }
+    std::fclose(f);
+    return total;
+}
+
+// Refuses a header whose data cannot be in its file(s) before teem allocates room for all of it: a
+// header of a few lines can describe gigabytes, which teem allocates and zeroes first (found by
+// fuzzing: 7.8 GB for a 150-byte file with "sizes: 1000 1000 1000"). Raw data needs its bytes, hex
+// two characters a byte, ASCII at least a character a value; compressed data is decompressed and
+// counted (in constant memory) until it holds what the header describes.
+void require_nrrd_data_present(const std::string &path, const NrrdStorage &storage, std::size_t points,
+                               std::size_t data_bytes) {
+    const NrrdEncoding *encoding = storage.encoding;
+    const bool compressed = encoding == nrrdEncodingGzip || encoding == nrrdEncodingBzip2;
+    std::vector<std::string> files = storage.data_files;
+    std::vector<std::size_t> offsets(files.size(), 0);
+    if (files.empty()) {
+        files.push_back(path);
+        offsets.push_back(nrrd_attached_data_offset(path));
+    }
+    std::size_t needed = data_bytes;
+    const char *unit = "bytes of data";
+    if (encoding == nrrdEncodingHex) {
+        needed = 2 * data_bytes;
+        unit = "characters of hex (two a byte)";
+    } else if (encoding == nrrdEncodingAscii) {
+        needed = points;
+        unit = "characters of ASCII (at least one a value)";
+    } else if (compressed) {
+        unit = "bytes of decompressed data";
+    } else if (encoding != nrrdEncodingRaw) {
+        return;  // an encoding this check does not know: teem's own read decides
+    }
+    const std::size_t skip = storage.byte_skip > 0 ? static_cast<std::size_t>(storage.byte_skip) : 0;
+    std::size_t available = 0;
+    for (std::size_t i = 0; i < files.size() && available < needed; ++i) {
+        const DataRegion region = nrrd_data_region(path, files[i], offsets[i], storage.line_skip);
+        std::size_t bytes = region.bytes;
+        if (compressed) {
+            const std::size_t enough = needed - available + skip;
+            bytes = encoding == nrrdEncodingGzip ? gz_decoded_bytes(files[i], region.start, enough)
+                                                 : bz2_decoded_bytes(files[i], region.start, enough);
+        }
+        available += bytes > skip ? bytes - skip : 0;
+    }
+    if (available < needed)
+        throw_input_error(path, "the header describes {} points ({} bytes); its data holds {} of the {} {} they need",
+                          points, data_bytes, available, needed, unit);
 }
 
 // The first line must be a NRRD magic, NRRD0001 ... NRRD0005, alone. nrrdLoad also reads PNM, VTK,
@@ -463,6 +621,7 @@ Volume load_nrrd(const std::string &path, NonFinitePolicy policy, LoadReport *re
     require_regular_file(path);
     require_nrrd_magic(path);
     // First the header alone, so the grid is checked before teem allocates the data.
+    std::size_t points = 0;
     std::size_t data_bytes = 0;
     NrrdStorage storage;
     {
@@ -474,14 +633,17 @@ Volume load_nrrd(const std::string &path, NonFinitePolicy policy, LoadReport *re
             throw_input_error(
                 path, "unsupported NRRD type \"{}\"; expected a scalar integer or floating-point type",
                 airEnumStr(nrrdType, header->type));
-        const std::size_t points =
+        points =
             check_grid(path, static_cast<long long>(std::min<std::size_t>(header->axis[0].size, LLONG_MAX)),
                        static_cast<long long>(std::min<std::size_t>(header->axis[1].size, LLONG_MAX)),
                        static_cast<long long>(std::min<std::size_t>(header->axis[2].size, LLONG_MAX)));
         data_bytes = points * nrrdTypeSize[header->type];
     }
     std::vector<unsigned char> gzip_data;
-    if (storage.gzip_attached) gzip_data = read_nrrd_gzip_data(path, data_bytes);
+    if (storage.gzip_attached)
+        gzip_data = read_nrrd_gzip_data(path, data_bytes);
+    else
+        require_nrrd_data_present(path, storage, points, data_bytes);
     // With gzip data read above, teem reads the header only (the grid, spacing and origin).
     NrrdPtr nrrd = nrrd_read(path, storage.gzip_attached, data_bytes);
     Volume volume;

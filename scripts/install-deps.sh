@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libopenimageio-dev openimageio-tools libopenexr-dev libpng-dev libglm-dev
   libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri python3-glad
-  libteem-dev libnifti2-dev zlib1g-dev libpugixml-dev
+  libteem-dev libnifti2-dev zlib1g-dev libbz2-dev libpugixml-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev python3  # the fuzzers and the sanitizer build (docs/reliability.md)

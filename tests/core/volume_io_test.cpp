@@ -2,6 +2,8 @@
 // hand-written NRRD / NIfTI / raw files of every type and byte order, and every kind of bad input.
 #include "core/volume_io.h"
 
+#include <bzlib.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -348,6 +350,101 @@ TEST(VolumeIoNrrd, BadInput) {
         test::write_bytes(dir.file("header.nrrd"), file);
         expect_input_error(load(dir.file("header.nrrd")), {"header.nrrd"});
     }
+}
+
+// The other encodings teem reads (hex, ASCII, bzip2) and detached data in several files and after
+// skipped lines: read as the header says, against the known payload.
+Bytes bzip2(const Bytes &payload) {
+    Bytes out(payload.size() + payload.size() / 100 + 600);
+    unsigned int size = static_cast<unsigned int>(out.size());
+    Bytes in = payload;
+    EXPECT_EQ(BZ2_bzBuffToBuffCompress(reinterpret_cast<char *>(out.data()), &size,
+                                       reinterpret_cast<char *>(in.data()), static_cast<unsigned int>(in.size()),
+                                       9, 0, 0),
+              BZ_OK);
+    out.resize(size);
+    return out;
+}
+
+std::string header_with(const std::string &encoding, const std::string &sizes, const std::string &extra = "") {
+    return "NRRD0004\ntype: uchar\ndimension: 3\nsizes: " + sizes + "\n" + extra + "encoding: " + encoding + "\n";
+}
+
+void expect_known_uint8(const std::string &path) {
+    const Volume v = load_nrrd(path, NonFinitePolicy::error);
+    ASSERT_EQ(v.values.size(), kCount);
+    for (std::size_t n = 0; n < kCount; ++n) EXPECT_EQ(v.values[n], known_value<std::uint8_t>(n)) << "n = " << n;
+}
+
+TEST(VolumeIoNrrd, HexAsciiBzip2AndDetachedFiles) {
+    TempDir dir;
+    const Bytes payload = known_payload<std::uint8_t>(false);
+    {
+        std::string hex;
+        for (unsigned char b : payload) hex += fmt::format("{:02x}{}", b, hex.size() % 32 == 30 ? "\n" : "");
+        write_nrrd(dir, "hex.nrrd", header_with("hex", "3 4 5") + "\n", Bytes(hex.begin(), hex.end()), false);
+        expect_known_uint8(dir.file("hex.nrrd"));
+    }
+    {
+        std::string ascii;
+        for (unsigned char b : payload) ascii += std::to_string(b) + " ";
+        write_nrrd(dir, "ascii.nrrd", header_with("ascii", "3 4 5") + "\n", Bytes(ascii.begin(), ascii.end()),
+                   false);
+        expect_known_uint8(dir.file("ascii.nrrd"));
+    }
+    write_nrrd(dir, "bz.nrrd", header_with("bzip2", "3 4 5") + "\n", bzip2(payload), false);
+    expect_known_uint8(dir.file("bz.nrrd"));
+    // Five slices, one a file, named by a format; each file starts with a line to skip.
+    for (int z = 0; z < 5; ++z) {
+        Bytes slice;
+        test::append(slice, std::string("slice header line\n"));
+        slice.insert(slice.end(), payload.begin() + z * 12, payload.begin() + (z + 1) * 12);
+        test::write_bytes(dir.file(fmt::format("slice{:02d}.raw", z)), slice);
+    }
+    Bytes h;
+    test::append(h, header_with("raw", "3 4 5", "line skip: 1\n") + "data file: slice%02d.raw 0 4 1\n");
+    test::write_bytes(dir.file("slices.nhdr"), h);
+    expect_known_uint8(dir.file("slices.nhdr"));
+}
+
+// A header can describe far more data than its file holds; teem allocates (and zeroes) the whole of
+// it before reading, so the loader refuses such a file first, from the file's size, or, compressed,
+// from what its data decompresses to. 400^3 doubles are 512 MB: any machine's check_grid passes
+// them, and the message is the loader's own, naming what the data holds (teem's would not).
+TEST(VolumeIoNrrd, DataTheHeaderDescribesMustBeInTheFile) {
+    TempDir dir;
+    const std::string sizes = "400 400 400";
+    const std::string big = "NRRD0004\ntype: double\ndimension: 3\nsizes: " + sizes + "\nendian: little\nencoding: ";
+    const Bytes six = {'1', ' ', '2', ' ', '3', '\n'};
+    const struct {
+        const char *encoding;
+        Bytes data;
+        const char *unit;
+    } cases[] = {{"raw", six, "bytes of data"},
+                 {"ascii", six, "characters of ASCII"},
+                 {"hex", six, "characters of hex"},
+                 {"bzip2", bzip2(six), "bytes of decompressed data"}};
+    for (const auto &c : cases) {
+        SCOPED_TRACE(c.encoding);
+        const std::string name = std::string(c.encoding) + ".nrrd";
+        write_nrrd(dir, name, big + c.encoding + "\n\n", c.data, false);
+        expect_input_error([&] { load_nrrd(dir.file(name), NonFinitePolicy::error); },
+                           {name, "64000000 points (512000000 bytes)", "its data holds", c.unit});
+    }
+    // Detached gzip data (teem reads it), and a list of two detached raw files, each short.
+    test::write_bytes(dir.file("d.gz"), test::gzip(six));
+    Bytes h;
+    test::append(h, big + "gzip\ndata file: d.gz\n");
+    test::write_bytes(dir.file("gz.nhdr"), h);
+    expect_input_error([&] { load_nrrd(dir.file("gz.nhdr"), NonFinitePolicy::error); },
+                       {"gz.nhdr", "its data holds 6 of the 512000000 bytes of decompressed data"});
+    h.clear();
+    test::append(h, "NRRD0004\ntype: double\ndimension: 3\nsizes: 400 400 2\nendian: little\nencoding: raw\n"
+                    "data file: LIST\nd.gz\nd.gz\n");
+    test::write_bytes(dir.file("list.nhdr"), h);
+    const std::size_t gz_bytes = test::gzip(six).size();
+    expect_input_error([&] { load_nrrd(dir.file("list.nhdr"), NonFinitePolicy::error); },
+                       {"list.nhdr", fmt::format("its data holds {} of the 2560000 bytes of data", 2 * gz_bytes)});
 }
 
 TEST(VolumeIoNrrd, NonFiniteValues) {
