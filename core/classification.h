@@ -25,6 +25,9 @@ struct Sample {
 struct CellCorners {
     float values[8];
     glm::vec4 classified[8];
+    // Data interpolation: the transfer function's pieces over the values' range
+    // (TransferFunction::float_pieces), where the renderer found them; kNoPiece: not known.
+    TransferFunction::FloatPieces pieces;
 };
 
 class Classifier {

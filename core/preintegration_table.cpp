@@ -307,7 +307,27 @@ glm::dvec4 PreintegrationTable::piece_segment(double f_front, double f_back, dou
     return glm::dvec4(c, alpha);
 }
 
-[[gnu::always_inline]] inline glm::vec4 PreintegrationTable::piece_segment_float(float f_front, float f_back, float length, int piece) const {
+namespace {
+
+// -ln(1 - m) in float for m below 1/4 (every mean opacity of a transfer function whose opacity stays
+// below a quarter, as those of the bundled volumes): 2 atanh(s), s = m / (2 - m), by its series to
+// s^9 (s < 1/7: the omitted terms are below 3.2e-10 of the sum), inline and exact relative to m
+// (2 - m rounds by at most half an ulp of 2, 1/7 of an ulp of s). Above 1/4 the library's log2.
+inline float minus_log_transparency(float m) {
+    if (m < 0.25f) {
+        const float s = m / (2.0f - m), s2 = s * s;
+        return s * (2.0f + s2 * (2.0f / 3.0f + s2 * (2.0f / 5.0f + s2 * (2.0f / 7.0f + s2 * (2.0f / 9.0f)))));
+    }
+    // log2(1 - m) ln 2: the rounding of 1 - m (3e-8 absolute) moves it by at most 6e-8 / (1 - m),
+    // so D by L / unit times that.
+    return -0.69314718f * std::log2(1.0f - m);
+}
+
+inline Float4 splat4(float x) { return Float4{x, x, x, x}; }
+
+}  // namespace
+
+[[gnu::always_inline]] inline PreintegrationTable::Colour4 PreintegrationTable::piece_segment_float(float f_front, float f_back, float length, int piece) const {
     const FloatPiece &fp = float_pieces_[size_t(piece + 1)];
     const float o0 = fp.opacity + fp.slope * (f_front - fp.scalar), o1 = fp.opacity + fp.slope * (f_back - fp.scalar);
     // The mean of -ln(1 - o) over [o0, o1], as mean_log_transparency: -ln(1 - m) plus the series in
@@ -315,17 +335,14 @@ glm::dvec4 PreintegrationTable::piece_segment(double f_front, double f_back, dou
     // mean, which is at least the half-width).
     const float m = 0.5f * (o0 + o1), transparency = 1.0f - m;
     const float r = 0.5f * std::abs(o1 - o0) / transparency;
-    if (!(r < 0.125f) || !(std::max(o0, o1) < 1.0f))
-        return glm::vec4(piece_segment(f_front, f_back, length, piece));
-    // -ln(1 - m) as log2(1 - m) ln 2: the rounding of 1 - m (3e-8 absolute) moves it by at most
-    // 6e-8 / (1 - m) absolute, so D by L / unit times that, a change of alpha below 1e-7 per unit
-    // length for m < 1/2 (a series for small m would be exact relative to m, at the price of a
-    // branch the data cannot predict).
-    const float log_transparency = -0.69314718f * std::log2(transparency);
+    if (!(r < 0.125f) || !(std::max(o0, o1) < 1.0f)) {
+        const glm::vec4 c(piece_segment(f_front, f_back, length, piece));
+        return Colour4{c.r, c.g, c.b, c.a};
+    }
     const float r2 = r * r;
-    const float mean = log_transparency + r2 * (1.0f / 6.0f + r2 * (1.0f / 20.0f + r2 * (1.0f / 42.0f)));
+    const float mean = minus_log_transparency(m) + r2 * (1.0f / 6.0f + r2 * (1.0f / 20.0f + r2 * (1.0f / 42.0f)));
     const float d = length * mean * inverse_unit_;
-    if (!(d > 0.0f)) return glm::vec4(0.0f);
+    if (!(d > 0.0f)) return Colour4{0.0f, 0.0f, 0.0f, 0.0f};
     // W = (alpha, w1, w2): alpha = 1 - e^-D and the weights w_k = D sum_j (-D)^j / (j! (j + k + 1)),
     // k = 1, 2, by these series below D = 1/2, the three in the lanes of one 4-wide polynomial in
     // Estrin's scheme (pairs of terms, then powers of D^2: a third of Horner's chain of dependent
@@ -333,7 +350,7 @@ glm::dvec4 PreintegrationTable::piece_segment(double f_front, double f_back, dou
     // closed forms' cancellation costs at most 1e-6 of w2.
     Float4 w;
     if (d < 0.5f) {
-        const Float4 dv = {d, d, d, d}, d2 = dv * dv, d4 = d2 * d2;
+        const Float4 dv = splat4(d), d2 = dv * dv, d4 = d2 * d2;
         const Float4 p01 = kSeries[0] - kSeries[1] * dv, p23 = kSeries[2] - kSeries[3] * dv;
         const Float4 p45 = kSeries[4] - kSeries[5] * dv, p67 = kSeries[6] - kSeries[7] * dv;
         w = dv * ((p01 + d2 * p23) + d4 * (p45 + d2 * p67));
@@ -353,15 +370,18 @@ glm::dvec4 PreintegrationTable::piece_segment(double f_front, double f_back, dou
     const float x = coordinate(f_front), y = coordinate(f_back);
     const int i = std::min(int(x), size_ - 2), j = std::min(int(y), size_ - 2);
     const float wx = x - float(i), wy = y - float(j);
-    const Float4 wa = {w[0], w[0], w[0], w[0]}, wb = {w[1], w[1], w[1], w[1]}, wc = {w[2], w[2], w[2], w[2]};
-    auto colour = [&](int front, int back) {
-        const float *e = &float_entries_[(size_t(front) * size_t(size_) + size_t(back)) * 12];
-        return load4(e) * wa + load4(e + 4) * wb + load4(e + 8) * wc;
-    };
-    const Float4 c00 = colour(i, j), c01 = colour(i, j + 1), c10 = colour(i + 1, j), c11 = colour(i + 1, j + 1);
+    const Float4 wa = splat4(w[0]), wb = splat4(w[1]), wc = splat4(w[2]);
+    const float *row0 = &float_entries_[(size_t(i) * size_t(size_) + size_t(j)) * 12];
+    const float *row1 = row0 + size_t(size_) * 12;
+    auto colour = [&](const float *e) { return load4(e) * wa + load4(e + 4) * wb + load4(e + 8) * wc; };
+    const Float4 c00 = colour(row0), c01 = colour(row0 + 12), c10 = colour(row1), c11 = colour(row1 + 12);
     const Float4 c0 = c00 + wy * (c01 - c00), c1 = c10 + wy * (c11 - c10), c = c0 + wx * (c1 - c0);
+    // Each channel clamped to [0, alpha] (std::clamp's order of tests); lane 3 (0 in the entries)
+    // takes alpha.
     const float alpha = w[0];
-    return glm::vec4(std::clamp(c[0], 0.0f, alpha), std::clamp(c[1], 0.0f, alpha), std::clamp(c[2], 0.0f, alpha), alpha);
+    const Float4 lo = c < 0.0f ? splat4(0.0f) : c;
+    const Float4 out = splat4(alpha) < c ? splat4(alpha) : lo;
+    return Colour4{out[0], out[1], out[2], alpha};
 }
 
 int PreintegrationTable::piece_of_float(float f) const {
@@ -375,17 +395,40 @@ int PreintegrationTable::piece_of_float(float f) const {
 }
 
 glm::vec4 PreintegrationTable::segment_float(float f_front, float f_back, float length, int piece) const {
+    if (piece != TransferFunction::kNoPiece) return segment_float(f_front, f_back, length, {piece, piece});
+    return segment_float(f_front, f_back, length, TransferFunction::FloatPieces{});
+}
+
+glm::vec4 PreintegrationTable::segment_float(float f_front, float f_back, float length,
+                                             TransferFunction::FloatPieces pieces) const {
     if (!(length > 0.0f)) return glm::vec4(0.0f);
-    if (piece != TransferFunction::kNoPiece) return piece_segment_float(f_front, f_back, length, piece);
-    const int first = piece_of_float(f_front), last = piece_of_float(f_back);
-    if (first == last) return piece_segment_float(f_front, f_back, length, first);
+    auto result = [](const Colour4 &c) { return glm::vec4(c.r, c.g, c.b, c.a); };
+    if (pieces.first == pieces.last && pieces.first != TransferFunction::kNoPiece)
+        return result(piece_segment_float(f_front, f_back, length, pieces.first));
+    // Each end's piece: the count of control points at or below it, less one, as piece_of_float;
+    // every point up to `first` lies at or below both ends and every one past `last` above them,
+    // so only those between are counted.
+    int first, last;
+    if (pieces.first == TransferFunction::kNoPiece) {
+        first = piece_of_float(f_front);
+        last = piece_of_float(f_back);
+    } else {
+        first = last = pieces.first;
+        for (int k = pieces.first + 1; k <= pieces.last; ++k) {
+            const float x = scalars_f_[size_t(k)];
+            first += x <= f_front ? 1 : 0;
+            last += x <= f_back ? 1 : 0;
+        }
+    }
+    if (first == last) return result(piece_segment_float(f_front, f_back, length, first));
     // As segment(): one part per piece, composited front to back, each part's length in
     // proportion to its scalar range.
     const float per_scalar = length / std::abs(f_back - f_front);
-    glm::vec4 sum(0.0f);
-    auto add = [&](float a, float b, int p) {
-        const glm::vec4 part = piece_segment_float(a, b, std::abs(b - a) * per_scalar, p);
-        sum += (1.0f - sum.a) * part;
+    Float4 sum = splat4(0.0f);
+    // Inlined: a call per part cost its spills and reloads (0.3 % of the MRI head's instructions).
+    auto add = [&](float a, float b, int p) __attribute__((always_inline)) {
+        const Colour4 part = piece_segment_float(a, b, std::abs(b - a) * per_scalar, p);
+        sum += (1.0f - sum[3]) * Float4{part.r, part.g, part.b, part.a};
     };
     float x = f_front;
     if (f_back > f_front) {
@@ -403,7 +446,7 @@ glm::vec4 PreintegrationTable::segment_float(float f_front, float f_back, float 
         }
         if (f_back < x) add(x, f_back, last);
     }
-    return sum;
+    return glm::vec4(sum[0], sum[1], sum[2], sum[3]);
 }
 
 glm::dvec4 PreintegrationTable::segment(double f_front, double f_back, double length, int piece) const {

@@ -74,6 +74,10 @@ class PreintegrationTable {
     // transparency (where the mean's series does not hold) or reaches 1 takes the double path.
     glm::vec4 segment_float(float f_front, float f_back, float length,
                             int piece = TransferFunction::kNoPiece) const;
+    // segment_float() of a segment whose ends lie in the pieces `pieces` (TransferFunction::
+    // float_pieces of a range holding both ends: a cell's corner range): the same parts, the same
+    // bits, each end's piece found among the control points between pieces.first and pieces.last.
+    glm::vec4 segment_float(float f_front, float f_back, float length, TransferFunction::FloatPieces pieces) const;
 
   private:
     struct Entry {
@@ -83,7 +87,10 @@ class PreintegrationTable {
 
     // segment() and segment_float() for a segment inside one piece.
     glm::dvec4 piece_segment(double f_front, double f_back, double length, int piece) const;
-    glm::vec4 piece_segment_float(float f_front, float f_back, float length, int piece) const;
+    struct Colour4 {
+        float r, g, b, a;
+    };
+    Colour4 piece_segment_float(float f_front, float f_back, float length, int piece) const;
     // The piece holding f as ExtinctionIntegral::piece_of, over the control points' scalars in float.
     int piece_of_float(float f) const;
     // The gap (between breakpoints) holding f, and the grid coordinate of f in gap g (clamped to it).

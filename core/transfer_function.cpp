@@ -93,18 +93,26 @@ glm::vec4 TransferFunction::evaluate(float f) const {
     return values_f_[i] + slopes_f_[i] * (f - scalars_f_[i]);
 }
 
-int TransferFunction::float_piece(float lo, float hi) const {
+TransferFunction::FloatPieces TransferFunction::float_pieces(float lo, float hi) const {
     const int n = static_cast<int>(scalars_f_.size());
-    if (n == 0 || !(lo <= hi)) return kNoPiece;
-    const float margin = std::ldexp(std::max(std::abs(lo), std::abs(hi)), -18);
+    if (n == 0 || !(lo <= hi)) return {};
+    // 2^-18 of the larger magnitude (a product by a power of two: ldexp's value, without its call).
+    const float margin = std::max(std::abs(lo), std::abs(hi)) * 0x1p-18f;
     const float a = lo - margin, b = hi + margin;
-    if (!std::isfinite(a) || !std::isfinite(b)) return kNoPiece;
-    // As evaluate(float): i = the last point with scalar <= a; every f in [a, b] finds the same i
-    // when b is below the next point.
-    int i = -1;
-    while (i + 1 < n && scalars_f_[i + 1] <= a) ++i;
-    if (i + 1 < n && !(b < scalars_f_[i + 1])) return kNoPiece;
-    return i;
+    if (!std::isfinite(a) || !std::isfinite(b)) return {};
+    // As evaluate(float): the piece of f is the last point with scalar <= f (the points are
+    // sorted), found for a, then from there for b.
+    int first = -1;
+    while (first + 1 < n && scalars_f_[first + 1] <= a) ++first;
+    int last = first;
+    while (last + 1 < n && scalars_f_[last + 1] <= b) ++last;
+    return {first, last};
+}
+
+int TransferFunction::float_piece(float lo, float hi) const {
+    // Every f in [a, b] finds the same piece when no point lies in (a, b].
+    const FloatPieces p = float_pieces(lo, hi);
+    return p.first == p.last ? p.first : kNoPiece;
 }
 
 double TransferFunction::extinction_of_opacity(double o) const {

@@ -37,6 +37,14 @@ class TransferFunction {
     // finds it once per cell from the corner range and then skips the search per sample.
     static constexpr int kNoPiece = std::numeric_limits<int>::min();
     int float_piece(float lo, float hi) const;
+    // The pieces of evaluate(float) over that widened range: the first and the last (the same
+    // piece when float_piece finds one, and then that piece), or kNoPiece twice where float_piece's
+    // range is NaN or unbounded. Every scalar of the range lies in a piece from first to last, so
+    // the pre-integration table searches only the control points between them for a segment's ends.
+    struct FloatPieces {
+        int first = kNoPiece, last = kNoPiece;
+    };
+    FloatPieces float_pieces(float lo, float hi) const;
     // evaluate(f) for f in the range float_piece was given: the same arithmetic, the same bits.
     glm::vec4 evaluate_in_piece(float f, int piece) const {
         if (piece < 0) return values_f_.front();

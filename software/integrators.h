@@ -170,11 +170,16 @@ class CellFaceSampling {
     // The associated RGBA of a segment of length > 0 under the pre-integration table (float_table()
     // or not), as integrate() composites it; volume scan conversion calls it directly where no
     // observer looks at the steps. The scalar at the two ends in float, as the regular samples:
-    // within the cell's corner range, so the cell's transfer-function piece (tf_piece) holds for both.
+    // within the cell's corner range, so the cell's transfer-function piece (tf_piece) holds for both,
+    // or where none does, they lie in the pieces of the range (corners.pieces, for the float path).
     glm::dvec4 table_segment(const CellCorners &corners, const FrontBack &fb, double length, int tf_piece) const {
         const float f0 = trilinear(corners.values, glm::vec3(fb.local_front));
         const float f1 = trilinear(corners.values, glm::vec3(fb.local_back));
-        if (float_table_) return glm::dvec4(table_->segment_float(f0, f1, float(length), tf_piece));
+        if (float_table_) {
+            const TransferFunction::FloatPieces pieces =
+                tf_piece != TransferFunction::kNoPiece ? TransferFunction::FloatPieces{tf_piece, tf_piece} : corners.pieces;
+            return glm::dvec4(table_->segment_float(f0, f1, float(length), pieces));
+        }
         return table_->segment(f0, f1, length, tf_piece);
     }
     bool has_table() const { return table_ != nullptr; }

@@ -617,7 +617,10 @@ class VolumeScanConversion {
                     lo = std::min(lo, corners.values[n]);
                     hi = std::max(hi, corners.values[n]);
                 }
-                tf_piece = classifier_.transfer_function().float_piece(lo, hi);
+                // The pieces over the corner range: one piece holds (tf_piece), or the
+                // pre-integration table searches its segments' ends among those between.
+                corners.pieces = classifier_.transfer_function().float_pieces(lo, hi);
+                if (corners.pieces.first == corners.pieces.last) tf_piece = corners.pieces.first;
             }
         };
 

@@ -174,10 +174,11 @@ Errors float_against_double(const TransferFunction &tf, double lo, double hi, do
 
 TEST(PreintegrationTable, FloatPathWithinItsBoundOfTheDoublePath) {
     // The float path's errors: its opacity line, logarithm, series and lookup in float (a few
-    // ulps of float, 6e-8 each, on results below 1; the rounding of 1 - m moves the optical depth
-    // by up to 6e-8 L / unit, L up to 40 here) and the cancellation of its closed forms above an
-    // optical depth of 1/2 (up to 1e-6 of the weights). Measured: at most 1.2e-6 (harsh), 1.1e-6
-    // (MRI), 9.2e-7 (stent). Bound 3e-6 per channel, a tenth of the table's own error against the
+    // ulps of float, 6e-8 each, on results below 1; above a mean opacity of 1/4, where log2 takes
+    // over from the series, the rounding of 1 - m moves the optical depth by up to 6e-8 L / unit,
+    // L up to 40 here) and the cancellation of its closed forms above an optical depth of 1/2 (up
+    // to 1e-6 of the weights). Measured: at most 1.2e-6 (harsh, whose mean opacities pass 1/4),
+    // 1.9e-7 (MRI), 2.0e-7 (stent). Bound 3e-6 per channel, a tenth of the table's own error against the
     // exact rule on the bundled transfer functions (MatchesTheExactRule...) and under 1 % of 0.1/255.
     for (double spread : {1e-3, 0.05, 1.0}) {
         for (const auto &[tf, hi] : {std::pair{stent_tf(), 3000.0}, std::pair{mri_tf(), 255.0}, std::pair{harsh_tf(), 1.0}}) {

@@ -1,5 +1,6 @@
 // The base's restructured inner loops give the same bits as the plain ones they replaced:
-// the transfer-function piece found once per cell against the per-sample search, and the
+// the transfer-function piece found once per cell against the per-sample search (and the
+// pre-integration table's search between a cell's pieces against its search over all), and the
 // scan converter's small-polygon path against its active edge table.
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "core/cell_geometry.h"
+#include "core/preintegration_table.h"
 #include "core/transfer_function.h"
 #include "software/scan_converter.h"
 
@@ -68,6 +70,50 @@ TEST(TransferFunctionPiece, RangesReachingAControlPointHaveNone) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     EXPECT_EQ(tf.float_piece(nan, 0.4f), TransferFunction::kNoPiece);
     EXPECT_EQ(TransferFunction().float_piece(0.0f, 1.0f), TransferFunction::kNoPiece);
+}
+
+TEST(TransferFunctionPiece, PiecesOfACellHoldItsValuesAndTheTableFindsTheSameParts) {
+    // float_pieces agrees with float_piece, holds the piece of every trilinear value of the cell,
+    // and the pre-integration table's float path searching only between them gives the bits of its
+    // search over all the control points.
+    const TransferFunction tf = stepped_transfer_function();
+    const PreintegrationTable table(tf, 0.0, 1.0, 64);
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<float> centre(-0.1f, 1.1f), spread(0.0f, 0.2f), unit(0.0f, 1.0f);
+    const std::vector<ControlPoint> &points = tf.points();
+    auto piece_of = [&](float f) {
+        int p = -1;
+        for (const ControlPoint &q : points) p += float(q.scalar) <= f ? 1 : 0;
+        return p;
+    };
+    int crossing = 0;
+    for (int cell = 0; cell < 20000; ++cell) {
+        float v[8];
+        const float c = centre(rng), s = spread(rng);
+        for (float &x : v) x = c + s * (2.0f * unit(rng) - 1.0f);
+        if (cell % 7 == 0) v[cell % 8] = 0.5f;  // a corner exactly on the step
+        float lo = v[0], hi = v[0];
+        for (float x : v) lo = std::min(lo, x), hi = std::max(hi, x);
+        const TransferFunction::FloatPieces pieces = tf.float_pieces(lo, hi);
+        ASSERT_EQ(pieces.first == pieces.last ? pieces.first : TransferFunction::kNoPiece, tf.float_piece(lo, hi));
+        ASSERT_LE(pieces.first, pieces.last);
+        if (pieces.first != pieces.last) ++crossing;
+        for (int k = 0; k < 16; ++k) {
+            // Corners and points on the faces, where trilinear rounding is largest.
+            glm::vec3 a(unit(rng), unit(rng), unit(rng)), b(unit(rng), unit(rng), unit(rng));
+            if (k < 8) a = glm::vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+            a[k % 3] = float(k & 1), b[(k + 1) % 3] = float((k >> 1) & 1);
+            const float f0 = trilinear(v, a), f1 = trilinear(v, b);
+            for (float f : {f0, f1}) {
+                ASSERT_GE(piece_of(f), pieces.first) << "cell " << cell << " f " << f;
+                ASSERT_LE(piece_of(f), pieces.last) << "cell " << cell << " f " << f;
+            }
+            const float length = 1.7f * unit(rng);
+            ASSERT_TRUE(same_bits(table.segment_float(f0, f1, length, pieces), table.segment_float(f0, f1, length)))
+                << "cell " << cell << ": " << f0 << " -> " << f1;
+        }
+    }
+    EXPECT_GT(crossing, 5000);  // the search between pieces is taken, not only one piece
 }
 
 // A convex polygon of 3 to 6 vertices around a random centre, counter-clockwise or clockwise.
