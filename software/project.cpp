@@ -119,6 +119,7 @@ class VolumeScanConversion {
             if (listed_) {
                 // No bins: each band lists its cells from the grid projection's affine map.
                 make_template();
+                make_centre_map();
                 units = std::int64_t(bands) * std::int64_t(order_.axis[2].size());
             } else {
                 if (grid_.orthographic()) make_template();
@@ -441,7 +442,8 @@ class VolumeScanConversion {
     // projection's affine map: for each slab (k) the rows (j) and in each row the cells (i) whose
     // projection may reach the band's rows, each then tested exactly as bin_cells would bin it. The
     // same cells in the same order as binning gives, without bins; neighbouring cells of a row
-    // share their projected corners.
+    // share their projected corners. Under centre listing (make_centre_map) a slab lists only the
+    // cells that the rays of the band's pixel centres pass near, in the same order.
     void render_band_orthographic(int band, int rows, BandContext &ctx, Progress &progress) const {
         const auto &ok = order_.axis[2], &oj = order_.axis[1], &oi = order_.axis[0];
         const glm::ivec3 cells = volume_.cell_dims();
@@ -466,8 +468,11 @@ class VolumeScanConversion {
         const double slab_lo = row_lo + std::min(0.0, ay[1] * (cells.y - 1)),
                      slab_hi = row_hi + std::max(0.0, ay[1] * (cells.y - 1));
         const IndexRange kr = affine_candidates(base.y, ay[2], slab_lo, slab_hi, low, high, cells.z);
+        if (centre_map_.usable) {
+            list_by_centres(y0, y1, kr, ctx, progress);
+            return;
+        }
         const bool i_up = oi.front() <= oi.back(), j_up = oj.front() <= oj.back();
-        float v[8];
         std::array<glm::dvec3, kCellCorners> s;
         for (int k : ok) {
             progress.advance(1);
@@ -513,33 +518,203 @@ class VolumeScanConversion {
                     for (int n = fresh; n < kCellCorners; n += 2)
                         s[n] = grid_.orthographic_point(si[i + (n & 1)], sj[(n >> 1) & 1], sk[n >> 2]);
                     have_previous = true;
-                    // One box of the corners, and one rounding of its sides to pixel centres, for
-                    // the rows, the columns and the candidate centres (the expressions of
-                    // cell_rows and covers_a_column). The box of the face shared with the previous
-                    // cell is that cell's: minima and maxima are exact, in any grouping.
+                    // One box of the corners: the box of the face shared with the previous cell is
+                    // that cell's (minima and maxima are exact, in any grouping).
                     const CornerBox fresh_face = face_box(s, fresh);
                     const CornerBox box = joined(shared_face, fresh_face);
                     shared_face = fresh_face;
-                    if (box.behind) continue;
-                    const CentreRange range = centre_range(box);
-                    const int rb = int(std::clamp(range.y0, 0.0, double(view_.height)));
-                    const int re = int(std::clamp(range.y1, 0.0, double(view_.height)));
-                    if (!(rb < re && rb < y1 && re > y0)) continue;
-                    const bool first_band = rb >= y0;  // the band that counts the cell as visited
-                    const bool columns = range.x0 < range.x1;
-                    if (!first_band && !columns) continue;
-                    if (first_band) ++ctx.stats.cells_visited;
-                    if (!columns) continue;
-                    // The pixels the cell's polygons cover (or, for polygon shading, the polygons
-                    // that may cover a centre), found before the corner values are loaded: most
-                    // cells smaller than a pixel cover none.
-                    CellCoverage &coverage = ctx.cell_coverage;
-                    const bool decided = options_.cull_polygons && cell_coverage(range, s, ctx.clip, coverage);
-                    if (decided && (std::is_same_v<Integrator, PolygonShading> ? coverage.near : coverage.any) == 0)
-                        continue;
-                    load_corners(c, v);
-                    std::copy(std::begin(v), std::end(v), ctx.corners.values);
-                    render_cell(c, s, ctx, decided ? &coverage : nullptr);
+                    visit_listed_cell(c, s, box, y0, y1, true, ctx);
+                }
+            }
+        }
+    }
+
+    // A listed cell of an orthographic band, its corners s and their box: one rounding of the box's
+    // sides to pixel centres gives the rows, the columns and the candidate centres (the expressions
+    // of cell_rows and covers_a_column), then the pixels its polygons cover (or, for polygon
+    // shading, the polygons that may cover a centre) are found before the corner values are
+    // loaded: most cells smaller than a pixel cover none. cells_visited counts the cell in its
+    // first band (count_first, cell listing, where every band reaching its rows lists it), else in
+    // each band that lists it.
+    void visit_listed_cell(const glm::ivec3 &c, const std::array<glm::dvec3, kCellCorners> &s, const CornerBox &box,
+                           int y0, int y1, bool count_first, BandContext &ctx) const {
+        if (box.behind) return;
+        const CentreRange range = centre_range(box);
+        const int rb = int(std::clamp(range.y0, 0.0, double(view_.height)));
+        const int re = int(std::clamp(range.y1, 0.0, double(view_.height)));
+        if (!(rb < re && rb < y1 && re > y0)) return;
+        const bool counted = !count_first || rb >= y0;
+        const bool columns = range.x0 < range.x1;
+        if (!counted && !columns) return;
+        if (counted) ++ctx.stats.cells_visited;
+        if (!columns) return;
+        CellCoverage &coverage = ctx.cell_coverage;
+        const bool decided = options_.cull_polygons && cell_coverage(range, s, ctx.clip, coverage);
+        if (decided && (std::is_same_v<Integrator, PolygonShading> ? coverage.near : coverage.any) == 0) return;
+        load_corners(c, ctx.corners.values);
+        render_cell(c, s, ctx, decided ? &coverage : nullptr);
+    }
+
+    // Centre listing: under an orthographic view the ray of pixel centre q is, in the grid's index
+    // space, the line where base + u a0 + v a1 + w a2 = q on screen (a_n the screen step of grid
+    // axis n): (u, v) = (u, v)(q) + w (du, dv), affine in q. A cell can cover q (by the scan
+    // converter, whose polygons lie within the snapping margin of the cell's projection) only when
+    // that line meets the cell's cube grown in u and v by that margin, and the slack for the
+    // rounding of the affine map against the grid projection's sums, carried into index units. A
+    // band marks, slab by slab, the cells of [w, w + 1] each of its centres' lines meets, then
+    // visits the marked cells in visibility order, each tested exactly as cell listing tests it:
+    // the same fragments in the same order at every pixel, while a cell smaller than a pixel that
+    // covers no centre is never visited.
+    struct CentreMap {
+        bool usable = false;
+        // (u, v) of centre (x + pc, y + pc) at w = k: u0 + x ux + y uy + k du, likewise v.
+        double u0 = 0, ux = 0, uy = 0, du = 0, v0 = 0, vx = 0, vy = 0, dv = 0;
+        double eu = 0, ev = 0;   // the margin, in cells of u and v
+        double inverse_dv = 0;  // 1 / dv, 0 when v hardly changes over a slab
+    };
+
+    // Lists by centres (centre_map_.usable) where that visits fewer cells than listing the cells:
+    // an orthographic band marks about (the projected area of a cell, in pixels) cells per cell of
+    // its strip, cheap beside the exact test of each listed cell, which then runs about once per
+    // covering cell instead of once per cell. `automatic` weighs the marks against the cells
+    // saved, transparent cells counting for little under cell listing (skipped by their brick or
+    // bit); `always` lists by centres wherever the map is well conditioned (tests).
+    void make_centre_map() {
+        if (!listed_ || options_.centre_listing == CentreListing::never) return;
+        const glm::ivec3 cells = volume_.cell_dims();
+        if (cells.x <= 0 || cells.y <= 0 || cells.z <= 0) return;
+        const glm::dvec3 base = grid_(0, 0, 0);
+        const glm::dvec3 a0 = grid_(1, 0, 0) - base, a1 = grid_(0, 1, 0) - base, a2 = grid_(0, 0, 1) - base;
+        const double det = a0.x * a1.y - a1.x * a0.y;
+        const double d12 = a1.x * a2.y - a2.x * a1.y, d20 = a2.x * a0.y - a0.x * a2.y;
+        // The projected area of a cell (the sum of its three faces'), and the cells a ray crosses
+        // per slab, area / |det|: a slab seen nearly edge on (many cells per ray) keeps cell listing.
+        const double area = std::abs(det) + std::abs(d12) + std::abs(d20);
+        if (!(std::abs(det) * 16.0 >= area && area > 0.0 && std::isfinite(area))) return;
+        if (options_.centre_listing == CentreListing::automatic) {
+            const double all = double(cells.x) * double(cells.y) * double(cells.z);
+            const double visible = all - double(cells_skipped_);
+            // Cost per cell listed about 8 marks; listed cells: about min(1, area) per visible cell.
+            if (!(area / 8.0 * all + std::min(1.0, area) * visible < visible)) return;
+        }
+        CentreMap m;
+        const double pc = view_.pixel_center;
+        m.ux = a1.y / det, m.uy = -a1.x / det, m.du = d12 / det;
+        m.vx = -a0.y / det, m.vy = a0.x / det, m.dv = d20 / det;
+        m.u0 = m.ux * (pc - base.x) + m.uy * (pc - base.y);
+        m.v0 = m.vx * (pc - base.x) + m.vy * (pc - base.y);
+        double magnitude = std::abs(base.x) + std::abs(base.y);
+        for (int a = 0; a < 3; ++a) {
+            const glm::dvec3 &step = a == 0 ? a0 : a == 1 ? a1 : a2;
+            magnitude += (std::abs(step.x) + std::abs(step.y)) * (cells[a] + 1);
+        }
+        // The screen margin (as render_band_orthographic's), and 1e-6 cells for the rounding of
+        // the index coordinates themselves (about 1e-16 of the grid's size).
+        const double margin = kSnapMargin + 1e-3 + 1e-9 * magnitude;
+        m.eu = margin * (std::abs(m.ux) + std::abs(m.uy)) + 1e-6;
+        m.ev = margin * (std::abs(m.vx) + std::abs(m.vy)) + 1e-6;
+        m.inverse_dv = std::abs(m.dv) > 1e-9 ? 1.0 / m.dv : 0.0;
+        if (!(std::isfinite(m.u0) && std::isfinite(m.v0) && std::isfinite(m.eu) && std::isfinite(m.ev))) return;
+        m.usable = true;
+        centre_map_ = m;
+    }
+
+    // A band's cells by centre listing (make_centre_map), slabs in kr only.
+    void list_by_centres(int y0, int y1, const IndexRange &kr, BandContext &ctx, Progress &progress) const {
+        const auto &ok = order_.axis[2], &oj = order_.axis[1], &oi = order_.axis[0];
+        const glm::ivec3 cells = volume_.cell_dims();
+        const CentreMap &m = centre_map_;
+        const bool i_up = oi.front() <= oi.back(), j_up = oj.front() <= oj.back();
+        const int fresh = i_up ? 1 : 0, step = i_up ? 1 : -1;
+        const double ni = cells.x, nj = cells.y;
+        // The marks of a slab: a bit per cell, and per row of cells the first and last marked
+        // (cleared as they are visited).
+        const std::size_t words = (std::size_t(cells.x) + 63) / 64;
+        thread_local std::vector<std::uint64_t> marks;
+        thread_local std::vector<int> row_first, row_last;
+        marks.assign(words * std::size_t(cells.y), 0);
+        row_first.assign(std::size_t(cells.y), cells.x);
+        row_last.assign(std::size_t(cells.y), -1);
+        // The line's extent over a slab, from its point at w = k.
+        const double u_lo = std::min(0.0, m.du), u_hi = std::max(0.0, m.du);
+        const double v_lo = std::min(0.0, m.dv), v_hi = std::max(0.0, m.dv);
+        const glm::dvec3 *si = grid_.steps(0);
+        std::array<glm::dvec3, kCellCorners> s;
+        for (int k : ok) {
+            progress.advance(1);
+            if (k < kr.begin || k >= kr.end) continue;
+            if (cancellation_requested()) return;  // render() throws Cancelled
+            int j_first = cells.y, j_last = -1;
+            for (int y = y0; y < y1; ++y) {
+                const double ur = m.u0 + y * m.uy + k * m.du, vr = m.v0 + y * m.vy + k * m.dv;
+                // The row's centres whose line may meet the slab's cells (a superset).
+                const IndexRange xu = affine_candidates(ur, m.ux, u_lo, u_hi, -m.eu, ni + m.eu, view_.width);
+                const IndexRange xv = affine_candidates(vr, m.vx, v_lo, v_hi, -m.ev, nj + m.ev, view_.width);
+                const int xe = std::min(xu.end, xv.end);
+                for (int x = std::max(xu.begin, xv.begin); x < xe; ++x) {
+                    const double ua = ur + x * m.ux, va = vr + x * m.vx;
+                    const double jl = std::min(va, va + m.dv) - m.ev, jh = std::max(va, va + m.dv) + m.ev;
+                    if (!(jh >= 0.0 && jl < nj)) continue;
+                    // Cells j meeting [jl, jh] (floors of non-negative values by truncation).
+                    const int j0 = int(std::max(jl, 0.0)), j1 = int(std::min(jh, nj - 1.0));
+                    for (int j = j0; j <= j1; ++j) {
+                        // u over the part of the line with v in [j - ev, j + 1 + ev].
+                        double lo = ua + u_lo, hi = ua + u_hi;
+                        if (j0 != j1 && m.inverse_dv != 0.0) {
+                            const double t0 = std::clamp((j - m.ev - va) * m.inverse_dv, 0.0, 1.0);
+                            const double t1 = std::clamp((j + 1 + m.ev - va) * m.inverse_dv, 0.0, 1.0);
+                            const double p = ua + t0 * m.du, q = ua + t1 * m.du;
+                            lo = std::min(p, q), hi = std::max(p, q);
+                        }
+                        const double il = lo - m.eu, ih = hi + m.eu;
+                        if (!(ih >= 0.0 && il < ni)) continue;
+                        const int i0 = int(std::max(il, 0.0)), i1 = int(std::min(ih, ni - 1.0));
+                        std::uint64_t *row = marks.data() + std::size_t(j) * words;
+                        for (int i = i0; i <= i1; ++i) row[i >> 6] |= std::uint64_t(1) << (i & 63);
+                        row_first[std::size_t(j)] = std::min(row_first[std::size_t(j)], i0);
+                        row_last[std::size_t(j)] = std::max(row_last[std::size_t(j)], i1);
+                        j_first = std::min(j_first, j);
+                        j_last = std::max(j_last, j);
+                    }
+                }
+            }
+            const glm::dvec3 sk[2] = {grid_.steps(2)[k], grid_.steps(2)[k + 1]};
+            for (int jn = 0; jn <= j_last - j_first; ++jn) {
+                const int j = j_up ? j_first + jn : j_last - jn;
+                if (row_last[std::size_t(j)] < 0) continue;
+                const int w0 = row_first[std::size_t(j)] >> 6, w1 = row_last[std::size_t(j)] >> 6;
+                row_first[std::size_t(j)] = cells.x;
+                row_last[std::size_t(j)] = -1;
+                std::uint64_t *row = marks.data() + std::size_t(j) * words;
+                const glm::dvec3 sj[2] = {grid_.steps(1)[j], grid_.steps(1)[j + 1]};
+                int previous = -2;  // the cell whose corners s holds (-2: none)
+                CornerBox shared_face;
+                for (int wn = 0; wn <= w1 - w0; ++wn) {
+                    const int w = i_up ? w0 + wn : w1 - wn;
+                    std::uint64_t bits = row[w];
+                    row[w] = 0;
+                    while (bits != 0) {
+                        const int b = i_up ? std::countr_zero(bits) : 63 - std::countl_zero(bits);
+                        bits &= ~(std::uint64_t(1) << b);
+                        const int i = w * 64 + b;
+                        if (transparent_cell(i, j, k)) continue;
+                        // The corners of the face shared with the previous cell of the row, when
+                        // that cell was the one before in the row's order (as cell listing shares them).
+                        if (previous == i - step) {
+                            for (int n = 1 - fresh; n < kCellCorners; n += 2) s[n] = s[n ^ 1];
+                        } else {
+                            for (int n = 1 - fresh; n < kCellCorners; n += 2)
+                                s[n] = grid_.orthographic_point(si[i + (n & 1)], sj[(n >> 1) & 1], sk[n >> 2]);
+                            shared_face = face_box(s, 1 - fresh);
+                        }
+                        for (int n = fresh; n < kCellCorners; n += 2)
+                            s[n] = grid_.orthographic_point(si[i + (n & 1)], sj[(n >> 1) & 1], sk[n >> 2]);
+                        previous = i;
+                        const CornerBox fresh_face = face_box(s, fresh);
+                        const CornerBox box = joined(shared_face, fresh_face);
+                        shared_face = fresh_face;
+                        visit_listed_cell({i, j, k}, s, box, y0, y1, false, ctx);
+                    }
                 }
             }
         }
@@ -1136,6 +1311,7 @@ class VolumeScanConversion {
     Compositor compositor_;
     bool need_cells_ = false;
     bool listed_ = false;  // orthographic: bands list their cells (no bins)
+    CentreMap centre_map_;  // usable: the bands list their cells by pixel centres
     // make_point_steps: the change per pixel along a span of t and the local point on each face.
     struct PointStep {
         double dt_dx = 0.0, dt_dy = 0.0;

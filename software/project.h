@@ -24,6 +24,13 @@
 
 namespace dvr {
 
+// How orthographic bands list their cells (the same fragments in the same order either way):
+// cell by cell over the band's strip of the grid, or by the rays of the band's pixel centres, which
+// visits only the cells those rays pass near (cells smaller than a pixel mostly cover no centre).
+// `automatic` takes the one that visits fewer cells for the work of listing them; `always` lists by
+// centres wherever the view allows (a slab not seen nearly edge on).
+enum class CentreListing { automatic, never, always };
+
 struct ProjectOptions {
     CompositeObserver *observer = nullptr;  // nullptr: no events (nothing is computed for them)
     int threads = 0;                        // 0: all cores
@@ -34,6 +41,7 @@ struct ProjectOptions {
     // Polygons that cannot cover a pixel centre are not scan converted; false scan converts every
     // polygon of every cell (the same bits: tests compare the two).
     bool cull_polygons = true;
+    CentreListing centre_listing = CentreListing::automatic;
 };
 
 // Volume scan conversion of the cell model: presets raycast, raycast_cellface, volume_texture,

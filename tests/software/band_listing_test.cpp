@@ -31,13 +31,14 @@ Volume blocky_volume() {
     return v;
 }
 
-void expect_same(const Frame &a, const Frame &b, const std::string &what) {
+// same_cells: the cell counts too (centre listing visits other cells, and counts them per band).
+void expect_same(const Frame &a, const Frame &b, const std::string &what, bool same_cells = true) {
     ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size()) << what;
     EXPECT_EQ(0, std::memcmp(a.image.pixels.data(), b.image.pixels.data(), a.image.pixels.size() * sizeof a.image.pixels[0]))
         << what;
     EXPECT_EQ(a.stats.fragments, b.stats.fragments) << what;
     EXPECT_EQ(a.stats.steps, b.stats.steps) << what;
-    EXPECT_EQ(a.stats.cells_visited, b.stats.cells_visited) << what;
+    if (same_cells) EXPECT_EQ(a.stats.cells_visited, b.stats.cells_visited) << what;
     EXPECT_EQ(a.stats.cells_skipped, b.stats.cells_skipped) << what;
 }
 
@@ -79,6 +80,7 @@ TEST(BandListing, OrthographicBandsListTheCellsBinningGives) {
                     ProjectOptions listed;
                     listed.threads = threads;
                     listed.band_rows = rows;
+                    listed.centre_listing = CentreListing::never;
                     expect_same(oracle, project_volume_scan_conversion(spec, volume, listed),
                                 fmt::format("{} view {} rows {} threads {}", to_string(preset), view, rows, threads));
                 }
@@ -101,6 +103,7 @@ TEST(BandListing, CoherentProjectionListsTheSameCellsToo) {
         for (int rows : {3, 16}) {
             ProjectOptions listed;
             listed.band_rows = rows;
+            listed.centre_listing = CentreListing::never;
             expect_same(oracle, project_polygon_scan_conversion(spec, volume, listed), fmt::format("rows {}", rows));
         }
     }
@@ -124,11 +127,78 @@ TEST(BandListing, CulledPolygonsCoverNoPixelCentre) {
                 ProjectOptions culled;
                 culled.band_rows = 7;
                 const Frame oracle = project_volume_scan_conversion(spec, volume, all);
-                expect_same(oracle, project_volume_scan_conversion(spec, volume, culled),
-                            fmt::format("{} {} size {}", projection == Projection::orthographic ? "orthographic" : "perspective", to_string(rule), size));
+                const std::string what = fmt::format("{} {} size {}", projection == Projection::orthographic ? "orthographic" : "perspective", to_string(rule), size);
+                culled.centre_listing = CentreListing::never;
+                expect_same(oracle, project_volume_scan_conversion(spec, volume, culled), what);
+                culled.centre_listing = CentreListing::always;
+                expect_same(oracle, project_volume_scan_conversion(spec, volume, culled), what + " by centres", false);
                 views += oracle.stats.fragments > 0;
             }
     EXPECT_EQ(views, 12);
+}
+
+// Listing by the rays of the pixel centres visits only the cells those rays pass near: the
+// same fragments in the same order at every pixel as listing every cell of the band's strip, so the
+// same bits, over cells of a tenth of a pixel to several pixels across (the views above at image
+// sizes 6 to 64), under both fill rules, for the regular and cell-face integrators, the
+// pre-integration table's float path (whose fragments step from the first of their polygon) and
+// coherent projection, at several band heights, on 2 threads against cell listing on 1.
+TEST(BandListing, CentreListingGivesTheFragmentsOfCellListing) {
+    const Volume volume = blocky_volume();
+    int drawn = 0, fewer = 0, compared = 0;
+    for (int size : {6, 13, 37, 64})
+        for (FillRule rule : {FillRule::exact, FillRule::top_left}) {
+            int view = 0;
+            for (RenderSpec spec : orthographic_views(volume, Preset::raycast)) {
+                spec.view.width = size;
+                spec.view.height = size - 3;
+                spec.view.finalize();
+                spec.algorithm.fill_rule = rule;
+                RenderSpec cellface = test::base_spec(volume, Preset::raycast_cellface, Projection::orthographic,
+                                                      spec.view.eye - spec.view.target, size);
+                cellface.view = spec.view;
+                cellface.algorithm.fill_rule = rule;
+                RenderSpec table = cellface;
+                table.algorithm.cell_face_rule = CellFaceRule::preintegrated_table;
+                table.algorithm.preintegration_arithmetic = PreintegrationArithmetic::float32;
+                RenderSpec coherent = spec;
+                coherent.algorithm = preset_defaults(Preset::coherent_projection);
+                coherent.algorithm.fill_rule = rule;
+                const std::string what = fmt::format("size {} {} view {}", size, to_string(rule), view++);
+                for (const RenderSpec *s : {&spec, &cellface, &table, &coherent}) {
+                    const bool shading = s == &coherent;
+                    auto render = [&](const ProjectOptions &options) {
+                        return shading ? project_polygon_scan_conversion(*s, volume, options)
+                                       : project_volume_scan_conversion(*s, volume, options);
+                    };
+                    // The oracle at the same band height: the table's float path steps each
+                    // fragment from its polygon's first in the band, so its bits depend on the
+                    // bands (never on the threads).
+                    for (int rows : {1, 5, 16}) {
+                        ProjectOptions cells;
+                        cells.centre_listing = CentreListing::never;
+                        cells.band_rows = rows;
+                        cells.threads = 1;
+                        const Frame oracle = render(cells);
+                        drawn += rows == 16 && oracle.stats.fragments > 0;
+                        ProjectOptions centres = cells;
+                        centres.centre_listing = CentreListing::always;
+                        centres.threads = 2;
+                        const Frame f = render(centres);
+                        expect_same(oracle, f, fmt::format("{} {}{} rows {}", what, s == &table ? "table " : "",
+                                                           to_string(s->algorithm.preset), rows), false);
+                        ++compared;
+                        // One band of 16 rows or more: each cell counted once, so the counts compare.
+                        if (rows == 16 && size == 6) fewer += f.stats.cells_visited < oracle.stats.cells_visited;
+                    }
+                }
+            }
+        }
+    EXPECT_EQ(compared, 4 * 2 * 10 * 4 * 3);
+    EXPECT_GE(drawn, 4 * 2 * 10 * 4 - 8);  // nearly every render draws something: not vacuous
+    // Cells of about a tenth of a pixel: most cover no centre and are not visited, in most of the
+    // 80 renders (a view from inside the volume or zoomed in has cells of a pixel or more).
+    EXPECT_GE(fewer, 64);
 }
 
 }  // namespace
