@@ -523,7 +523,7 @@ class VolumeScanConversion {
                     const CornerBox fresh_face = face_box(s, fresh);
                     const CornerBox box = joined(shared_face, fresh_face);
                     shared_face = fresh_face;
-                    visit_listed_cell(c, s, box, y0, y1, true, ctx);
+                    visit_listed_cell(c, s, box, y0, y1, Counting::first_band, ctx);
                 }
             }
         }
@@ -534,18 +534,18 @@ class VolumeScanConversion {
     // of cell_rows and covers_a_column), then the pixels its polygons cover (or, for polygon
     // shading, the polygons that may cover a centre) are found before the corner values are
     // loaded: most cells smaller than a pixel cover none. cells_visited counts the cell in its
-    // first band (count_first, cell listing, where every band reaching its rows lists it), else in
-    // each band that lists it.
+    // first band under cell listing (every band reaching its rows lists it); centre listing counts
+    // the cells it lists itself.
+    enum class Counting { first_band, none };
     void visit_listed_cell(const glm::ivec3 &c, const std::array<glm::dvec3, kCellCorners> &s, const CornerBox &box,
-                           int y0, int y1, bool count_first, BandContext &ctx) const {
+                           int y0, int y1, Counting counting, BandContext &ctx) const {
         if (box.behind) return;
         const CentreRange range = centre_range(box);
         const int rb = int(std::clamp(range.y0, 0.0, double(view_.height)));
         const int re = int(std::clamp(range.y1, 0.0, double(view_.height)));
         if (!(rb < re && rb < y1 && re > y0)) return;
-        const bool counted = !count_first || rb >= y0;
+        const bool counted = counting == Counting::first_band && rb >= y0;
         const bool columns = range.x0 < range.x1;
-        if (!counted && !columns) return;
         if (counted) ++ctx.stats.cells_visited;
         if (!columns) return;
         CellCoverage &coverage = ctx.cell_coverage;
@@ -571,7 +571,62 @@ class VolumeScanConversion {
         double u0 = 0, ux = 0, uy = 0, du = 0, v0 = 0, vx = 0, vy = 0, dv = 0;
         double eu = 0, ev = 0;   // the margin, in cells of u and v
         double inverse_dv = 0;  // 1 / dv, 0 when v hardly changes over a slab
+        // quick_coverage: the box of a cell's corners less its corner 0 (the template's, grown by
+        // the rounding of the grid projection's sums), and the range of their depths likewise.
+        bool quick = false;
+        glm::dvec2 box_lo{0.0}, box_hi{0.0};
+        double depth_lo = 0, depth_hi = 0, depth_slack = 0;
     };
+
+    // Centre listing's test of a listed cell from its corner 0 (s0, exact) alone. Its corners lie
+    // in the template's box translated by s0 (to within the rounding of the grid projection's
+    // sums, which the box allows for), so its candidate centres are among that box's; where each
+    // of them lies outside every polygon or in a grid box that one polygon holds alone (most
+    // centres of a cell smaller than a pixel), TemplateCoverage alone gives what cell_coverage
+    // would: the same pixels per polygon, in the same order (a candidate more covers nothing).
+    // Returns false where it cannot (a centre that a polygon's edge passes near, more than 16
+    // candidates, a cell reaching the eye plane, polygon shading with a centre near a polygon):
+    // the caller then tests the cell with all its corners. A cell wholly behind the eye plane is
+    // decided covering nothing, as cell listing skips it.
+    bool quick_coverage(const glm::dvec3 &s0, int y0, int y1, CellCoverage &out) const {
+        const CentreMap &m = centre_map_;
+        out.near = out.any = 0;
+        if (s0.z + m.depth_hi < -m.depth_slack) return true;
+        if (!(s0.z + m.depth_lo > m.depth_slack)) return false;
+        if (!(std::abs(s0.x) < 1e15 && std::abs(s0.y) < 1e15)) return false;  // NaN too
+        // The first centre at or right of (below) each side: ceil of the side clamped to the band's
+        // bounds (integers, so the clamp commutes with ceil), where truncation and one comparison
+        // give ceil (std::ceil is a longer emulation on baseline x86-64).
+        auto first_centre = [](double side, int lo, int hi) {
+            side = std::clamp(side, double(lo), double(hi));
+            const int t = int(side);
+            return t + int(double(t) < side);
+        };
+        const double pc = view_.pixel_center, margin = kSnapMargin;
+        const int x0 = first_centre(s0.x + m.box_lo.x - pc - margin, 0, view_.width);
+        const int x1 = first_centre(s0.x + m.box_hi.x - pc + margin, 0, view_.width);
+        const int yb = first_centre(s0.y + m.box_lo.y - pc - margin, y0, y1);
+        const int ye = first_centre(s0.y + m.box_hi.y - pc + margin, y0, y1);
+        if (!(x0 < x1 && yb < ye)) return true;
+        if ((x1 - x0) * (ye - yb) > 16) return false;
+        // The offset and the lookups of cell_coverage, the same expressions.
+        const glm::dvec2 offset = glm::dvec2(s0.x, s0.y) - template_.corners[0];
+        out.x0 = x0;
+        out.y0 = yb;
+        out.columns = x1 - x0;
+        out.covered.fill(0);
+        int at = 0;
+        for (int y = yb; y < ye; ++y)
+            for (int x = x0; x < x1; ++x, ++at) {
+                const TemplateCoverage::Centre e = coverage_.centre(glm::dvec2(x + pc, y + pc) - offset);
+                if (e.near == 0) continue;
+                if (e.inside < 0) return false;
+                out.near |= e.near;
+                out.covered[std::size_t(e.inside)] |= std::uint32_t(1) << at;
+                out.any |= std::uint32_t(1) << at;
+            }
+        return true;
+    }
 
     // Lists by centres (centre_map_.usable) where that visits fewer cells than listing the cells:
     // an orthographic band marks about (the projected area of a cell, in pixels) cells per cell of
@@ -614,6 +669,22 @@ class VolumeScanConversion {
         m.eu = margin * (std::abs(m.ux) + std::abs(m.uy)) + 1e-6;
         m.ev = margin * (std::abs(m.vx) + std::abs(m.vy)) + 1e-6;
         m.inverse_dv = std::abs(m.dv) > 1e-9 ? 1.0 / m.dv : 0.0;
+        // quick_coverage where the template's grid decides coverage (cull_polygons, a usable grid).
+        m.quick = options_.cull_polygons && coverage_.usable();
+        const glm::dvec2 t0 = template_.corners[0];
+        m.box_lo = m.box_hi = glm::dvec2(0.0);
+        for (const glm::dvec2 &t : template_.corners) m.box_lo = glm::min(m.box_lo, t - t0), m.box_hi = glm::max(m.box_hi, t - t0);
+        // A corner is base + ((si + sj) + sk), corner 0 plus the template's offset to within a few
+        // roundings of those sums' magnitude; 1e-9 of it is far more.
+        m.box_lo -= 1e-9 * magnitude + 1e-12;
+        m.box_hi += 1e-9 * magnitude + 1e-12;
+        double depth_magnitude = std::abs(base.z);
+        for (const glm::dvec3 &step : {a0, a1, a2}) {
+            m.depth_lo += std::min(0.0, step.z);
+            m.depth_hi += std::max(0.0, step.z);
+        }
+        for (int a = 0; a < 3; ++a) depth_magnitude += std::abs((a == 0 ? a0 : a == 1 ? a1 : a2).z) * (cells[a] + 1);
+        m.depth_slack = 1e-9 * depth_magnitude + 1e-12;
         if (!(std::isfinite(m.u0) && std::isfinite(m.v0) && std::isfinite(m.eu) && std::isfinite(m.ev))) return;
         m.usable = true;
         centre_map_ = m;
@@ -698,6 +769,16 @@ class VolumeScanConversion {
                         bits &= ~(std::uint64_t(1) << b);
                         const int i = w * 64 + b;
                         if (transparent_cell(i, j, k)) continue;
+                        ++ctx.stats.cells_visited;
+                        const glm::ivec3 c(i, j, k);
+                        CellCoverage &coverage = ctx.cell_coverage;
+                        if (m.quick &&
+                            quick_coverage(grid_.orthographic_point(si[i], sj[0], sk[0]), y0, y1, coverage)) {
+                            if (coverage.any == 0) continue;
+                            load_corners(c, ctx.corners.values);
+                            render_cell(c, s, ctx, &coverage);  // (s is not read where the coverage is known)
+                            continue;
+                        }
                         // The corners of the face shared with the previous cell of the row, when
                         // that cell was the one before in the row's order (as cell listing shares them).
                         if (previous == i - step) {
@@ -713,7 +794,7 @@ class VolumeScanConversion {
                         const CornerBox fresh_face = face_box(s, fresh);
                         const CornerBox box = joined(shared_face, fresh_face);
                         shared_face = fresh_face;
-                        visit_listed_cell({i, j, k}, s, box, y0, y1, false, ctx);
+                        visit_listed_cell(c, s, box, y0, y1, Counting::none, ctx);
                     }
                 }
             }
@@ -806,6 +887,7 @@ class VolumeScanConversion {
                 if (known->any == 0) return;
                 set_up();
                 for (std::size_t n = 0; n < template_.polygons.size(); ++n) {
+                    if (known->covered[n] == 0) continue;  // (no anchor to make for a polygon that draws nothing)
                     PointAnchor anchor;
                     for (std::uint32_t bits = known->covered[n]; bits != 0; bits &= bits - 1) {
                         const int at = std::countr_zero(bits);
