@@ -130,10 +130,11 @@ TEST(BrickGrid, RangeByAxesMatchesThePerBrickTestWithMargins) {
                 BrickGrid by_slab(volume, m, shift);
                 for (int bk = 0; bk < by_slab.slabs(); ++bk) by_slab.compute_slab(bk, tf, interpolation);
                 for (std::size_t b = 0; b < by_range.transparent().size(); ++b) {
-                    if (interpolation == Interpolation::data)
+                    if (interpolation == Interpolation::data) {
                         EXPECT_EQ(by_range.transparent()[b], by_slab.transparent()[b]) << "shift " << shift << " brick " << b;
-                    else if (by_range.transparent()[b])
+                    } else if (by_range.transparent()[b]) {
                         EXPECT_TRUE(by_slab.transparent()[b]) << "shift " << shift << " brick " << b;
+                    }
                 }
             }
             const int B = 1 << shift;

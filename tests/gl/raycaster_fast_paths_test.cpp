@@ -249,10 +249,10 @@ void expect_slicing_skipping_exact(const RenderSpec &given, const Volume &volume
     EXPECT_EQ(differing_pixels(skipping.image, every_sample.image), 0);
     // The same triangles, scissored: fewer fragments drawn where bricks are transparent, never more.
     EXPECT_LE(skipping.stats.fragments, every_sample.stats.fragments);
-    if (expect_transparent) EXPECT_LT(skipping.stats.fragments, every_sample.stats.fragments * 9 / 10);
+    if (expect_transparent) { EXPECT_LT(skipping.stats.fragments, every_sample.stats.fragments * 9 / 10); }
     EXPECT_GT(covered_pixels(every_sample.image), spec.view.width * spec.view.height / 10);
     ASSERT_TRUE(skipping.backend_info.contains("empty_space_skipping"));
-    if (expect_transparent) EXPECT_GT(skipping.backend_info["empty_space_skipping"]["transparent"].get<int>(), 0);
+    if (expect_transparent) { EXPECT_GT(skipping.backend_info["empty_space_skipping"]["transparent"].get<int>(), 0); }
     EXPECT_FALSE(every_sample.backend_info.contains("empty_space_skipping"));
 }
 

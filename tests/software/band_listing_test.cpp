@@ -38,7 +38,7 @@ void expect_same(const Frame &a, const Frame &b, const std::string &what, bool s
         << what;
     EXPECT_EQ(a.stats.fragments, b.stats.fragments) << what;
     EXPECT_EQ(a.stats.steps, b.stats.steps) << what;
-    if (same_cells) EXPECT_EQ(a.stats.cells_visited, b.stats.cells_visited) << what;
+    if (same_cells) { EXPECT_EQ(a.stats.cells_visited, b.stats.cells_visited) << what; }
     EXPECT_EQ(a.stats.cells_skipped, b.stats.cells_skipped) << what;
 }
 

@@ -264,8 +264,9 @@ void expect_opacity_limits(Preset preset, Sampling sampling) {
                         ASSERT_EQ(got, glm::vec4(0.0f)) << to_string(preset) << " pixel " << x << "," << y;
                         continue;
                     }
-                    if (sampling == Sampling::cell_face)
+                    if (sampling == Sampling::cell_face) {
                         ASSERT_TRUE(sampled) << "pixel " << x << "," << y << " L " << seg.length();
+                    }
                     if (!sampled) continue;
                     ++opaque;
                     // Exact: segment_alpha gives 1 for o = 1, and "over" with alpha 1 gives rgb.
@@ -273,8 +274,9 @@ void expect_opacity_limits(Preset preset, Sampling sampling) {
                         << to_string(preset) << " pixel " << x << "," << y << " L " << seg.length();
                     for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], kSlabRgb[c], 1e-7) << to_string(preset);
                 }
-            if (o == 1.0)
+            if (o == 1.0) {
                 EXPECT_GT(opaque, 80) << to_string(preset);  // the slab covers ~110 to 280 of 1024 pixels
+            }
         }
 }
 

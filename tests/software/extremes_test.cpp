@@ -79,7 +79,7 @@ TEST(Extremes, OpacityTinyAndExactlyOne) {
         EXPECT_EQ(expect_sane(opaque, std::string(to_string(preset)) + " opacity 1"), 1.0) << to_string(preset);
         if (preset == Preset::coherent_projection) continue;
         for (const glm::vec4 &p : opaque.pixels)
-            if (p.a > 0.0f) ASSERT_EQ(p.a, 1.0f) << to_string(preset);
+            if (p.a > 0.0f) { ASSERT_EQ(p.a, 1.0f) << to_string(preset); }
     }
 }
 

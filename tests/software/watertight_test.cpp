@@ -268,8 +268,9 @@ void check_event_order(const RenderSpec &spec, const Volume &volume, bool chaine
                 ASSERT_GT(e[n].t, e[n - 1].t)
                     << to_string(spec.algorithm.preset) << " pixel " << x << "," << y << " step " << n;
                 ASSERT_GE(e[n].t_front, e[n - 1].t_front) << "pixel " << x << "," << y;
-                if (chained)
+                if (chained) {
                     ASSERT_EQ(e[n].t_front, e[n - 1].t_back) << "pixel " << x << "," << y << " step " << n;
+                }
             }
             if (chained) {
                 test::RaySegment seg = test::ray_box(spec.view.pixel_ray(x, y), box);
@@ -312,8 +313,9 @@ TEST(Watertight, EventsArriveFrontToBackForRandomViews) {
             check_event_order(spec, volume, preset == Preset::raycast_cellface, &pixels);
             // With the eye inside, shear-warp may have no sample at all: a ray that starts in the last
             // slab of the principal axis and leaves through a side face crosses no grid plane of it.
-            if (!(n >= 6 && preset == Preset::shear_warp))
+            if (!(n >= 6 && preset == Preset::shear_warp)) {
                 EXPECT_GT(pixels, n >= 6 ? 500 : 60) << to_string(preset) << " view " << n;
+            }
         }
     }
 }
