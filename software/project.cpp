@@ -277,6 +277,40 @@ class VolumeScanConversion {
     struct CentreRange {
         double x0, x1, y0, y1;
     };
+    // The corners of the cells of one row (j, k) of an orthographic view, visited in the row's
+    // order. A cell that follows the one before it in that order takes the corners of their shared
+    // face from it (the same bits, as the grid projection is a function of the grid index alone),
+    // and the box of that face too (minima and maxima are exact, in any grouping).
+    struct RowCorners {
+        const GridProjection &grid;
+        const glm::dvec3 *si;  // the grid projection's table entries along i, j (the row's) and k
+        glm::dvec3 sj[2], sk[2];
+        int fresh;  // the i offset of the corners not shared: 1 when i increases along the row
+        CornerBox shared_face;
+
+        RowCorners(const GridProjection &g, int j, int k, bool i_up)
+            : grid(g), si(g.steps(0)), sj{g.steps(1)[j], g.steps(1)[j + 1]},
+              sk{g.steps(2)[k], g.steps(2)[k + 1]}, fresh(i_up ? 1 : 0) {}
+
+        // Cell i's corners into s, and their box; follows: s holds the corners of the cell before
+        // i in the row's order.
+        CornerBox project(int i, bool follows, std::array<glm::dvec3, kCellCorners> &s) {
+            if (follows) {
+                for (int n = 1 - fresh; n < kCellCorners; n += 2) s[n] = s[n ^ 1];
+            } else {
+                for (int n = 1 - fresh; n < kCellCorners; n += 2)
+                    s[n] = grid.orthographic_point(si[i + (n & 1)], sj[(n >> 1) & 1], sk[n >> 2]);
+                shared_face = face_box(s, 1 - fresh);
+            }
+            for (int n = fresh; n < kCellCorners; n += 2)
+                s[n] = grid.orthographic_point(si[i + (n & 1)], sj[(n >> 1) & 1], sk[n >> 2]);
+            const CornerBox fresh_face = face_box(s, fresh);
+            const CornerBox box = joined(shared_face, fresh_face);
+            shared_face = fresh_face;
+            return box;
+        }
+    };
+
     CentreRange centre_range(const CornerBox &b) const {
         const double pc = view_.pixel_center, margin = kSnapMargin;
         return {std::ceil(b.xmin - pc - margin), std::ceil(b.xmax - pc + margin), std::ceil(b.ymin - pc - margin),
@@ -484,12 +518,7 @@ class VolumeScanConversion {
                 const IndexRange ir =
                     affine_candidates(base.y + k * ay[2] + j * ay[1], ay[0], cell_lo, cell_hi, low, high, cells.x);
                 bool have_previous = false;  // s holds the corners of the previous cell of the row
-                // The grid projection's table entries of the row's j and k (corner n at j + (n >> 1 & 1),
-                // k + (n >> 2)), and the box of the previous cell's face shared with the next.
-                const glm::dvec3 *si = grid_.steps(0);
-                const glm::dvec3 sj[2] = {grid_.steps(1)[j], grid_.steps(1)[j + 1]};
-                const glm::dvec3 sk[2] = {grid_.steps(2)[k], grid_.steps(2)[k + 1]};
-                CornerBox shared_face;
+                RowCorners row(grid_, j, k, i_up);
                 for (int in = 0; in < ir.end - ir.begin; ++in) {
                     const int i = i_up ? ir.begin + in : ir.end - 1 - in;
                     const glm::ivec3 c(i, j, k);
@@ -505,24 +534,8 @@ class VolumeScanConversion {
                         have_previous = false;
                         continue;
                     }
-                    // The corners on the shared face come from the previous cell: the same bits,
-                    // as the grid projection is a function of the grid index alone.
-                    const int fresh = i_up ? 1 : 0;
-                    if (have_previous) {
-                        for (int n = 1 - fresh; n < kCellCorners; n += 2) s[n] = s[n ^ 1];
-                    } else {
-                        for (int n = 1 - fresh; n < kCellCorners; n += 2)
-                            s[n] = grid_.orthographic_point(si[i + (n & 1)], sj[(n >> 1) & 1], sk[n >> 2]);
-                        shared_face = face_box(s, 1 - fresh);
-                    }
-                    for (int n = fresh; n < kCellCorners; n += 2)
-                        s[n] = grid_.orthographic_point(si[i + (n & 1)], sj[(n >> 1) & 1], sk[n >> 2]);
+                    const CornerBox box = row.project(i, have_previous, s);
                     have_previous = true;
-                    // One box of the corners: the box of the face shared with the previous cell is
-                    // that cell's (minima and maxima are exact, in any grouping).
-                    const CornerBox fresh_face = face_box(s, fresh);
-                    const CornerBox box = joined(shared_face, fresh_face);
-                    shared_face = fresh_face;
                     visit_listed_cell(c, s, box, y0, y1, Counting::first_band, ctx);
                 }
             }
@@ -696,7 +709,7 @@ class VolumeScanConversion {
         const glm::ivec3 cells = volume_.cell_dims();
         const CentreMap &m = centre_map_;
         const bool i_up = oi.front() <= oi.back(), j_up = oj.front() <= oj.back();
-        const int fresh = i_up ? 1 : 0, step = i_up ? 1 : -1;
+        const int step = i_up ? 1 : -1;
         const double ni = cells.x, nj = cells.y;
         // The marks of a slab: a bit per cell, and per row of cells the first and last marked
         // (cleared as they are visited).
@@ -709,7 +722,6 @@ class VolumeScanConversion {
         // The line's extent over a slab, from its point at w = k.
         const double u_lo = std::min(0.0, m.du), u_hi = std::max(0.0, m.du);
         const double v_lo = std::min(0.0, m.dv), v_hi = std::max(0.0, m.dv);
-        const glm::dvec3 *si = grid_.steps(0);
         std::array<glm::dvec3, kCellCorners> s;
         for (int k : ok) {
             progress.advance(1);
@@ -749,7 +761,6 @@ class VolumeScanConversion {
                     }
                 }
             }
-            const glm::dvec3 sk[2] = {grid_.steps(2)[k], grid_.steps(2)[k + 1]};
             for (int jn = 0; jn <= j_last - j_first; ++jn) {
                 const int j = j_up ? j_first + jn : j_last - jn;
                 if (row_last[std::size_t(j)] < 0) continue;
@@ -757,9 +768,8 @@ class VolumeScanConversion {
                 row_first[std::size_t(j)] = cells.x;
                 row_last[std::size_t(j)] = -1;
                 std::uint64_t *row = marks.data() + std::size_t(j) * words;
-                const glm::dvec3 sj[2] = {grid_.steps(1)[j], grid_.steps(1)[j + 1]};
+                RowCorners corners(grid_, j, k, i_up);
                 int previous = -2;  // the cell whose corners s holds (-2: none)
-                CornerBox shared_face;
                 for (int wn = 0; wn <= w1 - w0; ++wn) {
                     const int w = i_up ? w0 + wn : w1 - wn;
                     std::uint64_t bits = row[w];
@@ -773,27 +783,18 @@ class VolumeScanConversion {
                         const glm::ivec3 c(i, j, k);
                         CellCoverage &coverage = ctx.cell_coverage;
                         if (m.quick &&
-                            quick_coverage(grid_.orthographic_point(si[i], sj[0], sk[0]), y0, y1, coverage)) {
+                            quick_coverage(grid_.orthographic_point(corners.si[i], corners.sj[0], corners.sk[0]), y0, y1,
+                                           coverage)) {
                             if (coverage.any == 0) continue;
                             load_corners(c, ctx.corners.values);
                             render_cell(c, s, ctx, &coverage);  // (s is not read where the coverage is known)
                             continue;
                         }
-                        // The corners of the face shared with the previous cell of the row, when
-                        // that cell was the one before in the row's order (as cell listing shares them).
-                        if (previous == i - step) {
-                            for (int n = 1 - fresh; n < kCellCorners; n += 2) s[n] = s[n ^ 1];
-                        } else {
-                            for (int n = 1 - fresh; n < kCellCorners; n += 2)
-                                s[n] = grid_.orthographic_point(si[i + (n & 1)], sj[(n >> 1) & 1], sk[n >> 2]);
-                            shared_face = face_box(s, 1 - fresh);
-                        }
-                        for (int n = fresh; n < kCellCorners; n += 2)
-                            s[n] = grid_.orthographic_point(si[i + (n & 1)], sj[(n >> 1) & 1], sk[n >> 2]);
+                        // The corners of the face shared with the previous cell of the row are
+                        // reused when that cell was the one before in the row's order, as cell
+                        // listing reuses them.
+                        const CornerBox box = corners.project(i, previous == i - step, s);
                         previous = i;
-                        const CornerBox fresh_face = face_box(s, fresh);
-                        const CornerBox box = joined(shared_face, fresh_face);
-                        shared_face = fresh_face;
                         visit_listed_cell(c, s, box, y0, y1, Counting::none, ctx);
                     }
                 }
