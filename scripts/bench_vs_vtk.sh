@@ -13,8 +13,9 @@
 # Usage: scripts/bench_vs_vtk.sh [BUILD_DIR] [REPETITIONS]
 #   (environment STEPS, default 1,0.5,0.25,0.2,0.125; GL_STEPS, default 0.5,0.6,0.7,0.75; SPECS, default the three)
 # Beside the spec's own algorithm at STEPS, the same under sampling_origin midpoint (ray casting),
-# and raycast_cellface with the pre-integration table (in double and in float) and with the exact
-# rule it stands in for (data interpolation).
+# and raycast_cellface with the pre-integration table (in double and in float, the float path also
+# with early termination at 0.999 and 0.9999) and with the exact rule it stands in for (data
+# interpolation).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -62,6 +63,11 @@ if preset == "raycast" and algorithm.get("interpolation", "data") == "data":
     variants.append({"name": "raycast_cellface preintegrated_table float32", "preset": "raycast_cellface",
                      "algorithm": dict(algorithm, cell_face_rule="preintegrated_table",
                                        preintegration_arithmetic="float32")})
+    # The same with early termination: each channel stays within 1 - t of the full composite.
+    variants.append({"name": "raycast_cellface preintegrated_table float32, early termination", "preset": "raycast_cellface",
+                     "algorithm": dict(algorithm, cell_face_rule="preintegrated_table",
+                                       preintegration_arithmetic="float32"),
+                     "grid": {"early_termination": [0.999, 0.9999]}})
 if have_gl == "1" and preset == "raycast":
     variants.append({"name": "raycast gl", "preset": "raycast", "algorithm": dict(algorithm), "backend": "gl",
                      "grid": {"step": gl_steps, "empty_space_skipping": [False, True]}})
