@@ -10,6 +10,7 @@
 
 #include <cstring>
 #include <random>
+#include <utility>
 
 #include "software/project.h"
 #include "test_scenes.h"
@@ -107,6 +108,50 @@ TEST(BandListing, CoherentProjectionListsTheSameCellsToo) {
             expect_same(oracle, project_polygon_scan_conversion(spec, volume, listed), fmt::format("rows {}", rows));
         }
     }
+}
+
+// Under early termination the listings against binning as the oracle: the same image and counts
+// for cell and centre listing, at several band heights and thread counts, on views where rays
+// through the opaque block terminate (a pixel's fragments after it are dropped uncounted, so a
+// listing that visited cells in another order than binning would show here); for the regular and
+// cell-face integrators and coherent projection.
+TEST(BandListing, EarlyTerminationGivesTheBitsOfBinning) {
+    const Volume volume = blocky_volume();
+    int terminating = 0, views = 0;
+    for (Preset preset : {Preset::raycast, Preset::raycast_cellface, Preset::coherent_projection}) {
+        int view = 0;
+        for (RenderSpec spec : orthographic_views(volume, preset == Preset::coherent_projection ? Preset::raycast : preset)) {
+            if (preset == Preset::coherent_projection) spec.algorithm = preset_defaults(Preset::coherent_projection);
+            const bool shading = preset == Preset::coherent_projection;
+            auto render = [&](const RenderSpec &s, const ProjectOptions &options) {
+                return shading ? project_polygon_scan_conversion(s, volume, options)
+                               : project_volume_scan_conversion(s, volume, options);
+            };
+            ProjectOptions bins;
+            bins.threads = 1;
+            bins.bin_orthographic = true;
+            const Frame full = render(spec, bins);
+            spec.algorithm.early_termination = 0.6;
+            const Frame oracle = render(spec, bins);
+            for (CentreListing listing : {CentreListing::never, CentreListing::always})
+                for (auto [rows, threads] : {std::pair{1, 2}, std::pair{7, 1}, std::pair{64, 2}}) {
+                    ProjectOptions listed;
+                    listed.threads = threads;
+                    listed.band_rows = rows;
+                    listed.centre_listing = listing;
+                    expect_same(oracle, render(spec, listed),
+                                fmt::format("{} view {} {} rows {} threads {}", to_string(preset), view,
+                                            listing == CentreListing::never ? "cells" : "centres", rows, threads),
+                                listing == CentreListing::never);
+                }
+            terminating += oracle.stats.fragments < full.stats.fragments;
+            ++views;
+            ++view;
+        }
+    }
+    // Every view terminates rays at 0.6 (fewer fragments than without): the comparison is not vacuous.
+    EXPECT_EQ(terminating, views);
+    EXPECT_EQ(views, 30);
 }
 
 // Culling polygons that cover no pixel centre, against scan converting them all, on cells of a few
