@@ -50,16 +50,20 @@ class Tuner {
     TuneResult run() {
         std::vector<std::string> presets = request_.algorithms;
         if (presets.empty()) presets.push_back(to_string(spec_.algorithm.preset));
-        // Each preset's best: the coarsest step that meets the bound (its cost falls as the step
-        // grows, so this needs no timing and is the same on every run), or the fastest choice that
-        // meets it. Then the fastest of those; equal medians go to the smaller error.
+        // Each preset's best: for each sampling rule, the coarsest step that meets the bound (its
+        // cost falls as the step grows, so this needs no timing and is the same on every run), or
+        // the fastest choice that meets it. Then the fastest of those; equal medians go to the
+        // smaller error.
         std::vector<std::size_t> bests;
         for (const std::string &name : presets) {
             const Preset preset = enum_from_string<Preset>(name, "--algorithms");
             const std::size_t first = result_.candidates.size();
-            std::optional<std::size_t> best =
-                step_preset(preset) ? search_step(preset) : search_choices(preset, first);
-            if (best) bests.push_back(*best);
+            if (step_preset(preset)) {
+                for (const json &rule : step_rules(preset))
+                    if (std::optional<std::size_t> best = search_step(preset, rule)) bests.push_back(*best);
+            } else if (std::optional<std::size_t> best = search_choices(preset, first)) {
+                bests.push_back(*best);
+            }
         }
         const TuneCandidate *best = nullptr;
         for (std::size_t i : bests) {
@@ -137,14 +141,31 @@ class Tuner {
         return result_.candidates.back();
     }
 
-    // The coarsest step on the grid that meets the bound: expand by octaves to bracket it, then bisect,
-    // trying first the step the measured order predicts. Error is taken to fall as the step does.
-    std::optional<std::size_t> search_step(Preset preset) {
+    // The sampling rules whose steps are searched apart: the spec's own, and for ray casting from
+    // the entry point the midpoint rule beside it (second order where the left sum is first, so it
+    // often meets a bound at a coarser step: docs/speed.md).
+    std::vector<json> step_rules(Preset preset) const {
+        std::vector<json> rules{json::object()};
+        if (preset != Preset::raycast) return rules;
         RenderSpec probe = parse_spec(candidate_document(preset, json::object()), request_.spec_path, directory_);
+        if (probe.algorithm.sampling_origin == SamplingOrigin::entry)
+            rules.push_back(json{{"sampling_origin", to_string(SamplingOrigin::midpoint)}});
+        return rules;
+    }
+
+    // The coarsest step on the grid that meets the bound under the sampling rule `rule` (settings
+    // beside the step): expand by octaves to bracket it, then bisect, trying first the step the
+    // measured order predicts. Error is taken to fall as the step does.
+    std::optional<std::size_t> search_step(Preset preset, const json &rule) {
+        RenderSpec probe = parse_spec(candidate_document(preset, rule), request_.spec_path, directory_);
         resolve_with_volume(probe, volume_);
         const double step0 = probe.algorithm.step;
         auto step_of = [&](int k) { return step0 * std::pow(2.0, static_cast<double>(k) / kStepsPerOctave); };
-        auto eval = [&](int k) -> const TuneCandidate & { return evaluate(preset, json{{"step", step_of(k)}}, k); };
+        auto eval = [&](int k) -> const TuneCandidate & {
+            json settings = rule;
+            settings["step"] = step_of(k);
+            return evaluate(preset, settings, k);
+        };
 
         int meet = 0, fail = 0;
         bool have_meet = false, have_fail = false;
@@ -203,6 +224,11 @@ class Tuner {
                 RenderSpec probe = parse_spec(candidate_document(preset, json::object()), request_.spec_path, directory_);
                 const char *average = probe.algorithm.interpolation == Interpolation::data ? "average_data" : "average_color";
                 choices = {json{{"cell_face_rule", average}}, json{{"cell_face_rule", "preintegrated"}}};
+                if (probe.algorithm.interpolation == Interpolation::data) {
+                    // The pre-integration table, its segments in double and in float.
+                    choices.push_back(json{{"cell_face_rule", "preintegrated_table"}});
+                    choices.push_back(json{{"cell_face_rule", "preintegrated_table"}, {"preintegration_arithmetic", "float32"}});
+                }
                 break;
             }
             case Preset::splatting:

@@ -2,9 +2,10 @@
 // asked for, the knobs that trade its speed for accuracy are searched against the reference, and the
 // fastest candidate whose error stays within the bound wins; it is rendered again from its written
 // spec to verify. The knobs: the step (raycast, volume_texture) on a log grid of ratio
-// 2^(1/4), by expansion and bisection guided by the measured order; the cell-face rule
-// (raycast_cellface); the footprint and its table size (splatting); the polygonalization
-// (coherent_projection). Errors are those of the study (compare/study.h): rmse_rgba and max |diff|.
+// 2^(1/4), by expansion and bisection guided by the measured order, for raycast from the entry
+// point also under the midpoint rule; the cell-face rule, with the pre-integration table in double
+// and in float under data interpolation (raycast_cellface); the footprint and its table size
+// (splatting); the polygonalization (coherent_projection). Errors are those of the study (compare/study.h): rmse_rgba and max |diff|.
 #pragma once
 
 #include "compare/study.h"

@@ -68,7 +68,6 @@ struct SmallPolygon {
     const Point &operator[](int n) const { return points[n]; }
 };
 const glm::dvec2 &position(const glm::dvec2 &p) { return p; }
-const glm::dvec2 &position(const LabelledPoint &p) { return p.p; }
 
 template <typename Point>
 double signed_area(const SmallPolygon<Point> &poly) {

@@ -340,13 +340,55 @@ TEST(Tune, ChoosesTheCoarsestStepThatMeetsTheBound) {
     ASSERT_TRUE(r.found);
     EXPECT_LE(r.winner.error.rmse, 2e-3);
     EXPECT_TRUE(r.verified_meets);
-    // The next coarser step on the search grid was rendered and does not meet the bound.
+    // The next coarser step on the search grid, under the winner's sampling rule, was rendered and
+    // does not meet the bound.
+    auto rule_of = [](const TuneCandidate &c) { return c.settings.value("sampling_origin", std::string("entry")); };
     bool coarser_fails = false;
     for (const TuneCandidate &c : r.candidates)
-        if (c.grid_index == r.winner.grid_index + 1) coarser_fails = !c.meets;
+        if (rule_of(c) == rule_of(r.winner) && c.grid_index == r.winner.grid_index + 1) coarser_fails = !c.meets;
     EXPECT_TRUE(coarser_fails);
     // The written spec renders to the same bits as the winner did (the verification used it).
     EXPECT_EQ(r.verified_error.rmse, r.winner.error.rmse);
+    // Both rules were searched: the left sum from the entry point (the spec's) and the midpoint
+    // rule, which is second order on this smooth volume where the left sum is first, so its
+    // coarsest step within the bound is at least the left sum's.
+    int coarsest[2] = {-1000, -1000};
+    for (const TuneCandidate &c : r.candidates) {
+        const int m = rule_of(c) == "midpoint" ? 1 : 0;
+        if (c.meets) coarsest[m] = std::max(coarsest[m], c.grid_index);
+    }
+    EXPECT_GT(coarsest[0], -1000);
+    EXPECT_GT(coarsest[1], -1000);
+    EXPECT_GE(coarsest[1], coarsest[0]);
+    fs::remove_all(dir);
+}
+
+TEST(Tune, CellFaceRulesIncludeThePreintegrationTableUnderDataInterpolation) {
+    const fs::path dir = fs::temp_directory_path() / "dvr_tune_cellface_test";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    json scene = json::parse(kScene);
+    scene["algorithm"] = {{"preset", "raycast_cellface"}, {"interpolation", "data"}};
+    std::ofstream(dir / "scene.json") << scene.dump();
+    TuneRequest request;
+    request.spec_path = (dir / "scene.json").string();
+    request.max_rmse = 1e-2;
+    request.tolerance = 1e-5;
+    request.repetitions = 1;
+    request.threads = 1;
+    TuneResult r = run_tune(request);
+    std::vector<std::string> labels;
+    for (const TuneCandidate &c : r.candidates) labels.push_back(c.label);
+    const std::vector<std::string> expected = {
+        "raycast_cellface cell_face_rule=average_data", "raycast_cellface cell_face_rule=preintegrated",
+        "raycast_cellface cell_face_rule=preintegrated_table",
+        "raycast_cellface cell_face_rule=preintegrated_table preintegration_arithmetic=float32"};
+    EXPECT_EQ(labels, expected);
+    // The table stands in for the exact rule within 1e-2 (docs/rendering-model.md states its
+    // measured bound, far below that): every pre-integrated choice meets this bound.
+    ASSERT_TRUE(r.found);
+    for (std::size_t i = 1; i < r.candidates.size(); ++i) EXPECT_TRUE(r.candidates[i].meets) << labels[i];
+    EXPECT_TRUE(r.verified_meets);
     fs::remove_all(dir);
 }
 
