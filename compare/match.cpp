@@ -211,8 +211,10 @@ MatchResult match_image(const RenderSpec &spec, const Volume &volume, const Imag
         if (uses_step(a.sampling)) {
             for (double factor : {0.5, 2.0})
                 changes.push_back({"step", [factor, base_step](RenderSpec &c) { c.algorithm.step = factor * base_step; }});
-            const SamplingOrigin other = a.sampling_origin == SamplingOrigin::entry ? SamplingOrigin::eye : SamplingOrigin::entry;  // midpoint: entry
-            changes.push_back({"sampling_origin", [other](RenderSpec &c) { c.algorithm.sampling_origin = other; }});
+            // The other origins: the midpoint rule is ray casting's alone (texture slices are planes).
+            for (SamplingOrigin o : {SamplingOrigin::entry, SamplingOrigin::eye, SamplingOrigin::midpoint})
+                if (o != a.sampling_origin && (o != SamplingOrigin::midpoint || a.preset == Preset::raycast))
+                    changes.push_back({"sampling_origin", [o](RenderSpec &c) { c.algorithm.sampling_origin = o; }});
             if (start.view.projection == Projection::perspective)
                 changes.push_back({"opacity_correction",
                                    [](RenderSpec &c) { c.algorithm.opacity_correction = OpacityCorrection::none; }});

@@ -88,6 +88,24 @@ TEST_F(ForeignImageCommand, MatchRecoversTheHiddenPolygonalization) {
     EXPECT_TRUE(fs::exists(dir_ / "m/nearest/render.json"));
 }
 
+// Ray casting under the midpoint rule (half a step after the entry) is one of the axes matched.
+TEST_F(ForeignImageCommand, MatchRecoversTheMidpointRule) {
+    const std::string base = std::string(DVR_SOURCE_DIR) + "/examples/specs/paper_fig3.json";
+    write_file(dir_ / "midpoint.json", "{\"base\": \"" + base + "\", \"view\": {\"width\": 40, \"height\": 30}, "
+                                       "\"algorithm\": {\"preset\": \"raycast\", \"step\": 0.05, "
+                                       "\"sampling_origin\": \"midpoint\"}}");
+    ASSERT_EQ(run_dvrcompare("render " + quoted(dir_ / "midpoint.json") + " -o " + quoted(dir_ / "h")).status, 0);
+    const auto found = run_dvrcompare("match " + quoted(dir_ / "scene.json") + " " + quoted(dir_ / "h/image.exr") +
+                                      " -o " + quoted(dir_ / "m"));
+    ASSERT_EQ(found.status, 0) << found.output;
+    const nlohmann::json match = read_json(dir_ / "m/match.json");
+    const nlohmann::json &nearest = match["candidates"][0];
+    // (paper_fig3.json interpolates colours, which the raycast preset does not by default.)
+    EXPECT_EQ(nearest["label"], "raycast, color interpolation, sampling_origin midpoint") << found.output;
+    EXPECT_EQ(nearest["rmse"].get<double>(), 0.0);  // the same rendering, bit for bit
+    EXPECT_GT(match["candidates"][1]["rmse"].get<double>(), 0.0);
+}
+
 TEST_F(ForeignImageCommand, BadInput) {
     ASSERT_EQ(run_dvrcompare("render " + quoted(dir_ / "scene.json") + " -o " + quoted(dir_ / "r")).status, 0);
     auto expect_error = [&](const std::string &arguments, const std::string &part) {
