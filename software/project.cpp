@@ -671,10 +671,15 @@ class VolumeScanConversion {
         m.vx = -a0.y / det, m.vy = a0.x / det, m.dv = d20 / det;
         m.u0 = m.ux * (pc - base.x) + m.uy * (pc - base.y);
         m.v0 = m.vx * (pc - base.x) + m.vy * (pc - base.y);
-        double magnitude = std::abs(base.x) + std::abs(base.y);
+        // The magnitudes of the grid projection's sums on screen and in depth, and the range of a
+        // cell's corner depths less its corner 0.
+        const glm::dvec3 steps[3] = {a0, a1, a2};
+        double magnitude = std::abs(base.x) + std::abs(base.y), depth_magnitude = std::abs(base.z);
         for (int a = 0; a < 3; ++a) {
-            const glm::dvec3 &step = a == 0 ? a0 : a == 1 ? a1 : a2;
-            magnitude += (std::abs(step.x) + std::abs(step.y)) * (cells[a] + 1);
+            magnitude += (std::abs(steps[a].x) + std::abs(steps[a].y)) * (cells[a] + 1);
+            depth_magnitude += std::abs(steps[a].z) * (cells[a] + 1);
+            m.depth_lo += std::min(0.0, steps[a].z);
+            m.depth_hi += std::max(0.0, steps[a].z);
         }
         // The screen margin (as render_band_orthographic's), and 1e-6 cells for the rounding of
         // the index coordinates themselves (about 1e-16 of the grid's size).
@@ -691,12 +696,6 @@ class VolumeScanConversion {
         // roundings of those sums' magnitude; 1e-9 of it is far more.
         m.box_lo -= 1e-9 * magnitude + 1e-12;
         m.box_hi += 1e-9 * magnitude + 1e-12;
-        double depth_magnitude = std::abs(base.z);
-        for (const glm::dvec3 &step : {a0, a1, a2}) {
-            m.depth_lo += std::min(0.0, step.z);
-            m.depth_hi += std::max(0.0, step.z);
-        }
-        for (int a = 0; a < 3; ++a) depth_magnitude += std::abs((a == 0 ? a0 : a == 1 ? a1 : a2).z) * (cells[a] + 1);
         m.depth_slack = 1e-9 * depth_magnitude + 1e-12;
         if (!(std::isfinite(m.u0) && std::isfinite(m.v0) && std::isfinite(m.eu) && std::isfinite(m.ev))) return;
         m.usable = true;
