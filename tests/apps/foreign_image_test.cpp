@@ -36,16 +36,28 @@ class ForeignImageCommand : public ::testing::Test {
                ::testing::UnitTest::GetInstance()->current_test_info()->name();
         fs::remove_all(dir_);
         fs::create_directories(dir_);
-        const std::string base = std::string(DVR_SOURCE_DIR) + "/examples/specs/paper_fig3.json";
         // The paper's Fig. 3 volume at 40 x 30: the scene, and the same scene rendered with a setting
         // the matcher is not told.
-        write_file(dir_ / "scene.json", "{\"base\": \"" + base + "\", \"view\": {\"width\": 40, \"height\": 30}, "
-                                        "\"algorithm\": {\"preset\": \"raycast\", \"step\": 0.05}}");
-        write_file(dir_ / "hidden.json", "{\"base\": \"" + base + "\", \"view\": {\"width\": 40, \"height\": 30}, "
-                                         "\"algorithm\": {\"preset\": \"coherent_projection\", "
-                                         "\"polygonalization\": \"tri_diag_13\"}}");
+        write_scene("scene.json", "{\"preset\": \"raycast\", \"step\": 0.05}");
+        write_scene("hidden.json", "{\"preset\": \"coherent_projection\", \"polygonalization\": \"tri_diag_13\"}");
     }
     void TearDown() override { fs::remove_all(dir_); }
+    // The Fig. 3 scene at 40 x 30 with the algorithm `algorithm` (a JSON object), as dir_/name.
+    void write_scene(const std::string &name, const std::string &algorithm) const {
+        const std::string base = std::string(DVR_SOURCE_DIR) + "/examples/specs/paper_fig3.json";
+        write_file(dir_ / name, "{\"base\": \"" + base + "\", \"view\": {\"width\": 40, \"height\": 30}, "
+                                "\"algorithm\": " + algorithm + "}");
+    }
+    // Renders dir_/hidden (a spec) into h/, matches its image against scene.json into m/, and
+    // returns match.json; `output` gets the command's output.
+    nlohmann::json match_rendering_of(const std::string &hidden, std::string &output) const {
+        EXPECT_EQ(run_dvrcompare("render " + quoted(dir_ / hidden) + " -o " + quoted(dir_ / "h")).status, 0);
+        const auto found = run_dvrcompare("match " + quoted(dir_ / "scene.json") + " " + quoted(dir_ / "h/image.exr") +
+                                          " -o " + quoted(dir_ / "m"));
+        output = found.output;
+        EXPECT_EQ(found.status, 0) << found.output;
+        return found.status == 0 ? read_json(dir_ / "m/match.json") : nlohmann::json();
+    }
     fs::path dir_;
 };
 
@@ -74,13 +86,11 @@ TEST_F(ForeignImageCommand, CompareSpecWithItsOwnImageIsIdentical) {
 }
 
 TEST_F(ForeignImageCommand, MatchRecoversTheHiddenPolygonalization) {
-    ASSERT_EQ(run_dvrcompare("render " + quoted(dir_ / "hidden.json") + " -o " + quoted(dir_ / "h")).status, 0);
-    const auto found = run_dvrcompare("match " + quoted(dir_ / "scene.json") + " " + quoted(dir_ / "h/image.exr") +
-                                      " -o " + quoted(dir_ / "m"));
-    ASSERT_EQ(found.status, 0) << found.output;
-    const nlohmann::json match = read_json(dir_ / "m/match.json");
+    std::string output;
+    const nlohmann::json match = match_rendering_of("hidden.json", output);
+    ASSERT_FALSE(match.is_null()) << output;
     const nlohmann::json &nearest = match["candidates"][0];
-    EXPECT_EQ(nearest["label"], "coherent_projection, polygonalization tri_diag_13") << found.output;
+    EXPECT_EQ(nearest["label"], "coherent_projection, polygonalization tri_diag_13") << output;
     EXPECT_EQ(nearest["rmse"].get<double>(), 0.0);  // the same rendering, bit for bit
     EXPECT_GT(match["candidates"][1]["rmse"].get<double>(), 0.0);
     EXPECT_EQ(match["nearest_against_runner_up"]["layers"].size(), 3u);  // cells, eye and volume distance
@@ -90,18 +100,13 @@ TEST_F(ForeignImageCommand, MatchRecoversTheHiddenPolygonalization) {
 
 // Ray casting under the midpoint rule (half a step after the entry) is one of the axes matched.
 TEST_F(ForeignImageCommand, MatchRecoversTheMidpointRule) {
-    const std::string base = std::string(DVR_SOURCE_DIR) + "/examples/specs/paper_fig3.json";
-    write_file(dir_ / "midpoint.json", "{\"base\": \"" + base + "\", \"view\": {\"width\": 40, \"height\": 30}, "
-                                       "\"algorithm\": {\"preset\": \"raycast\", \"step\": 0.05, "
-                                       "\"sampling_origin\": \"midpoint\"}}");
-    ASSERT_EQ(run_dvrcompare("render " + quoted(dir_ / "midpoint.json") + " -o " + quoted(dir_ / "h")).status, 0);
-    const auto found = run_dvrcompare("match " + quoted(dir_ / "scene.json") + " " + quoted(dir_ / "h/image.exr") +
-                                      " -o " + quoted(dir_ / "m"));
-    ASSERT_EQ(found.status, 0) << found.output;
-    const nlohmann::json match = read_json(dir_ / "m/match.json");
+    write_scene("midpoint.json", "{\"preset\": \"raycast\", \"step\": 0.05, \"sampling_origin\": \"midpoint\"}");
+    std::string output;
+    const nlohmann::json match = match_rendering_of("midpoint.json", output);
+    ASSERT_FALSE(match.is_null()) << output;
     const nlohmann::json &nearest = match["candidates"][0];
     // (paper_fig3.json interpolates colours, which the raycast preset does not by default.)
-    EXPECT_EQ(nearest["label"], "raycast, color interpolation, sampling_origin midpoint") << found.output;
+    EXPECT_EQ(nearest["label"], "raycast, color interpolation, sampling_origin midpoint") << output;
     EXPECT_EQ(nearest["rmse"].get<double>(), 0.0);  // the same rendering, bit for bit
     EXPECT_GT(match["candidates"][1]["rmse"].get<double>(), 0.0);
 }

@@ -325,18 +325,26 @@ TEST(Study, PeersAreScoredAgainstTheSameReferenceAndJoinTheFront) {
 
 // ---- tune ------------------------------------------------------------------------------------------
 
-TEST(Tune, ChoosesTheCoarsestStepThatMeetsTheBound) {
-    const fs::path dir = fs::temp_directory_path() / "dvr_tune_test";
+// run_tune on `scene` written to a temporary directory of its own, one thread, one timed render
+// per candidate, within rmse_rgba max_rmse against a reference at tolerance 1e-5.
+TuneResult tune_scene(const std::string &name, const json &scene, double max_rmse) {
+    const fs::path dir = fs::temp_directory_path() / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
-    std::ofstream(dir / "scene.json") << kScene;
+    std::ofstream(dir / "scene.json") << scene.dump();
     TuneRequest request;
     request.spec_path = (dir / "scene.json").string();
-    request.max_rmse = 2e-3;
+    request.max_rmse = max_rmse;
     request.tolerance = 1e-5;
     request.repetitions = 1;
     request.threads = 1;
     TuneResult r = run_tune(request);
+    fs::remove_all(dir);
+    return r;
+}
+
+TEST(Tune, ChoosesTheCoarsestStepThatMeetsTheBound) {
+    TuneResult r = tune_scene("dvr_tune_test", json::parse(kScene), 2e-3);
     ASSERT_TRUE(r.found);
     EXPECT_LE(r.winner.error.rmse, 2e-3);
     EXPECT_TRUE(r.verified_meets);
@@ -360,23 +368,12 @@ TEST(Tune, ChoosesTheCoarsestStepThatMeetsTheBound) {
     EXPECT_GT(coarsest[0], -1000);
     EXPECT_GT(coarsest[1], -1000);
     EXPECT_GE(coarsest[1], coarsest[0]);
-    fs::remove_all(dir);
 }
 
 TEST(Tune, CellFaceRulesIncludeThePreintegrationTableUnderDataInterpolation) {
-    const fs::path dir = fs::temp_directory_path() / "dvr_tune_cellface_test";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
     json scene = json::parse(kScene);
     scene["algorithm"] = {{"preset", "raycast_cellface"}, {"interpolation", "data"}};
-    std::ofstream(dir / "scene.json") << scene.dump();
-    TuneRequest request;
-    request.spec_path = (dir / "scene.json").string();
-    request.max_rmse = 1e-2;
-    request.tolerance = 1e-5;
-    request.repetitions = 1;
-    request.threads = 1;
-    TuneResult r = run_tune(request);
+    TuneResult r = tune_scene("dvr_tune_cellface_test", scene, 1e-2);
     std::vector<std::string> labels;
     for (const TuneCandidate &c : r.candidates) labels.push_back(c.label);
     const std::vector<std::string> expected = {
@@ -389,7 +386,6 @@ TEST(Tune, CellFaceRulesIncludeThePreintegrationTableUnderDataInterpolation) {
     ASSERT_TRUE(r.found);
     for (std::size_t i = 1; i < r.candidates.size(); ++i) EXPECT_TRUE(r.candidates[i].meets) << labels[i];
     EXPECT_TRUE(r.verified_meets);
-    fs::remove_all(dir);
 }
 
 TEST(Tune, BadRequestsNameTheOption) {
