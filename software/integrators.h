@@ -90,6 +90,16 @@ class RegularSampling {
 
     template <typename Emit>
     void integrate(const Fragment &f, Emit &&emit) const {
+        for_each_sample(f, [&](double t, double t_front, double t_back, const Sample<float> &s, float length) {
+            return emit(interval_sample_step(t, t_front, t_back, s, length, unit_));
+        });
+    }
+
+    // The samples of integrate(), each as visit(t, t_front, t_back, sample, length): the ray
+    // interval it stands for and the length its opacity is corrected to; visit returns false to
+    // stop. Volume scan conversion composites them directly where no observer looks at the steps.
+    template <typename Visit>
+    void for_each_sample(const Fragment &f, Visit &&visit) const {
         const FrontBack &fb = f.front_back;
         if (!(fb.t_back > fb.t_front)) return;
         const bool midpoint = origin_ == SamplingOrigin::midpoint;
@@ -123,11 +133,18 @@ class RegularSampling {
                 const bool last = !(t0 + (kf + 1.0) * dt < f.t_exit);  // as the next sample's t
                 const double back = last ? f.t_exit : t + 0.5 * dt;
                 const float len = last ? float(f.t_exit - front) : float(length);
-                if (!emit(interval_sample_step(t, front, back, s, len, unit_))) return;
+                if (!visit(t, front, back, s, len)) return;
                 continue;
             }
-            if (!emit(point_sample_step(t, dt, s, float(length), unit_))) return;
+            if (!visit(t, t, t + dt, s, float(length))) return;
         }
+    }
+
+    // The associated colour of sample s standing for a segment of `length`, as the step of
+    // integrate() (interval_sample_step) holds it.
+    glm::dvec4 sample_color(const Sample<float> &s, float length) const {
+        const float alpha = segment_alpha(s.opacity, length, unit_);
+        return glm::dvec4(glm::dvec3(s.rgb * alpha), alpha);
     }
 
   private:

@@ -8,7 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <random>
 
 namespace dvr {
@@ -157,6 +160,53 @@ TEST(Raycast, SameBitsForAnyThreadCount) {
     Frame a = project_volume_scan_conversion(spec, volume, threads.one);
     Frame b = project_volume_scan_conversion(spec, volume, threads.two);
     test::expect_same_bits(a.image, b.image);
+}
+
+// Counts the steps it sees; asks for no cell counts (so the only difference an observer makes is
+// the path the samples take to the compositor).
+class CountingObserver : public CompositeObserver {
+  public:
+    void on_step(const CompositeEvent &) override { ++steps; }
+    bool needs_cells_entered() const override { return false; }
+    std::atomic<std::int64_t> steps{0};
+};
+
+TEST(Raycast, SameBitsWithAndWithoutAnObserver) {
+    // Without an observer regular sampling's colours go straight to the compositor (no Step);
+    // with one they take the integrator's general path. Both must give the same bits: for each
+    // sampling origin, for slices (volume texture), under both projections and both accumulators,
+    // with and without early termination.
+    std::mt19937 rng(31);
+    Volume volume = test::random_volume({9, 8, 7}, {1, 1, 1}, {0, 0, 0}, 29);
+    struct Case {
+        Preset preset;
+        Sampling sampling;
+        SamplingOrigin origin;
+    };
+    const Case cases[] = {{Preset::raycast, Sampling::regular, SamplingOrigin::entry},
+                          {Preset::raycast, Sampling::regular, SamplingOrigin::eye},
+                          {Preset::raycast, Sampling::regular, SamplingOrigin::midpoint},
+                          {Preset::volume_texture, Sampling::slices, SamplingOrigin::eye}};
+    for (const Case &k : cases)
+        for (Projection projection : {Projection::orthographic, Projection::perspective})
+            for (Accumulator accumulator : {Accumulator::float32, Accumulator::float64})
+                for (std::optional<double> termination : {std::optional<double>{}, std::optional<double>{0.9}}) {
+                    RenderSpec spec = test::base_spec(volume, k.preset, projection, 18.0 * test::random_direction(rng), 40);
+                    spec.algorithm.sampling = k.sampling;
+                    spec.algorithm.sampling_origin = k.origin;
+                    spec.algorithm.accumulator = accumulator;
+                    spec.algorithm.early_termination = termination;
+                    CountingObserver observer;
+                    ProjectOptions observed;
+                    observed.observer = &observer;
+                    const Frame plain = project_volume_scan_conversion(spec, volume, {});
+                    const Frame seen = project_volume_scan_conversion(spec, volume, observed);
+                    EXPECT_GT(observer.steps.load(), 0);
+                    EXPECT_EQ(observer.steps.load(), seen.stats.steps);
+                    EXPECT_EQ(plain.stats.fragments, seen.stats.fragments);
+                    EXPECT_EQ(plain.stats.steps, seen.stats.steps);
+                    test::expect_same_bits(plain.image, seen.image);
+                }
 }
 
 }  // namespace
