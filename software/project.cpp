@@ -962,14 +962,14 @@ class VolumeScanConversion {
             for (size_t n = 0; n < template_.crossings.size(); ++n)
                 target->crossings[n] = template_.crossings[n] + offset;
             covering = target;
-            if (!masked && options_.cull_polygons) {
+            if (!masked && options_.cull_polygons && culling_pays(s, clip)) {
                 if (!select_covering_polygons(projection, clip, ctx.covering)) return;
                 if (ctx.covering.polygons.size() < projection.polygons.size()) covering = &ctx.covering;
             }
         } else {
             set_up();
             projection = decompose_cell(cs, classify_faces(view_, box));
-            if (options_.cull_polygons) {
+            if (options_.cull_polygons && culling_pays(s, clip)) {
                 if (!select_covering_polygons(projection, clip, ctx.covering)) return;
                 if (ctx.covering.polygons.size() < projection.polygons.size()) covering = &ctx.covering;
             }
@@ -1066,6 +1066,20 @@ class VolumeScanConversion {
         spans.clear();
         scan_.spans(polygon, pixel, spans);
         return !spans.empty();
+    }
+
+    // Whether testing a cell's polygons for a pixel centre (select_covering_polygons) pays before
+    // scan converting them: not where the box of its corners holds more than kCullingCentres
+    // candidate centres in clip, as then almost every polygon covers one and scan converting
+    // one that covers none costs about what its test does (the imide at 256 x 256, cells of
+    // about 20 pixels: 9 % fewer instructions without the tests). Either way the same bits: a
+    // polygon that covers no centre gives no fragment.
+    static constexpr double kCullingCentres = 16.0;
+    bool culling_pays(const std::array<glm::dvec3, kCellCorners> &s, const PixelRect &clip) const {
+        const CentreRange r = centre_range(corner_box(s));
+        const double x0 = std::max(r.x0, double(clip.x0)), x1 = std::min(r.x1, double(clip.x1));
+        const double y0 = std::max(r.y0, double(clip.y0)), y1 = std::min(r.y1, double(clip.y1));
+        return !(x0 < x1 && y0 < y1) || (x1 - x0) * (y1 - y0) <= kCullingCentres;  // NaN: test
     }
 
     // Copies into `out` the polygons of `projection` that may cover a pixel centre inside clip, in
