@@ -176,17 +176,19 @@ class CellFaceSampling {
         const FrontBack &fb = f.front_back;
         double length = fb.t_back - fb.t_front;
         if (!(length > 0.0)) return;
-        if (table_) {
-            emit(segment_step(fb.t_front, fb.t_back, table_segment(*f.corners, fb, length, f.tf_piece)));
-            return;
-        }
-        SegmentEnds ends = segment_ends(*f.corners, fb.local_front, fb.local_back);
-        emit(segment_step(fb.t_front, fb.t_back, cell_face_segment(rule_, classifier_, ends, length)));
+        emit(segment_step(fb.t_front, fb.t_back, segment_color(*f.corners, fb, length, f.tf_piece)));
+    }
+
+    // The associated RGBA of the segment of length > 0 from the front to the back point, as
+    // integrate() composites it: the pre-integration table's (table_segment) or the rule's.
+    // Volume scan conversion calls it directly where no observer looks at the steps.
+    glm::dvec4 segment_color(const CellCorners &corners, const FrontBack &fb, double length, int tf_piece) const {
+        if (table_) return table_segment(corners, fb, length, tf_piece);
+        return cell_face_segment(rule_, classifier_, segment_ends(corners, fb.local_front, fb.local_back), length);
     }
 
     // The associated RGBA of a segment of length > 0 under the pre-integration table (float_table()
-    // or not), as integrate() composites it; volume scan conversion calls it directly where no
-    // observer looks at the steps. The scalar at the two ends in float, as the regular samples:
+    // or not). The scalar at the two ends in float, as the regular samples:
     // within the cell's corner range, so the cell's transfer-function piece (tf_piece) holds for both,
     // or where none does, they lie in the pieces of the range (corners.pieces, for the float path).
     glm::dvec4 table_segment(const CellCorners &corners, const FrontBack &fb, double length, int tf_piece) const {
@@ -199,7 +201,6 @@ class CellFaceSampling {
         }
         return table_->segment(f0, f1, length, tf_piece);
     }
-    bool has_table() const { return table_ != nullptr; }
 
     SegmentEnds segment_ends(const CellCorners &corners, const glm::dvec3 &front, const glm::dvec3 &back) const {
         SegmentEnds ends;

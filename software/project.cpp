@@ -98,8 +98,8 @@ class VolumeScanConversion {
         listed_ = grid_.orthographic() && !options.bin_orthographic;
         if constexpr (std::is_same_v<Integrator, CellFaceSampling>) {
             if (grid_.orthographic() && integrator.float_table()) make_point_steps();
-            // No observer: the table's segments go straight to the compositor.
-            direct_table_ = integrator.has_table() && !options.observer;
+            // No observer: each fragment's segment goes straight to the compositor.
+            direct_segments_ = !options.observer;
         }
     }
 
@@ -1171,13 +1171,13 @@ class VolumeScanConversion {
             fb.local_front = local_point(ray, 0.0, box);
         }
         if constexpr (std::is_same_v<Integrator, CellFaceSampling>) {
-            if (direct_table_) {
-                // composite_fragment's steps for the table, without a Fragment or a Step: the same
-                // segment, the same sums, so the same bits.
+            if (direct_segments_) {
+                // composite_fragment's step, without a Fragment or a Step: the same segment, the
+                // same sums, so the same bits.
                 ++stats.fragments;
                 const double length = fb.t_back - fb.t_front;
                 if (!(length > 0.0)) return;
-                const glm::dvec4 color = integrator_.table_segment(corners, fb, length, tf_piece);
+                const glm::dvec4 color = integrator_.segment_color(corners, fb, length, tf_piece);
                 if ((++stats.steps & 4095) == 0 && cancellation_requested()) return;
                 compositor_.composite_unobserved(px, color);
                 return;
@@ -1426,7 +1426,7 @@ class VolumeScanConversion {
     };
     std::array<PointStep, kCellFaces> point_steps_{};
     bool stepped_points_ = false;
-    bool direct_table_ = false;  // the pre-integration table's segments composited without Fragment and Step
+    bool direct_segments_ = false;  // cell-face segments composited without Fragment and Step
     CellProjection template_;
     TemplateCoverage coverage_;  // orthographic: which template polygons may cover a centre where
     VisibilityOrder order_;

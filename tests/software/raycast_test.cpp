@@ -209,5 +209,40 @@ TEST(Raycast, SameBitsWithAndWithoutAnObserver) {
                 }
 }
 
+TEST(RaycastCellFace, SameBitsWithAndWithoutAnObserver) {
+    // Without an observer each fragment's cell-face segment goes straight to the compositor (no
+    // Fragment, no Step); with one it takes the integrator's general path. The same bits for each
+    // rule under its interpolations, both projections and both accumulators.
+    std::mt19937 rng(37);
+    Volume volume = test::random_volume({9, 8, 7}, {1, 1, 1}, {0, 0, 0}, 41);
+    struct Case {
+        CellFaceRule rule;
+        Interpolation interpolation;
+    };
+    const Case cases[] = {{CellFaceRule::average_data, Interpolation::data},
+                          {CellFaceRule::average_color, Interpolation::color},
+                          {CellFaceRule::average_color, Interpolation::data},
+                          {CellFaceRule::preintegrated, Interpolation::data}};
+    for (const Case &k : cases)
+        for (Projection projection : {Projection::orthographic, Projection::perspective})
+            for (Accumulator accumulator : {Accumulator::float32, Accumulator::float64}) {
+                RenderSpec spec = test::base_spec(volume, Preset::raycast_cellface, projection,
+                                                  18.0 * test::random_direction(rng), 40);
+                spec.algorithm.cell_face_rule = k.rule;
+                spec.algorithm.interpolation = k.interpolation;
+                spec.algorithm.accumulator = accumulator;
+                CountingObserver observer;
+                ProjectOptions observed;
+                observed.observer = &observer;
+                const Frame plain = project_volume_scan_conversion(spec, volume, {});
+                const Frame seen = project_volume_scan_conversion(spec, volume, observed);
+                EXPECT_GT(observer.steps.load(), 0);
+                EXPECT_EQ(observer.steps.load(), seen.stats.steps);
+                EXPECT_EQ(plain.stats.fragments, seen.stats.fragments);
+                EXPECT_EQ(plain.stats.steps, seen.stats.steps);
+                test::expect_same_bits(plain.image, seen.image);
+            }
+}
+
 }  // namespace
 }  // namespace dvr
