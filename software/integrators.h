@@ -33,30 +33,24 @@ struct Fragment {
     int tf_piece = TransferFunction::kNoPiece;
 };
 
-// The step of one point sample standing for [t, t + spacing) along the ray, its opacity corrected
-// to a segment of `length`: alpha = 1 - (1 - o)^(length / unit), C = rgb * alpha.
-inline Step point_sample_step(double t, double spacing, const Sample<float> &s, float length, float unit) {
-    float alpha = segment_alpha(s.opacity, length, unit);
-    Step step;
-    step.t = t;
-    step.t_front = t;
-    step.t_back = t + spacing;
-    step.sample = glm::vec4(s.rgb, alpha);
-    step.color = glm::dvec4(glm::dvec3(s.rgb * alpha), alpha);
-    return step;
+// The associated colour of a point sample standing for a segment of `length`, its opacity
+// corrected to that length: alpha = 1 - (1 - o)^(length / unit), C = rgb * alpha. Volume scan
+// conversion composites it directly where no observer looks at the steps.
+inline glm::dvec4 sample_color(const Sample<float> &s, float length, float unit) {
+    const float alpha = segment_alpha(s.opacity, length, unit);
+    return glm::dvec4(glm::dvec3(s.rgb * alpha), alpha);
 }
 
-// The step of one point sample at t standing for [t_front, t_back] of `length` (the midpoint rule's
-// samples), its opacity corrected to that length.
+// The step of one point sample at t standing for [t_front, t_back] of `length`, its colour
+// sample_color's (alpha is a float, so the double holds it exactly).
 inline Step interval_sample_step(double t, double t_front, double t_back, const Sample<float> &s, float length,
                                  float unit) {
-    float alpha = segment_alpha(s.opacity, length, unit);
     Step step;
     step.t = t;
     step.t_front = t_front;
     step.t_back = t_back;
-    step.sample = glm::vec4(s.rgb, alpha);
-    step.color = glm::dvec4(glm::dvec3(s.rgb * alpha), alpha);
+    step.color = sample_color(s, length, unit);
+    step.sample = glm::vec4(s.rgb, float(step.color.a));
     return step;
 }
 
@@ -140,12 +134,8 @@ class RegularSampling {
         }
     }
 
-    // The associated colour of sample s standing for a segment of `length`, as the step of
-    // integrate() (interval_sample_step) holds it.
-    glm::dvec4 sample_color(const Sample<float> &s, float length) const {
-        const float alpha = segment_alpha(s.opacity, length, unit_);
-        return glm::dvec4(glm::dvec3(s.rgb * alpha), alpha);
-    }
+    // The transfer function's opacity unit length, for sample_color.
+    float unit() const { return unit_; }
 
   private:
     const Classifier &classifier_;
@@ -234,6 +224,14 @@ class ObjectSliceSampling {
 
     template <typename Emit>
     void integrate(const Fragment &f, Emit &&emit) const {
+        for_each_sample(f, [&](double t, double t_front, double t_back, const Sample<float> &s, float length) {
+            return emit(interval_sample_step(t, t_front, t_back, s, length, unit_));
+        });
+    }
+
+    // The samples of integrate(), as RegularSampling::for_each_sample gives them.
+    template <typename Visit>
+    void for_each_sample(const Fragment &f, Visit &&visit) const {
         const FrontBack &fb = f.front_back;
         if (!(fb.t_back > fb.t_front)) return;
         double dir = f.ray.direction[axis_];
@@ -247,9 +245,11 @@ class ObjectSliceSampling {
             glm::dvec3 local = local_point(f.ray, t, *f.box);
             local[axis_] = face_side(face);
             Sample<float> s = classifier_.at(*f.corners, glm::vec3(local));
-            if (!emit(point_sample_step(t, length, s, length, unit_))) return;
+            if (!visit(t, t, t + length, s, length)) return;
         }
     }
+
+    float unit() const { return unit_; }
 
   private:
     const Classifier &classifier_;

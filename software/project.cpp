@@ -1387,13 +1387,13 @@ class VolumeScanConversion {
             px.cells_entered += traversal_.cells_between(ray, px.last_cell, c);
             px.last_cell = c;
         }
-        if constexpr (std::is_same_v<Integrator, RegularSampling>) {
+        if constexpr (std::is_same_v<Integrator, RegularSampling> || std::is_same_v<Integrator, ObjectSliceSampling>) {
             if (!compositor_.observer) {
                 // No observer: each sample's colour straight to the compositor, without a Step (the
                 // same colour, the same sums, so the same bits).
                 integrator_.for_each_sample(f, [&](double, double, double, const Sample<float> &s, float length) {
                     if ((++stats.steps & 4095) == 0 && cancellation_requested()) return false;
-                    return compositor_.composite_unobserved(px, integrator_.sample_color(s, length));
+                    return compositor_.composite_unobserved(px, sample_color(s, length, integrator_.unit()));
                 });
                 return;
             }

@@ -174,8 +174,8 @@ class CountingObserver : public CompositeObserver {
 TEST(Raycast, SameBitsWithAndWithoutAnObserver) {
     // Without an observer regular sampling's colours go straight to the compositor (no Step);
     // with one they take the integrator's general path. Both must give the same bits: for each
-    // sampling origin, for slices (volume texture), under both projections and both accumulators,
-    // with and without early termination.
+    // sampling origin, for slices (volume texture) and object-aligned slices (shear-warp's), under
+    // both projections and both accumulators, with and without early termination.
     std::mt19937 rng(31);
     Volume volume = test::random_volume({9, 8, 7}, {1, 1, 1}, {0, 0, 0}, 29);
     struct Case {
@@ -186,7 +186,8 @@ TEST(Raycast, SameBitsWithAndWithoutAnObserver) {
     const Case cases[] = {{Preset::raycast, Sampling::regular, SamplingOrigin::entry},
                           {Preset::raycast, Sampling::regular, SamplingOrigin::eye},
                           {Preset::raycast, Sampling::regular, SamplingOrigin::midpoint},
-                          {Preset::volume_texture, Sampling::slices, SamplingOrigin::eye}};
+                          {Preset::volume_texture, Sampling::slices, SamplingOrigin::eye},
+                          {Preset::shear_warp, Sampling::object_slices, SamplingOrigin::eye}};
     for (const Case &k : cases)
         for (Projection projection : {Projection::orthographic, Projection::perspective})
             for (Accumulator accumulator : {Accumulator::float32, Accumulator::float64})
