@@ -1,14 +1,13 @@
 // The cell-face rule preintegrated_table against the exact rule preintegrated on whole images, and
 // its bits for any thread count.
 #include "software/project.h"
+#include "observer_bits.h"
 #include "test_scenes.h"
 #include "thread_counts.h"
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdint>
 #include <random>
 
 namespace dvr {
@@ -73,14 +72,6 @@ TEST(PreintegratedTable, FloatArithmeticWithinItsBoundOfTheDoubleAndTheExactRule
     EXPECT_GT(worst_double, 0.0);  // the float path was taken
 }
 
-// Counts the steps it sees; asks for no cell counts.
-class CountingObserver : public CompositeObserver {
-  public:
-    void on_step(const CompositeEvent &) override { ++steps; }
-    bool needs_cells_entered() const override { return false; }
-    std::atomic<std::int64_t> steps{0};
-};
-
 TEST(PreintegratedTable, SameBitsWithAndWithoutAnObserver) {
     // Without an observer the table's segments go straight to the compositor (no Fragment, no
     // Step); with one they take the integrator's general path. Both must give the same bits, in
@@ -91,18 +82,9 @@ TEST(PreintegratedTable, SameBitsWithAndWithoutAnObserver) {
         for (PreintegrationArithmetic arithmetic : {PreintegrationArithmetic::float64, PreintegrationArithmetic::float32}) {
             RenderSpec spec = test::base_spec(volume, Preset::raycast_cellface, projection,
                                               18.0 * test::random_direction(rng), 40);
-            CountingObserver observer;
-            ProjectOptions observed;
-            observed.observer = &observer;
-            Frame plain = render(spec, volume, CellFaceRule::preintegrated_table, {}, arithmetic);
-            Frame seen = render(spec, volume, CellFaceRule::preintegrated_table, observed, arithmetic);
-            EXPECT_GT(observer.steps.load(), 0);
-            EXPECT_EQ(observer.steps.load(), seen.stats.steps);
-            EXPECT_EQ(plain.stats.fragments, seen.stats.fragments);
-            EXPECT_EQ(plain.stats.steps, seen.stats.steps);
-            for (size_t n = 0; n < plain.image.pixels.size(); ++n)
-                for (int c = 0; c < 4; ++c)
-                    ASSERT_EQ(plain.image.pixels[n][c], seen.image.pixels[n][c]) << to_string(arithmetic);
+            spec.algorithm.cell_face_rule = CellFaceRule::preintegrated_table;
+            spec.algorithm.preintegration_arithmetic = arithmetic;
+            test::expect_same_bits_with_an_observer(spec, volume, to_string(arithmetic));
         }
 }
 

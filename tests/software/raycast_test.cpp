@@ -3,14 +3,13 @@
 // and transfer function, written here from docs/rendering-model.md alone.
 #include "software/project.h"
 #include "core/volume_io.h"
+#include "observer_bits.h"
 #include "test_scenes.h"
 #include "thread_counts.h"
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdint>
 #include <optional>
 #include <random>
 
@@ -162,15 +161,6 @@ TEST(Raycast, SameBitsForAnyThreadCount) {
     test::expect_same_bits(a.image, b.image);
 }
 
-// Counts the steps it sees; asks for no cell counts (so the only difference an observer makes is
-// the path the samples take to the compositor).
-class CountingObserver : public CompositeObserver {
-  public:
-    void on_step(const CompositeEvent &) override { ++steps; }
-    bool needs_cells_entered() const override { return false; }
-    std::atomic<std::int64_t> steps{0};
-};
-
 TEST(Raycast, SameBitsWithAndWithoutAnObserver) {
     // Without an observer regular sampling's colours go straight to the compositor (no Step);
     // with one they take the integrator's general path. Both must give the same bits: for each
@@ -197,16 +187,7 @@ TEST(Raycast, SameBitsWithAndWithoutAnObserver) {
                     spec.algorithm.sampling_origin = k.origin;
                     spec.algorithm.accumulator = accumulator;
                     spec.algorithm.early_termination = termination;
-                    CountingObserver observer;
-                    ProjectOptions observed;
-                    observed.observer = &observer;
-                    const Frame plain = project_volume_scan_conversion(spec, volume, {});
-                    const Frame seen = project_volume_scan_conversion(spec, volume, observed);
-                    EXPECT_GT(observer.steps.load(), 0);
-                    EXPECT_EQ(observer.steps.load(), seen.stats.steps);
-                    EXPECT_EQ(plain.stats.fragments, seen.stats.fragments);
-                    EXPECT_EQ(plain.stats.steps, seen.stats.steps);
-                    test::expect_same_bits(plain.image, seen.image);
+                    test::expect_same_bits_with_an_observer(spec, volume, to_string(k.sampling));
                 }
 }
 
@@ -232,16 +213,7 @@ TEST(RaycastCellFace, SameBitsWithAndWithoutAnObserver) {
                 spec.algorithm.cell_face_rule = k.rule;
                 spec.algorithm.interpolation = k.interpolation;
                 spec.algorithm.accumulator = accumulator;
-                CountingObserver observer;
-                ProjectOptions observed;
-                observed.observer = &observer;
-                const Frame plain = project_volume_scan_conversion(spec, volume, {});
-                const Frame seen = project_volume_scan_conversion(spec, volume, observed);
-                EXPECT_GT(observer.steps.load(), 0);
-                EXPECT_EQ(observer.steps.load(), seen.stats.steps);
-                EXPECT_EQ(plain.stats.fragments, seen.stats.fragments);
-                EXPECT_EQ(plain.stats.steps, seen.stats.steps);
-                test::expect_same_bits(plain.image, seen.image);
+                test::expect_same_bits_with_an_observer(spec, volume, to_string(k.rule));
             }
 }
 
