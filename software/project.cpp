@@ -1072,7 +1072,7 @@ class VolumeScanConversion {
     // scan converting them: not where the box of its corners holds more than kCullingCentres
     // candidate centres in clip, as then almost every polygon covers one and scan converting
     // one that covers none costs about what its test does (the imide at 256 x 256, cells of
-    // about 20 pixels: 9 % fewer instructions without the tests). Either way the same bits: a
+    // about 20 pixels: 8 % fewer instructions without the tests). Either way the same bits: a
     // polygon that covers no centre gives no fragment.
     static constexpr double kCullingCentres = 16.0;
     bool culling_pays(const std::array<glm::dvec3, kCellCorners> &s, const PixelRect &clip) const {
