@@ -98,8 +98,6 @@ class VolumeScanConversion {
         listed_ = grid_.orthographic() && !options.bin_orthographic;
         if constexpr (std::is_same_v<Integrator, CellFaceSampling>) {
             if (grid_.orthographic() && integrator.float_table()) make_point_steps();
-            // No observer: each fragment's segment goes straight to the compositor.
-            direct_segments_ = !options.observer;
         }
     }
 
@@ -349,7 +347,6 @@ class VolumeScanConversion {
         const double pc = view_.pixel_center, margin = kSnapMargin;
         return std::ceil(b.xmin - pc - margin) < std::ceil(b.xmax - pc + margin);
     }
-    bool covers_a_column(const std::array<glm::dvec3, kCellCorners> &s) const { return covers_a_column(corner_box(s)); }
 
     // The bricks' transparency (and, under data interpolation, opacity: no transparent cell), so
     // that the per-cell test runs only in bricks holding both kinds of cell.
@@ -900,13 +897,11 @@ class VolumeScanConversion {
             }
         }
 
-        bool near = false;
+        // The corners' box, once for the tests below (near: a corner at or behind the eye plane).
+        const CornerBox bounds = corner_box(s);
         std::array<glm::dvec2, kCellCorners> cs;
-        for (int n = 0; n < kCellCorners; ++n) {
-            if (!(s[n].z > 0.0)) near = true;
-            cs[n] = {s[n].x, s[n].y};
-        }
-        if (near) {
+        for (int n = 0; n < kCellCorners; ++n) cs[n] = {s[n].x, s[n].y};
+        if (bounds.near) {
             // Polygon projection cannot draw a cell cut by the eye plane (its vertex colours
             // would need clipping): coherent projection leaves it out. Volume scan conversion
             // scan converts an orthographic cut cell as any other, clipping each fragment at
@@ -922,7 +917,7 @@ class VolumeScanConversion {
             }
         }
         // No pixel centre inside the corners' bounding box: nothing to scan convert.
-        if (!covers_a_column(s)) return;
+        if (!covers_a_column(bounds)) return;
         // Only the polygons that may cover a pixel centre of the band are scan converted: a cell
         // smaller than a pixel has one or two such polygons of its up to seven, or none.
         const CellProjection *covering = &projection;
@@ -930,7 +925,7 @@ class VolumeScanConversion {
             const glm::dvec2 offset = cs[0] - template_.corners[0];
             std::uint32_t mask = known ? known->near : 0;
             CellProjection *target = &projection;
-            const bool masked = known || (options_.cull_polygons && centre_mask(corner_box(s), s[0], clip, mask));
+            const bool masked = known || (options_.cull_polygons && centre_mask(bounds, s[0], clip, mask));
             if (masked) {
                 if (mask == 0) return;
                 if constexpr (!std::is_same_v<Integrator, PolygonShading>) {
@@ -962,14 +957,14 @@ class VolumeScanConversion {
             for (size_t n = 0; n < template_.crossings.size(); ++n)
                 target->crossings[n] = template_.crossings[n] + offset;
             covering = target;
-            if (!masked && options_.cull_polygons && culling_pays(s, clip)) {
+            if (!masked && options_.cull_polygons && culling_pays(bounds, clip)) {
                 if (!select_covering_polygons(projection, clip, ctx.covering)) return;
                 if (ctx.covering.polygons.size() < projection.polygons.size()) covering = &ctx.covering;
             }
         } else {
             set_up();
             projection = decompose_cell(cs, classify_faces(view_, box));
-            if (options_.cull_polygons && culling_pays(s, clip)) {
+            if (options_.cull_polygons && culling_pays(bounds, clip)) {
                 if (!select_covering_polygons(projection, clip, ctx.covering)) return;
                 if (ctx.covering.polygons.size() < projection.polygons.size()) covering = &ctx.covering;
             }
@@ -1069,14 +1064,14 @@ class VolumeScanConversion {
     }
 
     // Whether testing a cell's polygons for a pixel centre (select_covering_polygons) pays before
-    // scan converting them: not where the box of its corners holds more than kCullingCentres
+    // scan converting them: not where the box of its corners (`bounds`) holds more than kCullingCentres
     // candidate centres in clip, as then almost every polygon covers one and scan converting
     // one that covers none costs about what its test does (the imide at 256 x 256, cells of
     // about 20 pixels: 8 % fewer instructions without the tests). Either way the same bits: a
     // polygon that covers no centre gives no fragment.
     static constexpr double kCullingCentres = 16.0;
-    bool culling_pays(const std::array<glm::dvec3, kCellCorners> &s, const PixelRect &clip) const {
-        const CentreRange r = centre_range(corner_box(s));
+    bool culling_pays(const CornerBox &bounds, const PixelRect &clip) const {
+        const CentreRange r = centre_range(bounds);
         const double x0 = std::max(r.x0, double(clip.x0)), x1 = std::min(r.x1, double(clip.x1));
         const double y0 = std::max(r.y0, double(clip.y0)), y1 = std::min(r.y1, double(clip.y1));
         return !(x0 < x1 && y0 < y1) || (x1 - x0) * (y1 - y0) <= kCullingCentres;  // NaN: test
@@ -1171,9 +1166,9 @@ class VolumeScanConversion {
             fb.local_front = local_point(ray, 0.0, box);
         }
         if constexpr (std::is_same_v<Integrator, CellFaceSampling>) {
-            if (direct_segments_) {
-                // composite_fragment's step, without a Fragment or a Step: the same segment, the
-                // same sums, so the same bits.
+            if (!compositor_.observer) {
+                // No observer: composite_fragment's step without a Fragment or a Step, the same
+                // segment and the same sums, so the same bits.
                 ++stats.fragments;
                 const double length = fb.t_back - fb.t_front;
                 if (!(length > 0.0)) return;
@@ -1426,7 +1421,6 @@ class VolumeScanConversion {
     };
     std::array<PointStep, kCellFaces> point_steps_{};
     bool stepped_points_ = false;
-    bool direct_segments_ = false;  // cell-face segments composited without Fragment and Step
     CellProjection template_;
     TemplateCoverage coverage_;  // orthographic: which template polygons may cover a centre where
     VisibilityOrder order_;
