@@ -3,6 +3,7 @@
 // integrators, the coherent-projection vertex colours and the GL path, so each rule exists once.
 #pragma once
 
+#include "core/cell_geometry.h"
 #include "core/spec.h"
 #include "core/transfer_function.h"
 
@@ -55,8 +56,17 @@ class Classifier {
 
     // classify(f) for f in the range TransferFunction::float_piece(lo, hi) was given `piece`
     // for: the same bits without the search for the piece.
-    Sample<float> classify_in_piece(float f, int piece) const {
+    [[gnu::always_inline]] Sample<float> classify_in_piece(float f, int piece) const {
         glm::vec4 c = tf_->evaluate_in_piece(f, piece);
+        return {glm::vec3(c), c.a};
+    }
+    // at(corners, p) in float, the same bits, where a renderer found the transfer function's
+    // pieces over the cell's corner range (corners.pieces, data interpolation) and no one piece
+    // holds there (else classify_in_piece): each sample's piece searched among those only; with
+    // none known, at().
+    Sample<float> at_in_pieces(const CellCorners &corners, const glm::vec3 &p) const {
+        if (corners.pieces.first == TransferFunction::kNoPiece) return at(corners, p);
+        const glm::vec4 c = tf_->evaluate_in_pieces(trilinear(corners.values, p), corners.pieces);
         return {glm::vec3(c), c.a};
     }
 

@@ -6,6 +6,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cstddef>
 #include <limits>
 #include <vector>
 
@@ -46,10 +47,19 @@ class TransferFunction {
     };
     FloatPieces float_pieces(float lo, float hi) const;
     // evaluate(f) for f in the range float_piece was given: the same arithmetic, the same bits.
-    glm::vec4 evaluate_in_piece(float f, int piece) const {
+    [[gnu::always_inline]] glm::vec4 evaluate_in_piece(float f, int piece) const {
         if (piece < 0) return values_f_.front();
         if (piece + 1 >= static_cast<int>(scalars_f_.size())) return values_f_.back();
         return values_f_[piece] + slopes_f_[piece] * (f - scalars_f_[piece]);
+    }
+    // evaluate(f) for f in the range float_pieces was given `pieces` for (first != kNoPiece): f's
+    // piece searched among first to last only (every scalar of the range lies in one of them), so
+    // the same piece and the same bits; a NaN, which evaluate gives the first point's value, too.
+    glm::vec4 evaluate_in_pieces(float f, FloatPieces pieces) const {
+        if (!(f == f)) return evaluate(f);
+        int piece = pieces.first;
+        while (piece < pieces.last && scalars_f_[static_cast<std::size_t>(piece + 1)] <= f) ++piece;
+        return evaluate_in_piece(f, piece);
     }
 
     // Extinction per world unit for a unit-slab opacity o: -ln(1 - o) / unit; +inf for o = 1.

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 namespace dvr {
@@ -120,7 +121,7 @@ class RegularSampling {
             glm::vec3 p(fb.local_front + ((t - fb.t_front) * inv_span) * dl);
             Sample<float> s = f.tf_piece != TransferFunction::kNoPiece
                                   ? classifier_.classify_in_piece(trilinear(f.corners->values, p), f.tf_piece)
-                                  : classifier_.at(*f.corners, p);
+                                  : classifier_.at_in_pieces(*f.corners, p);
             if (midpoint) {
                 // The last sample (the next would be at or past the exit) stands for the rest of the ray.
                 const double front = std::max(t - 0.5 * dt, f.t_entry);
@@ -244,7 +245,9 @@ class ObjectSliceSampling {
             if (t < fb.t_front || !(t < fb.t_back) || t < f.t_entry) continue;
             glm::dvec3 local = local_point(f.ray, t, *f.box);
             local[axis_] = face_side(face);
-            Sample<float> s = classifier_.at(*f.corners, glm::vec3(local));
+            Sample<float> s = f.tf_piece != TransferFunction::kNoPiece
+                                  ? classifier_.classify_in_piece(trilinear(f.corners->values, glm::vec3(local)), f.tf_piece)
+                                  : classifier_.at_in_pieces(*f.corners, glm::vec3(local));
             if (!visit(t, t, t + length, s, length)) return;
         }
     }

@@ -887,10 +887,9 @@ class VolumeScanConversion {
                     if (known->covered[n] == 0) continue;  // (no anchor to make for a polygon that draws nothing)
                     PointAnchor anchor;
                     for (std::uint32_t bits = known->covered[n]; bits != 0; bits &= bits - 1) {
-                        const int at = std::countr_zero(bits);
-                        polygon_fragment(template_.polygons[n], known->x0 + at % known->columns,
-                                         known->y0 + at / known->columns, c, box, corners, tf_piece, clip, ctx.rays,
-                                         ctx.pixels, ctx.stats, anchor);
+                        const CentreOffset at = centre_offset(std::countr_zero(bits), known->columns);
+                        polygon_fragment(template_.polygons[n], known->x0 + at.column, known->y0 + at.row, c, box,
+                                         corners, tf_piece, clip, ctx.rays, ctx.pixels, ctx.stats, anchor);
                     }
                 }
                 return;
@@ -1199,8 +1198,8 @@ class VolumeScanConversion {
             CentreCoverage covered;
             if (scan_.covered_centres(points, n, clip, covered)) {
                 for (std::uint32_t bits = covered.bits; bits != 0; bits &= bits - 1) {
-                    const int at = std::countr_zero(bits);
-                    fragment(covered.x0 + at % covered.columns, covered.y0 + at / covered.columns);
+                    const CentreOffset at = centre_offset(std::countr_zero(bits), covered.columns);
+                    fragment(covered.x0 + at.column, covered.y0 + at.row);
                 }
                 return;
             }

@@ -7,6 +7,13 @@ namespace dvr {
 
 namespace {
 
+// ceil(v) for |v| < 2^31 (not NaN): truncation and one comparison, where std::ceil is a longer
+// emulation on baseline x86-64.
+int small_ceil(double v) {
+    const int t = int(v);
+    return t + int(double(t) < v);
+}
+
 // floor and ceil of n / d for d > 0.
 std::int64_t floor_div(std::int64_t n, std::int64_t d) { return n >= 0 ? n / d : -((-n + d - 1) / d); }
 std::int64_t ceil_div(std::int64_t n, std::int64_t d) { return -floor_div(-n, d); }
@@ -234,8 +241,8 @@ bool ScanConverter::covered_centres(const glm::dvec2 *polygon, std::size_t n, co
         ymax = std::max(ymax, p.y);
     }
     const double c = center_, m = 1.0 / 128.0;
-    const int x0 = std::max(int(std::ceil(xmin - c - m)), clip.x0), x1 = std::min(int(std::ceil(xmax - c + m)), clip.x1);
-    const int y0 = std::max(int(std::ceil(ymin - c - m)), clip.y0), y1 = std::min(int(std::ceil(ymax - c + m)), clip.y1);
+    const int x0 = std::max(small_ceil(xmin - c - m), clip.x0), x1 = std::min(small_ceil(xmax - c + m), clip.x1);
+    const int y0 = std::max(small_ceil(ymin - c - m), clip.y0), y1 = std::min(small_ceil(ymax - c + m), clip.y1);
     if (x0 >= x1 || y0 >= y1) {
         out = CentreCoverage{x0, y0, 0, 0, 0};
         return true;

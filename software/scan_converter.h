@@ -5,10 +5,12 @@
 // its pixels exactly once. FillRule::top_left first snaps vertices to the hardware's sub-pixel grid.
 #pragma once
 
+#include "core/check.h"
 #include "core/spec.h"
 
 #include <glm/glm.hpp>
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -38,6 +40,24 @@ struct CentreCoverage {
     int x0 = 0, y0 = 0, columns = 0, rows = 0;
     std::uint32_t bits = 0;
 };
+
+// Bit `at` of a candidate box of `columns` columns holding at most 16 centres (as CentreCoverage's
+// and volume scan conversion's coverage of a cell): its row, at / columns, and its column, at %
+// columns, from a table instead of an integer division, tens of cycles a covered pixel.
+struct CentreOffset {
+    int row = 0, column = 0;
+};
+inline CentreOffset centre_offset(int at, int columns) {
+    static constexpr auto kRows = [] {
+        std::array<std::array<std::uint8_t, 16>, 17> rows{};
+        for (int c = 1; c <= 16; ++c)
+            for (int a = 0; a < 16; ++a) rows[std::size_t(c)][std::size_t(a)] = std::uint8_t(a / c);
+        return rows;
+    }();
+    DVR_DCHECK(at >= 0 && at < 16 && columns >= 1 && columns <= 16);
+    const int row = kRows[std::size_t(columns)][std::size_t(at)];
+    return {row, at - row * columns};
+}
 
 // Where the horizontal line at height y crosses a convex polygon's outline, for scanline
 // interpolation (Gouraud shading of a whole polygon): edge k runs from vertex k to vertex k + 1

@@ -1,7 +1,8 @@
 // The base's restructured inner loops give the same bits as the plain ones they replaced:
 // the transfer-function piece found once per cell against the per-sample search (and the
-// pre-integration table's search between a cell's pieces against its search over all), and the
-// scan converter's small-polygon path against its active edge table.
+// pre-integration table's search between a cell's pieces against its search over all, and the
+// samples' search between them against evaluate()), and the scan converter's small-polygon path
+// against its active edge table.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "core/cell_geometry.h"
+#include "core/classification.h"
 #include "core/preintegration_table.h"
 #include "core/transfer_function.h"
 #include "software/scan_converter.h"
@@ -114,6 +116,52 @@ TEST(TransferFunctionPiece, PiecesOfACellHoldItsValuesAndTheTableFindsTheSamePar
         }
     }
     EXPECT_GT(crossing, 5000);  // the search between pieces is taken, not only one piece
+}
+
+TEST(TransferFunctionPiece, SearchBetweenACellsPiecesGivesTheSameBitsAsTheSearchOverAll) {
+    // Regular sampling of a cell whose corner range crosses control points searches each sample's
+    // piece among the range's pieces only (Classifier::at_in_pieces): the same piece, the same bits
+    // as evaluate() and Classifier::at, also for the values of the corners themselves and a NaN.
+    const TransferFunction tf = stepped_transfer_function();
+    const Classifier classifier(tf, Interpolation::data, ColorInterpolation::associated);
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<float> centre(-0.1f, 1.1f), spread(0.0f, 0.3f), unit(0.0f, 1.0f);
+    int crossing = 0, samples = 0;
+    for (int cell = 0; cell < 20000; ++cell) {
+        CellCorners corners{};
+        const float c = centre(rng), s = spread(rng);
+        for (float &x : corners.values) x = c + s * (2.0f * unit(rng) - 1.0f);
+        if (cell % 7 == 0) corners.values[cell % 8] = 0.5f;  // a corner exactly on the step
+        float lo = corners.values[0], hi = lo;
+        for (float x : corners.values) lo = std::min(lo, x), hi = std::max(hi, x);
+        corners.pieces = tf.float_pieces(lo, hi);
+        if (corners.pieces.first == corners.pieces.last) continue;
+        ++crossing;
+        for (int k = 0; k < 16; ++k) {
+            glm::vec3 p(unit(rng), unit(rng), unit(rng));
+            if (k < 8) p = glm::vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+            const float f = trilinear(corners.values, p);
+            ASSERT_TRUE(same_bits(tf.evaluate_in_pieces(f, corners.pieces), tf.evaluate(f)))
+                << "cell " << cell << " f " << f << " pieces " << corners.pieces.first << ".." << corners.pieces.last;
+            const Sample<float> a = classifier.at_in_pieces(corners, p), b = classifier.at(corners, p);
+            ASSERT_TRUE(same_bits(glm::vec4(a.rgb, a.opacity), glm::vec4(b.rgb, b.opacity))) << "cell " << cell;
+            ++samples;
+        }
+    }
+    EXPECT_GT(crossing, 5000);  // cells crossing control points are common: the search is exercised
+    EXPECT_GT(samples, 80000);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_TRUE(same_bits(tf.evaluate_in_pieces(nan, {2, 4}), tf.evaluate(nan)));
+}
+
+TEST(CentreOffset, RowAndColumnOfEveryBitOfASmallCandidateBox) {
+    // The table that replaces at / columns and at % columns for coverage bits.
+    for (int columns = 1; columns <= 16; ++columns)
+        for (int at = 0; at < 16; ++at) {
+            const CentreOffset o = centre_offset(at, columns);
+            EXPECT_EQ(o.row, at / columns) << at << " " << columns;
+            EXPECT_EQ(o.column, at % columns) << at << " " << columns;
+        }
 }
 
 // A convex polygon of 3 to 6 vertices around a random centre, counter-clockwise or clockwise.
