@@ -103,7 +103,8 @@ bool oriented_edge(const Vertex &a, const Vertex &b, Edge &e) {
 
 // A float edge's crossing of the row whose centre is at height yc, less the pixel centre offset c:
 // the first pixel whose centre is at or right of the edge is ceil of it.
-double float_crossing(const Edge &e, double yc, double c) {
+template <typename AnEdge>
+double float_crossing(const AnEdge &e, double yc, double c) {
     const double x = e.xt + (yc - e.yt) * (e.xb - e.xt) / (e.yb - e.yt);
     return x - c;
 }
@@ -250,46 +251,27 @@ bool ScanConverter::covered_centres(const glm::dvec2 *polygon, std::size_t n, co
     const int columns = x1 - x0, rows = y1 - y0;
     if (columns * rows > kMaxDirectCentres) return false;
 
-    // Every vertex is in the fixed-point range, so under top_left every edge is fixed, under exact
-    // none is.
-    const bool snapping = rule_ == FillRule::top_left;
-    Edge edges[kMaxDirectVertices];
-    int count = 0;
-    Vertex first = rasterized_vertex(polygon[0], snapping), a = first;
-    for (std::size_t v = 0; v < n; ++v) {
-        const Vertex b = v + 1 < n ? rasterized_vertex(polygon[v + 1], snapping) : first;
-        if (oriented_edge(a, b, edges[count])) ++count;
-        a = b;
-    }
     std::uint32_t bits = 0;
-    if (snapping) {
-        const std::int64_t ic = std::llround(c * kSubpixelScale);
-        for (int r = y0; r < y1; ++r) {
-            const std::int64_t row = std::int64_t(r) * kSubpixelScale, yc = row + ic;
-            std::int64_t nums[kMaxDirectVertices], dens[kMaxDirectVertices];
-            int active = 0;
-            for (int k = 0; k < count; ++k) {
-                const Edge &e = edges[k];
-                if (e.iyt - ic <= row && row < e.iyb - ic) {
-                    fixed_crossing(e, yc, ic, nums[active], dens[active]);
-                    ++active;
-                }
-            }
-            if (active == 0) continue;
-            for (int x = x0; x < x1; ++x) {
-                const std::int64_t at = std::int64_t(x) * kSubpixelScale;
-                unsigned left = 0;
-                for (int k = 0; k < active; ++k) left += nums[k] <= at * dens[k];
-                bits |= std::uint32_t(left & 1u) << ((r - y0) * columns + (x - x0));
-            }
+    if (rule_ != FillRule::top_left) {
+        // The exact rule: the vertices as given (no edge is fixed), each edge upper end first as
+        // oriented_edge orders it, so the same operands and the same crossings, without the
+        // fixed-point fields.
+        struct FloatEdge {
+            double xt, yt, xb, yb;
+        };
+        FloatEdge edges[kMaxDirectVertices];
+        int count = 0;
+        for (std::size_t v = 0; v < n; ++v) {
+            const glm::dvec2 &a = polygon[v], &b = polygon[v + 1 < n ? v + 1 : 0];
+            if (a.y == b.y) continue;  // horizontal: the rows rule covers it
+            edges[count++] = a.y < b.y ? FloatEdge{a.x, a.y, b.x, b.y} : FloatEdge{b.x, b.y, a.x, a.y};
         }
-    } else {
         for (int r = y0; r < y1; ++r) {
             const double row = r, yc = row + c;
             double xs[kMaxDirectVertices];
             int active = 0;
             for (int k = 0; k < count; ++k) {
-                const Edge &e = edges[k];
+                const FloatEdge &e = edges[k];
                 if (e.yt - c <= row && row < e.yb - c) xs[active++] = float_crossing(e, yc, c);
             }
             if (active == 0) continue;
@@ -299,6 +281,37 @@ bool ScanConverter::covered_centres(const glm::dvec2 *polygon, std::size_t n, co
                 for (int k = 0; k < active; ++k) left += xs[k] <= at;
                 bits |= std::uint32_t(left & 1u) << ((r - y0) * columns + (x - x0));
             }
+        }
+        out = CentreCoverage{x0, y0, columns, rows, bits};
+        return true;
+    }
+    // top_left: every vertex is in the fixed-point range, so every edge is fixed.
+    Edge edges[kMaxDirectVertices];
+    int count = 0;
+    Vertex first = rasterized_vertex(polygon[0], true), a = first;
+    for (std::size_t v = 0; v < n; ++v) {
+        const Vertex b = v + 1 < n ? rasterized_vertex(polygon[v + 1], true) : first;
+        if (oriented_edge(a, b, edges[count])) ++count;
+        a = b;
+    }
+    const std::int64_t ic = std::llround(c * kSubpixelScale);
+    for (int r = y0; r < y1; ++r) {
+        const std::int64_t row = std::int64_t(r) * kSubpixelScale, yc = row + ic;
+        std::int64_t nums[kMaxDirectVertices], dens[kMaxDirectVertices];
+        int active = 0;
+        for (int k = 0; k < count; ++k) {
+            const Edge &e = edges[k];
+            if (e.iyt - ic <= row && row < e.iyb - ic) {
+                fixed_crossing(e, yc, ic, nums[active], dens[active]);
+                ++active;
+            }
+        }
+        if (active == 0) continue;
+        for (int x = x0; x < x1; ++x) {
+            const std::int64_t at = std::int64_t(x) * kSubpixelScale;
+            unsigned left = 0;
+            for (int k = 0; k < active; ++k) left += nums[k] <= at * dens[k];
+            bits |= std::uint32_t(left & 1u) << ((r - y0) * columns + (x - x0));
         }
     }
     out = CentreCoverage{x0, y0, columns, rows, bits};
