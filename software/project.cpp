@@ -605,12 +605,9 @@ class VolumeScanConversion {
         if (!(s0.z + m.depth_lo > m.depth_slack)) return false;
         if (!(std::abs(s0.x) < 1e15 && std::abs(s0.y) < 1e15)) return false;  // NaN too
         // The first centre at or right of (below) each side: ceil of the side clamped to the band's
-        // bounds (integers, so the clamp commutes with ceil), where truncation and one comparison
-        // give ceil (std::ceil is a longer emulation on baseline x86-64).
+        // bounds (integers, so the clamp commutes with ceil, and the clamp keeps small_ceil's range).
         auto first_centre = [](double side, int lo, int hi) {
-            side = std::clamp(side, double(lo), double(hi));
-            const int t = int(side);
-            return t + int(double(t) < side);
+            return small_ceil(std::clamp(side, double(lo), double(hi)));
         };
         const double pc = view_.pixel_center, margin = kSnapMargin;
         const int x0 = first_centre(s0.x + m.box_lo.x - pc - margin, 0, view_.width);

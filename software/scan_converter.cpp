@@ -7,13 +7,6 @@ namespace dvr {
 
 namespace {
 
-// ceil(v) for |v| < 2^31 (not NaN): truncation and one comparison, where std::ceil is a longer
-// emulation on baseline x86-64.
-int small_ceil(double v) {
-    const int t = int(v);
-    return t + int(double(t) < v);
-}
-
 // floor and ceil of n / d for d > 0.
 std::int64_t floor_div(std::int64_t n, std::int64_t d) { return n >= 0 ? n / d : -((-n + d - 1) / d); }
 std::int64_t ceil_div(std::int64_t n, std::int64_t d) { return -floor_div(-n, d); }
@@ -39,7 +32,8 @@ struct Vertex {
     bool in_range;
 };
 
-bool upper_first(const Edge &e) { return e.yt < e.yb || (e.yt == e.yb && e.xt <= e.xb); }
+template <typename AnEdge>
+bool upper_first(const AnEdge &e) { return e.yt < e.yb || (e.yt == e.yb && e.xt <= e.xb); }
 
 // Polygons of at most this many vertices (the projected cell faces: at most 6) take the small path:
 // per row, the crossings of the edges active on it (row_begin <= row < row_end) sorted by
@@ -264,7 +258,8 @@ bool ScanConverter::covered_centres(const glm::dvec2 *polygon, std::size_t n, co
         for (std::size_t v = 0; v < n; ++v) {
             const glm::dvec2 &a = polygon[v], &b = polygon[v + 1 < n ? v + 1 : 0];
             if (a.y == b.y) continue;  // horizontal: the rows rule covers it
-            edges[count++] = a.y < b.y ? FloatEdge{a.x, a.y, b.x, b.y} : FloatEdge{b.x, b.y, a.x, a.y};
+            const FloatEdge e{a.x, a.y, b.x, b.y};
+            edges[count++] = upper_first(e) ? e : FloatEdge{b.x, b.y, a.x, a.y};
         }
         for (int r = y0; r < y1; ++r) {
             const double row = r, yc = row + c;

@@ -41,6 +41,13 @@ struct CentreCoverage {
     std::uint32_t bits = 0;
 };
 
+// ceil(v) as an int for |v| < 2^31 (not NaN): truncation and one comparison, where std::ceil is a
+// longer emulation on baseline x86-64. Rounds the sides of a box to its first pixel centres.
+inline int small_ceil(double v) {
+    const int t = int(v);
+    return t + int(double(t) < v);
+}
+
 // Bit `at` of a candidate box of `columns` columns holding at most 16 centres (as CentreCoverage's
 // and volume scan conversion's coverage of a cell): its row, at / columns, and its column, at %
 // columns, from a table instead of an integer division, tens of cycles a covered pixel.
