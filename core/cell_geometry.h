@@ -59,7 +59,7 @@ struct CellBox {
     glm::dvec3 lower() const { return {planes[0], planes[2], planes[4]}; }
     glm::dvec3 upper() const { return {planes[1], planes[3], planes[5]}; }
 };
-inline CellBox cell_box(const Volume &volume, const glm::ivec3 &cell) {
+[[gnu::always_inline]] inline CellBox cell_box(const Volume &volume, const glm::ivec3 &cell) {
     CellBox b;
     for (int a = 0; a < 3; ++a) {
         b.planes[2 * a] = volume.origin[a] + cell[a] * volume.spacing[a];

@@ -193,14 +193,17 @@ class VolumeScanConversion {
         // conversion under `exact` scan converts the positions given). A polygon holds a grid box
         // when it holds it grown by that margin (for polygon shading, which covers by triangles,
         // none is said to). Grid boxes of about a 96th of a pixel for cells up to 4 pixels across,
-        // so that few centres of a small cell fall in a box no polygon holds alone.
+        // so that few centres of a small cell fall in a box no polygon holds alone; a 16th for
+        // larger cells (cell_coverage takes up to 64 centres: the imide's cells, about 5 pixels
+        // across, test 5 % fewer instructions' worth of centres than at 32 boxes, and a finer grid
+        // costs more to build than it saves), at most 128 x 128 bytes.
         constexpr bool shading = std::is_same_v<Integrator, PolygonShading>;
         const double margin = shading || spec_.algorithm.fill_rule == FillRule::top_left ? kSnapMargin + 1e-6 : 1e-6;
         const double inside_margin = shading ? -1.0 : margin;
         glm::dvec2 lo = corners[0], hi = corners[0];
         for (const glm::dvec2 &p : corners) lo = glm::min(lo, p), hi = glm::max(hi, p);
         const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
-        const int grid = extent <= 4.0 ? std::clamp(int(std::ceil(extent * 96.0)), 32, 128) : 32;
+        const int grid = std::clamp(int(std::ceil(extent * (extent <= 4.0 ? 96.0 : 16.0))), 32, 128);
         coverage_ = TemplateCoverage(template_, margin, inside_margin, grid);
     }
 
@@ -451,8 +454,8 @@ class VolumeScanConversion {
     struct CellCoverage {
         int x0 = 0, y0 = 0, columns = 0;
         std::uint32_t near = 0;  // the polygons that may cover one of the centres (centre_mask's mask)
-        std::array<std::uint32_t, TemplateCoverage::kMaxPolygons> covered{};  // per polygon, the centres it covers
-        std::uint32_t any = 0;   // the centres some polygon covers
+        std::array<std::uint64_t, TemplateCoverage::kMaxPolygons> covered{};  // per polygon, the centres it covers
+        std::uint64_t any = 0;   // the centres some polygon covers
     };
 
     // What one band works with: its rows, its pixels' state and rays, its statistics.
@@ -629,8 +632,8 @@ class VolumeScanConversion {
                 if (e.near == 0) continue;
                 if (e.inside < 0) return false;
                 out.near |= e.near;
-                out.covered[std::size_t(e.inside)] |= std::uint32_t(1) << at;
-                out.any |= std::uint32_t(1) << at;
+                out.covered[std::size_t(e.inside)] |= std::uint64_t(1) << at;
+                out.any |= std::uint64_t(1) << at;
             }
         return true;
     }
@@ -883,11 +886,15 @@ class VolumeScanConversion {
                 for (std::size_t n = 0; n < template_.polygons.size(); ++n) {
                     if (known->covered[n] == 0) continue;  // (no anchor to make for a polygon that draws nothing)
                     PointAnchor anchor;
-                    for (std::uint32_t bits = known->covered[n]; bits != 0; bits &= bits - 1) {
-                        const CentreOffset at = centre_offset(std::countr_zero(bits), known->columns);
-                        polygon_fragment(template_.polygons[n], known->x0 + at.column, known->y0 + at.row, c, box,
-                                         corners, tf_piece, clip, ctx.rays, ctx.pixels, ctx.stats, anchor);
-                    }
+                    // Row by row (up to 64 centres, a row of `columns` bits each), each row's bits
+                    // in increasing x.
+                    const int columns = known->columns;
+                    const std::uint64_t row_bits = ~std::uint64_t(0) >> (64 - columns);
+                    std::uint64_t bits = known->covered[n];
+                    for (int y = known->y0; bits != 0; ++y, bits = columns < 64 ? bits >> columns : 0)
+                        for (std::uint64_t row = bits & row_bits; row != 0; row &= row - 1)
+                            polygon_fragment(template_.polygons[n], known->x0 + std::countr_zero(row), y, c, box,
+                                             corners, tf_piece, clip, ctx.rays, ctx.pixels, ctx.stats, anchor);
                 }
                 return;
             }
@@ -999,9 +1006,15 @@ class VolumeScanConversion {
     }
 
     // Orthographic: the pixels of clip each polygon of the cell covers, the same as its spans, over
-    // the candidate centres of centre_mask; false (undecided) where centre_mask is. A centre in a
-    // grid box that one polygon holds alone is that polygon's (it covers it, no other may);
-    // elsewhere each polygon that may cover it is tested there by the scan converter.
+    // the candidate centres of its box; false (undecided) where the box holds more than
+    // kCellCoverageCentres of them, the template has too many polygons to tell apart or a side is
+    // NaN. A centre in a grid box that one polygon holds alone is that polygon's (it covers it, no
+    // other may); elsewhere each polygon that may cover it is tested there by the scan converter.
+    // Up to 64 centres for volume scan conversion: for a cell a few pixels across (the imide's,
+    // about 20) one lookup per centre and a test of the few centres near an edge cost less than
+    // scan converting each of its polygons. Polygon shading reads only the polygons near (no
+    // polygon is said to hold a centre, so each would be tested): up to 16, and no tests.
+    static constexpr int kCellCoverageCentres = std::is_same_v<Integrator, PolygonShading> ? 16 : 64;
     bool cell_coverage(const CentreRange &range, const std::array<glm::dvec3, kCellCorners> &s, const PixelRect &clip,
                        CellCoverage &out) const {
         if (!coverage_.usable()) return false;
@@ -1011,7 +1024,7 @@ class VolumeScanConversion {
         const double y0 = std::max(range.y0, double(clip.y0)), y1 = std::min(range.y1, double(clip.y1));
         out.near = out.any = 0;
         if (!(x0 < x1 && y0 < y1)) return x0 >= x1 || y0 >= y1;  // NaN: undecided
-        if ((x1 - x0) * (y1 - y0) > 16.0) return false;
+        if ((x1 - x0) * (y1 - y0) > double(kCellCoverageCentres)) return false;
         out.x0 = int(x0);
         out.y0 = int(y0);
         out.columns = int(x1 - x0);
@@ -1021,17 +1034,18 @@ class VolumeScanConversion {
             for (double x = x0; x < x1; ++x, ++at) {
                 const TemplateCoverage::Centre e = coverage_.centre(glm::dvec2(x + pc, y + pc) - offset);
                 out.near |= e.near;
+                if constexpr (std::is_same_v<Integrator, PolygonShading>) continue;
                 if (e.inside >= 0) {
-                    out.covered[std::size_t(e.inside)] |= std::uint32_t(1) << at;
+                    out.covered[std::size_t(e.inside)] |= std::uint64_t(1) << at;
                     continue;
                 }
                 for (std::uint32_t bits = e.near; bits != 0; bits &= bits - 1) {
                     const int n = std::countr_zero(bits);
                     if (covers_centre(template_.polygons[std::size_t(n)], s, offset, int(x), int(y)))
-                        out.covered[std::size_t(n)] |= std::uint32_t(1) << at;
+                        out.covered[std::size_t(n)] |= std::uint64_t(1) << at;
                 }
             }
-        for (std::uint32_t bits : out.covered) out.any |= bits;
+        for (std::uint64_t bits : out.covered) out.any |= bits;
         return true;
     }
 
@@ -1047,8 +1061,8 @@ class VolumeScanConversion {
         if (n <= ScanConverter::kMaxDirectVertices) {
             glm::dvec2 points[ScanConverter::kMaxDirectVertices];
             for (std::size_t k = 0; k < n; ++k) points[k] = vertex(poly.vertices[k]);
-            CentreCoverage covered;
-            if (scan_.covered_centres(points, n, pixel, covered)) return covered.bits != 0;
+            bool covered = false;
+            if (scan_.covers_centre(points, n, x, y, covered)) return covered;
         }
         thread_local std::vector<glm::dvec2> polygon;
         thread_local std::vector<Span> spans;

@@ -35,6 +35,11 @@ struct Vertex {
 template <typename AnEdge>
 bool upper_first(const AnEdge &e) { return e.yt < e.yb || (e.yt == e.yb && e.xt <= e.xb); }
 
+// An edge of the exact rule: the vertices as given (nothing is snapped, so nothing is fixed).
+struct FloatEdge {
+    double xt, yt, xb, yb;
+};
+
 // Polygons of at most this many vertices (the projected cell faces: at most 6) take the small path:
 // per row, the crossings of the edges active on it (row_begin <= row < row_end) sorted by
 // insertion. That is the set the active edge table holds, crossed by the same expression and
@@ -250,9 +255,6 @@ bool ScanConverter::covered_centres(const glm::dvec2 *polygon, std::size_t n, co
         // The exact rule: the vertices as given (no edge is fixed), each edge upper end first as
         // oriented_edge orders it, so the same operands and the same crossings, without the
         // fixed-point fields.
-        struct FloatEdge {
-            double xt, yt, xb, yb;
-        };
         FloatEdge edges[kMaxDirectVertices];
         int count = 0;
         for (std::size_t v = 0; v < n; ++v) {
@@ -310,6 +312,47 @@ bool ScanConverter::covered_centres(const glm::dvec2 *polygon, std::size_t n, co
         }
     }
     out = CentreCoverage{x0, y0, columns, rows, bits};
+    return true;
+}
+
+// covered_centres() for one pixel, without its box: the parity of the crossings at or left of the
+// centre is spans()'s rule at every pixel (see above), so the box, which only narrows the
+// candidates, is not needed for one. The same edges, crossings and comparisons as covered_centres().
+bool ScanConverter::covers_centre(const glm::dvec2 *polygon, std::size_t n, int x, int y, bool &covered) const {
+    if (n > kMaxDirectVertices) return false;
+    for (std::size_t v = 0; v < n; ++v)
+        if (!(std::abs(polygon[v].x) < kMaxDirectCoordinate && std::abs(polygon[v].y) < kMaxDirectCoordinate))
+            return false;
+    covered = false;
+    if (n < 3) return true;
+    const double c = center_;
+    unsigned left = 0;
+    if (rule_ != FillRule::top_left) {
+        const double row = y, yc = row + c, at = x;
+        for (std::size_t v = 0; v < n; ++v) {
+            const glm::dvec2 &a = polygon[v], &b = polygon[v + 1 < n ? v + 1 : 0];
+            if (a.y == b.y) continue;
+            const FloatEdge f{a.x, a.y, b.x, b.y};
+            const FloatEdge e = upper_first(f) ? f : FloatEdge{b.x, b.y, a.x, a.y};
+            if (e.yt - c <= row && row < e.yb - c) left += float_crossing(e, yc, c) <= at;
+        }
+    } else {
+        const std::int64_t ic = std::llround(c * kSubpixelScale);
+        const std::int64_t row = std::int64_t(y) * kSubpixelScale, yc = row + ic, at = std::int64_t(x) * kSubpixelScale;
+        const Vertex first = rasterized_vertex(polygon[0], true);
+        Vertex a = first;
+        for (std::size_t v = 0; v < n; ++v) {
+            const Vertex b = v + 1 < n ? rasterized_vertex(polygon[v + 1], true) : first;
+            Edge e;
+            const bool crossing_edge = oriented_edge(a, b, e);
+            a = b;
+            if (!crossing_edge || !(e.iyt - ic <= row && row < e.iyb - ic)) continue;
+            std::int64_t num, den;
+            fixed_crossing(e, yc, ic, num, den);
+            left += num <= at * den;
+        }
+    }
+    covered = (left & 1u) != 0;
     return true;
 }
 

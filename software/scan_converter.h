@@ -98,6 +98,10 @@ class ScanConverter {
     static constexpr std::size_t kMaxDirectVertices = 8;
     static constexpr double kMaxDirectCoordinate = double(std::int64_t(1) << 22);  // pixels
     bool covered_centres(const glm::dvec2 *polygon, std::size_t n, const PixelRect &clip, CentreCoverage &out) const;
+    // Whether the polygon covers pixel (x, y), as covered_centres() with that pixel for the clip
+    // says, by the crossings of the row alone (a polygon near one centre of a cell: the test per
+    // centre of cell coverage). False, writing nothing, where covered_centres() would be.
+    bool covers_centre(const glm::dvec2 *polygon, std::size_t n, int x, int y, bool &covered) const;
 
     // The position a vertex is rasterized at under this rule (snapped to 1/256 for top_left).
     glm::dvec2 snap(const glm::dvec2 &p) const;

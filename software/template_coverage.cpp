@@ -7,29 +7,55 @@ namespace dvr {
 
 namespace {
 
-// Whether convex polygon p meets the closed box [lo, hi]: no separating axis among the box's axes
-// and the polygon's edge normals. A polygon too thin for a sure orientation is judged by the box
-// axes alone (conservative).
-bool meets(const std::vector<glm::dvec2> &p, const glm::dvec2 &lo, const glm::dvec2 &hi) {
-    glm::dvec2 plo = p[0], phi = p[0];
-    for (const glm::dvec2 &v : p) {
-        plo = glm::min(plo, v);
-        phi = glm::max(phi, v);
-    }
-    if (phi.x < lo.x || plo.x > hi.x || phi.y < lo.y || plo.y > hi.y) return false;
+// What the tests below need of one polygon, made once per polygon instead of once per grid box:
+// the same values, so the same answers.
+struct PreparedPolygon {
+    std::vector<glm::dvec2> p;
+    glm::dvec2 lo{0.0}, hi{0.0};
+    double orientation = 0.0;  // +1 or -1; 0: too thin for a sure orientation
+    bool convex = false;       // every turn the same way (only where oriented)
+    double scale = 0.0;        // the largest |coordinate| of a vertex
+};
+
+PreparedPolygon prepare(const std::vector<glm::dvec2> &p) {
+    PreparedPolygon q;
+    q.p = p;
     const size_t n = p.size();
+    if (n == 0) return q;
+    q.lo = q.hi = p[0];
+    for (const glm::dvec2 &v : p) {
+        q.lo = glm::min(q.lo, v);
+        q.hi = glm::max(q.hi, v);
+        q.scale = std::max({q.scale, std::abs(v.x), std::abs(v.y)});
+    }
     double area2 = 0.0;
     for (size_t k = 1; k + 1 < n; ++k) {
         const glm::dvec2 a = p[k] - p[0], b = p[k + 1] - p[0];
         area2 += a.x * b.y - a.y * b.x;
     }
-    const double extent = std::max(phi.x - plo.x, phi.y - plo.y);
-    if (!(std::abs(area2) > 1e-9 * extent * extent)) return true;
-    const double orientation = area2 > 0.0 ? 1.0 : -1.0;
+    const double extent = std::max(q.hi.x - q.lo.x, q.hi.y - q.lo.y);
+    if (!(std::abs(area2) > 1e-9 * extent * extent)) return q;
+    q.orientation = area2 > 0.0 ? 1.0 : -1.0;
+    q.convex = true;
+    for (size_t k = 0; k < n; ++k) {
+        const glm::dvec2 a = p[(k + 1) % n] - p[k], b = p[(k + 2) % n] - p[(k + 1) % n];
+        if (q.orientation * (a.x * b.y - a.y * b.x) < 0.0) q.convex = false;
+    }
+    return q;
+}
+
+// Whether convex polygon p meets the closed box [lo, hi]: no separating axis among the box's axes
+// and the polygon's edge normals. A polygon too thin for a sure orientation is judged by the box
+// axes alone (conservative).
+bool meets(const PreparedPolygon &q, const glm::dvec2 &lo, const glm::dvec2 &hi) {
+    if (q.hi.x < lo.x || q.lo.x > hi.x || q.hi.y < lo.y || q.lo.y > hi.y) return false;
+    if (q.orientation == 0.0) return true;
+    const std::vector<glm::dvec2> &p = q.p;
+    const size_t n = p.size();
     const glm::dvec2 corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
     for (size_t k = 0; k < n; ++k) {
         const glm::dvec2 &a = p[k], &b = p[(k + 1) % n];
-        const glm::dvec2 v = orientation * glm::dvec2(b.y - a.y, a.x - b.x);  // outward
+        const glm::dvec2 v = q.orientation * glm::dvec2(b.y - a.y, a.x - b.x);  // outward
         bool all_outside = true;
         for (const glm::dvec2 &c : corners) all_outside = all_outside && glm::dot(v, c - a) > 0.0;
         if (all_outside) return false;
@@ -40,36 +66,18 @@ bool meets(const std::vector<glm::dvec2> &p, const glm::dvec2 &lo, const glm::dv
 // Whether convex polygon p holds the closed box [lo, hi] strictly inside: every corner of the box
 // on the inner side of every edge, by more than the rounding of the test itself. A polygon too
 // thin for a sure orientation, or not convex, holds nothing.
-bool holds(const std::vector<glm::dvec2> &p, const glm::dvec2 &lo, const glm::dvec2 &hi) {
+bool holds(const PreparedPolygon &q, const glm::dvec2 &lo, const glm::dvec2 &hi) {
+    const std::vector<glm::dvec2> &p = q.p;
     const size_t n = p.size();
     if (n < 3) return false;
-    glm::dvec2 plo = p[0], phi = p[0];
-    double scale = 0.0;
-    for (const glm::dvec2 &v : p) {
-        plo = glm::min(plo, v);
-        phi = glm::max(phi, v);
-        scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
-    }
-    if (!(plo.x < lo.x && hi.x < phi.x && plo.y < lo.y && hi.y < phi.y)) return false;
-    double area2 = 0.0;
-    for (size_t k = 1; k + 1 < n; ++k) {
-        const glm::dvec2 a = p[k] - p[0], b = p[k + 1] - p[0];
-        area2 += a.x * b.y - a.y * b.x;
-    }
-    const double extent = std::max(phi.x - plo.x, phi.y - plo.y);
-    if (!(std::abs(area2) > 1e-9 * extent * extent)) return false;
-    const double orientation = area2 > 0.0 ? 1.0 : -1.0;
-    // Convex: every turn the same way.
-    for (size_t k = 0; k < n; ++k) {
-        const glm::dvec2 a = p[(k + 1) % n] - p[k], b = p[(k + 2) % n] - p[(k + 1) % n];
-        if (orientation * (a.x * b.y - a.y * b.x) < 0.0) return false;
-    }
+    if (!(q.lo.x < lo.x && hi.x < q.hi.x && q.lo.y < lo.y && hi.y < q.hi.y)) return false;
+    if (q.orientation == 0.0 || !q.convex) return false;
     const glm::dvec2 corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
     for (size_t k = 0; k < n; ++k) {
         const glm::dvec2 &a = p[k], &b = p[(k + 1) % n];
-        const glm::dvec2 v = orientation * glm::dvec2(b.y - a.y, a.x - b.x);  // outward
-        if (v.x == 0.0 && v.y == 0.0) continue;                                // a repeated vertex
-        const double slack = 1e-12 * (std::abs(v.x) + std::abs(v.y)) * (scale + 1.0);
+        const glm::dvec2 v = q.orientation * glm::dvec2(b.y - a.y, a.x - b.x);  // outward
+        if (v.x == 0.0 && v.y == 0.0) continue;                                  // a repeated vertex
+        const double slack = 1e-12 * (std::abs(v.x) + std::abs(v.y)) * (q.scale + 1.0);
         for (const glm::dvec2 &c : corners)
             if (!(glm::dot(v, c - a) < -slack)) return false;
     }
@@ -96,6 +104,8 @@ TemplateCoverage::TemplateCoverage(const CellProjection &t, double margin, doubl
     step_ = glm::max((hi - lo + 2.0 * margin) / double(grid), glm::dvec2(1e-300));
     inverse_step_ = 1.0 / step_;
     grid_ = grid;
+    std::vector<PreparedPolygon> prepared;
+    for (const std::vector<glm::dvec2> &p : polygons) prepared.push_back(prepare(p));
     entries_.assign(std::size_t(grid) * grid, 0);
     for (int gy = 0; gy < grid; ++gy)
         for (int gx = 0; gx < grid; ++gx) {
@@ -105,9 +115,9 @@ TemplateCoverage::TemplateCoverage(const CellProjection &t, double margin, doubl
             std::uint32_t mask = 0;
             int inside = -1;
             for (int n = 0; n < count; ++n) {
-                if (polygons[n].size() < 3 || !meets(polygons[n], b0, b1)) continue;
+                if (polygons[n].size() < 3 || !meets(prepared[n], b0, b1)) continue;
                 mask |= std::uint32_t(1) << n;
-                if (inside_margin >= 0.0 && inside < 0 && holds(polygons[n], g0 - inside_margin, g1 + inside_margin))
+                if (inside_margin >= 0.0 && inside < 0 && holds(prepared[n], g0 - inside_margin, g1 + inside_margin))
                     inside = n;
             }
             // Only a polygon alone near the box: then no other polygon covers a centre there, whether

@@ -4,7 +4,8 @@
 // vertices, where only the same edge functions and the same tie rule agree; the projected cells
 // of random views are the polygons the renderer gives it. And TemplateCoverage's answers for
 // translated cells against the scan converter: a polygon that covers a centre is among those
-// near it, and a polygon said to hold a centre covers it, alone.
+// near it, and a polygon said to hold a centre covers it, alone. ScanConverter::covers_centre, the
+// test of one centre, against the spans at every pixel of the clip of the same polygons.
 #include <gtest/gtest.h>
 
 #include "core/cell_geometry.h"
@@ -44,15 +45,34 @@ struct Tally {
     int direct = 0, covered = 0, fallback = 0;
 };
 
+// covers_centre at every pixel of the clip against the spans' pixels (it has no candidate box, so
+// it takes the polygons that covered_centres declines for their size too).
+void compare_single_centres(const ScanConverter &scan, const std::vector<glm::dvec2> &polygon, const PixelRect &clip,
+                            const PixelSet &expected) {
+    for (int y = clip.y0; y < clip.y1; ++y)
+        for (int x = clip.x0; x < clip.x1; ++x) {
+            bool covered = false;
+            if (!scan.covers_centre(polygon.data(), polygon.size(), x, y, covered)) {
+                EXPECT_GT(polygon.size(), ScanConverter::kMaxDirectVertices) << "declined a small polygon";
+                return;
+            }
+            if (covered != (expected.count({y, x}) > 0))
+                ADD_FAILURE() << to_string(scan.rule()) << " centre " << scan.pixel_center() << ": pixel (" << x << ", "
+                              << y << ") " << (covered ? "covered" : "not covered") << " alone, not by spans";
+        }
+}
+
 // Compares the two on one polygon; returns whether the direct path took it.
 void compare(const ScanConverter &scan, const std::vector<glm::dvec2> &polygon, const PixelRect &clip, Tally &tally) {
+    const PixelSet expected = by_spans(scan, polygon, clip);
+    compare_single_centres(scan, polygon, clip, expected);
     CentreCoverage c;
     if (!scan.covered_centres(polygon.data(), polygon.size(), clip, c)) {
         ++tally.fallback;
         return;
     }
     ++tally.direct;
-    const PixelSet expected = by_spans(scan, polygon, clip), got = by_centres(c);
+    const PixelSet got = by_centres(c);
     if (!got.empty()) ++tally.covered;
     if (expected == got) return;
     std::string text;
@@ -241,6 +261,9 @@ TEST(DirectCoverage, DeclinesWhatItDoesNotTake) {
     EXPECT_FALSE(scan.covered_centres(far.data(), far.size(), clip, c));
     const std::vector<glm::dvec2> nan{{1.0, 1.0}, {NAN, 1.0}, {1.5, 1.5}};
     EXPECT_FALSE(scan.covered_centres(nan.data(), nan.size(), clip, c));
+    bool covered = false;
+    EXPECT_FALSE(scan.covers_centre(far.data(), far.size(), 1, 1, covered));
+    EXPECT_FALSE(scan.covers_centre(nan.data(), nan.size(), 1, 1, covered));
     std::vector<glm::dvec2> many;
     for (int k = 0; k < 9; ++k) many.push_back({2.0 + std::cos(k * 0.7), 2.0 + std::sin(k * 0.7)});
     EXPECT_FALSE(scan.covered_centres(many.data(), many.size(), clip, c));
