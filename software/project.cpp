@@ -194,8 +194,8 @@ class VolumeScanConversion {
         // when it holds it grown by that margin (for polygon shading, which covers by triangles,
         // none is said to). Grid boxes of about a 96th of a pixel for cells up to 4 pixels across,
         // so that few centres of a small cell fall in a box no polygon holds alone; a 16th for
-        // larger cells (cell_coverage takes up to 64 centres: the imide's cells, about 5 pixels
-        // across, test 5 % fewer instructions' worth of centres than at 32 boxes, and a finer grid
+        // larger ones (cell_coverage takes up to 64 centres: the imide's cells, about 5 pixels
+        // across, render in 4 to 5 % fewer instructions than with 32 x 32 boxes, and a finer grid
         // costs more to build than it saves), at most 128 x 128 bytes.
         constexpr bool shading = std::is_same_v<Integrator, PolygonShading>;
         const double margin = shading || spec_.algorithm.fill_rule == FillRule::top_left ? kSnapMargin + 1e-6 : 1e-6;
