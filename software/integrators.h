@@ -79,7 +79,8 @@ class RegularSampling {
     RegularSampling(const Classifier &classifier, const View &view, const AlgorithmSpec &algorithm)
         : classifier_(classifier), view_(view), dt_(algorithm.step), origin_(algorithm.sampling_origin),
           slices_(algorithm.sampling == Sampling::slices), correction_(algorithm.opacity_correction),
-          unit_(float(classifier.transfer_function().opacity_unit_length())) {}
+          unit_(float(classifier.transfer_function().opacity_unit_length())),
+          inverse_dt_(std::isnormal(1.0 / algorithm.step) ? 1.0 / algorithm.step : 0.0) {}
 
     static std::string to_string() { return "regular"; }
 
@@ -109,7 +110,12 @@ class RegularSampling {
             dt = dt_ / glm::dot(f.ray.direction, view_.direction());
             if (correction_ == OpacityCorrection::per_ray) length = dt;
         }
-        double kf = std::ceil((fb.t_front - t0) / dt);
+        // The first sample's index, estimated by the reciprocal of the step where it is normal (a
+        // multiply, not a division, per fragment), then made exact: whatever the estimate, the
+        // half-open rule below leaves the one index with t_k >= t_front > t_{k-1} (t0 + k dt
+        // rounds monotonically in k).
+        const double inverse = dt == dt_ ? inverse_dt_ : 0.0;
+        double kf = std::ceil(inverse != 0.0 ? (fb.t_front - t0) * inverse : (fb.t_front - t0) / dt);
         // Make the half-open rule exact: t_k >= t_front, t_{k-1} < t_front.
         while (t0 + kf * dt < fb.t_front) kf += 1.0;
         while (t0 + (kf - 1.0) * dt >= fb.t_front) kf -= 1.0;
@@ -146,6 +152,7 @@ class RegularSampling {
     bool slices_;
     OpacityCorrection correction_;
     float unit_;
+    double inverse_dt_;  // 1 / dt_ where that is a normal number, else 0
 };
 
 // Cell-face sampling (raycast_cellface, and the rule coherent projection applies at its vertices):
