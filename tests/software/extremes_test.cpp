@@ -129,6 +129,17 @@ TEST(Extremes, StepsOfATenThousandthAndOfAHundredVoxels) {
         for (const glm::vec4 &p : coarse.pixels)
             if (preset == Preset::raycast) EXPECT_NEAR(p.a, 1.0 - std::pow(0.8, 100.0), 1e-6);
             else EXPECT_TRUE(p.a == 0.0f || std::abs(p.a - (1.0 - std::pow(0.8, 100.0))) < 1e-6) << p.a;
+        if (preset != Preset::raycast) continue;
+        // The midpoint rule at steps of 100 and 1e308 (whose reciprocal is below the normal range,
+        // so the first sample's index is found by a division): one sample at the chord's midpoint
+        // standing for the whole chord, alpha 1 - (1 - o)^2 (float rounding: 1e-6).
+        spec.algorithm.sampling_origin = SamplingOrigin::midpoint;
+        for (double step : {100.0, 1e308}) {
+            spec.algorithm.step = step;
+            const Image one = render_software(spec, volume).image;
+            expect_sane(one, "midpoint");
+            for (const glm::vec4 &p : one.pixels) EXPECT_NEAR(p.a, expected, 1e-6) << step;
+        }
     }
 }
 
