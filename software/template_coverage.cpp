@@ -1,5 +1,8 @@
 #include "software/template_coverage.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -76,7 +79,7 @@ bool holds(const PreparedPolygon &q, const glm::dvec2 &lo, const glm::dvec2 &hi)
     for (size_t k = 0; k < n; ++k) {
         const glm::dvec2 &a = p[k], &b = p[(k + 1) % n];
         const glm::dvec2 v = q.orientation * glm::dvec2(b.y - a.y, a.x - b.x);  // outward
-        if (v.x == 0.0 && v.y == 0.0) continue;                                  // a repeated vertex
+        if (v.x == 0.0 && v.y == 0.0) continue;                                 // a repeated vertex
         const double slack = 1e-12 * (std::abs(v.x) + std::abs(v.y)) * (q.scale + 1.0);
         for (const glm::dvec2 &c : corners)
             if (!(glm::dot(v, c - a) < -slack)) return false;
@@ -107,24 +110,30 @@ TemplateCoverage::TemplateCoverage(const CellProjection &t, double margin, doubl
     std::vector<PreparedPolygon> prepared;
     for (const std::vector<glm::dvec2> &p : polygons) prepared.push_back(prepare(p));
     entries_.assign(std::size_t(grid) * grid, 0);
-    for (int gy = 0; gy < grid; ++gy)
-        for (int gx = 0; gx < grid; ++gx) {
-            const glm::dvec2 g0 = origin_ + step_ * glm::dvec2(gx, gy), g1 = origin_ + step_ * glm::dvec2(gx + 1, gy + 1);
-            // The grid box grown by the margin: a polygon within margin of a centre in the box meets it.
-            const glm::dvec2 b0 = g0 - margin, b1 = g1 + margin;
-            std::uint32_t mask = 0;
-            int inside = -1;
-            for (int n = 0; n < count; ++n) {
-                if (polygons[n].size() < 3 || !meets(prepared[n], b0, b1)) continue;
-                mask |= std::uint32_t(1) << n;
-                if (inside_margin >= 0.0 && inside < 0 && holds(prepared[n], g0 - inside_margin, g1 + inside_margin))
-                    inside = n;
+    // Rows of boxes in parallel (each entry its own, so the same entries for any thread count).
+    tbb::parallel_for(tbb::blocked_range<int>(0, grid, 8), [&](const tbb::blocked_range<int> &rows) {
+        for (int gy = rows.begin(); gy < rows.end(); ++gy)
+            for (int gx = 0; gx < grid; ++gx) {
+                const glm::dvec2 g0 = origin_ + step_ * glm::dvec2(gx, gy),
+                                 g1 = origin_ + step_ * glm::dvec2(gx + 1, gy + 1);
+                // The grid box grown by the margin: a polygon within margin of a centre in the box meets it.
+                const glm::dvec2 b0 = g0 - margin, b1 = g1 + margin;
+                std::uint32_t mask = 0;
+                int inside = -1;
+                for (int n = 0; n < count; ++n) {
+                    if (polygons[n].size() < 3 || !meets(prepared[n], b0, b1)) continue;
+                    mask |= std::uint32_t(1) << n;
+                    if (inside_margin >= 0.0 && inside < 0 &&
+                        holds(prepared[n], g0 - inside_margin, g1 + inside_margin))
+                        inside = n;
+                }
+                // Only a polygon alone near the box: then no other polygon covers a centre there, whether
+                // or not the decomposition's polygons overlap.
+                if (inside >= 0 && mask != std::uint32_t(1) << inside) inside = -1;
+                entries_[std::size_t(gy) * grid + gx] =
+                    inside >= 0 ? std::uint8_t(kHeld | inside) : std::uint8_t(mask);
             }
-            // Only a polygon alone near the box: then no other polygon covers a centre there, whether
-            // or not the decomposition's polygons overlap.
-            if (inside >= 0 && mask != std::uint32_t(1) << inside) inside = -1;
-            entries_[std::size_t(gy) * grid + gx] = inside >= 0 ? std::uint8_t(kHeld | inside) : std::uint8_t(mask);
-        }
+    });
     usable_ = true;
 }
 

@@ -12,6 +12,8 @@
 #include "software/scan_converter.h"
 #include "software/template_coverage.h"
 
+#include <tbb/task_arena.h>
+
 #include <cmath>
 #include <random>
 #include <set>
@@ -246,6 +248,29 @@ TEST(TemplateCoverage, HeldCentresAreCoveredByThatPolygonAloneAndCoveringPolygon
         }
         EXPECT_GT(held, 20000) << to_string(rule);
         EXPECT_GT(tested, 100000) << to_string(rule);
+    }
+}
+
+TEST(TemplateCoverage, TheSameGridOnOneThreadAndOnTwo) {
+    // Its rows are built in parallel: every answer the same, at centres over the whole grid and
+    // beyond it, for grids of 32 to 128 boxes a side.
+    std::mt19937 rng(15);
+    std::uniform_real_distribution<double> scale(0.3, 7.0), place(-0.5, 1.5);
+    for (int trial = 0; trial < 20; ++trial) {
+        const CellProjection t = random_cell(rng, scale(rng));
+        const int grid = 32 + trial * 5;
+        TemplateCoverage one, two;
+        tbb::task_arena(1).execute([&] { one = TemplateCoverage(t, 1e-6, 1e-6, grid); });
+        tbb::task_arena(2).execute([&] { two = TemplateCoverage(t, 1e-6, 1e-6, grid); });
+        ASSERT_TRUE(one.usable() && two.usable());
+        glm::dvec2 lo(INFINITY), hi(-INFINITY);
+        for (const glm::dvec2 &c : t.corners) lo = glm::min(lo, c), hi = glm::max(hi, c);
+        for (int k = 0; k < 4000; ++k) {
+            const glm::dvec2 q = lo + glm::dvec2(place(rng), place(rng)) * (hi - lo);
+            const TemplateCoverage::Centre a = one.centre(q), b = two.centre(q);
+            ASSERT_EQ(a.near, b.near);
+            ASSERT_EQ(a.inside, b.inside);
+        }
     }
 }
 
