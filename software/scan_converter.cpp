@@ -115,6 +115,39 @@ void fixed_crossing(const Edge &e, std::int64_t yc, std::int64_t ic, std::int64_
     num = (e.ixt - ic) * den + (yc - e.iyt) * (e.ixb - e.ixt);
 }
 
+// The edges of a small polygon under the exact rule: the vertices as given, each edge upper end
+// first as oriented_edge orders it (so the same operands and the same crossings as spans()), the
+// horizontal ones left out (the rows rule covers them). Returns their count.
+int exact_edges(const glm::dvec2 *polygon, std::size_t n, FloatEdge (&edges)[ScanConverter::kMaxDirectVertices]) {
+    int count = 0;
+    for (std::size_t v = 0; v < n; ++v) {
+        const glm::dvec2 &a = polygon[v], &b = polygon[v + 1 < n ? v + 1 : 0];
+        if (a.y == b.y) continue;
+        const FloatEdge e{a.x, a.y, b.x, b.y};
+        edges[count++] = upper_first(e) ? e : FloatEdge{b.x, b.y, a.x, a.y};
+    }
+    return count;
+}
+
+// The edges of a small polygon under top_left, every vertex in the fixed-point range (so every
+// edge fixed), horizontal ones left out. Returns their count.
+int snapped_edges(const glm::dvec2 *polygon, std::size_t n, Edge (&edges)[ScanConverter::kMaxDirectVertices]) {
+    int count = 0;
+    const Vertex first = rasterized_vertex(polygon[0], true);
+    Vertex a = first;
+    for (std::size_t v = 0; v < n; ++v) {
+        const Vertex b = v + 1 < n ? rasterized_vertex(polygon[v + 1], true) : first;
+        if (oriented_edge(a, b, edges[count])) ++count;
+        a = b;
+    }
+    return count;
+}
+
+// Whether an edge is active on the row whose centre is at row + c (row in units of 2^-8 pixel, ic
+// the centre's offset in them, for a fixed edge): yt - c <= row < yb - c, as spans()'s row ranges.
+bool active_on_row(const FloatEdge &e, double row, double c) { return e.yt - c <= row && row < e.yb - c; }
+bool active_on_row(const Edge &e, std::int64_t row, std::int64_t ic) { return e.iyt - ic <= row && row < e.iyb - ic; }
+
 }  // namespace
 
 int polygon_row_crossings(const std::vector<glm::dvec2> &polygon, double y, RowCrossing (&out)[2]) {
@@ -252,25 +285,15 @@ bool ScanConverter::covered_centres(const glm::dvec2 *polygon, std::size_t n, co
 
     std::uint32_t bits = 0;
     if (rule_ != FillRule::top_left) {
-        // The exact rule: the vertices as given (no edge is fixed), each edge upper end first as
-        // oriented_edge orders it, so the same operands and the same crossings, without the
-        // fixed-point fields.
+        // The exact rule: no edge is fixed, so the edges go without the fixed-point fields.
         FloatEdge edges[kMaxDirectVertices];
-        int count = 0;
-        for (std::size_t v = 0; v < n; ++v) {
-            const glm::dvec2 &a = polygon[v], &b = polygon[v + 1 < n ? v + 1 : 0];
-            if (a.y == b.y) continue;  // horizontal: the rows rule covers it
-            const FloatEdge e{a.x, a.y, b.x, b.y};
-            edges[count++] = upper_first(e) ? e : FloatEdge{b.x, b.y, a.x, a.y};
-        }
+        const int count = exact_edges(polygon, n, edges);
         for (int r = y0; r < y1; ++r) {
             const double row = r, yc = row + c;
             double xs[kMaxDirectVertices];
             int active = 0;
-            for (int k = 0; k < count; ++k) {
-                const FloatEdge &e = edges[k];
-                if (e.yt - c <= row && row < e.yb - c) xs[active++] = float_crossing(e, yc, c);
-            }
+            for (int k = 0; k < count; ++k)
+                if (active_on_row(edges[k], row, c)) xs[active++] = float_crossing(edges[k], yc, c);
             if (active == 0) continue;
             for (int x = x0; x < x1; ++x) {
                 const double at = x;
@@ -284,25 +307,17 @@ bool ScanConverter::covered_centres(const glm::dvec2 *polygon, std::size_t n, co
     }
     // top_left: every vertex is in the fixed-point range, so every edge is fixed.
     Edge edges[kMaxDirectVertices];
-    int count = 0;
-    Vertex first = rasterized_vertex(polygon[0], true), a = first;
-    for (std::size_t v = 0; v < n; ++v) {
-        const Vertex b = v + 1 < n ? rasterized_vertex(polygon[v + 1], true) : first;
-        if (oriented_edge(a, b, edges[count])) ++count;
-        a = b;
-    }
+    const int count = snapped_edges(polygon, n, edges);
     const std::int64_t ic = std::llround(c * kSubpixelScale);
     for (int r = y0; r < y1; ++r) {
         const std::int64_t row = std::int64_t(r) * kSubpixelScale, yc = row + ic;
         std::int64_t nums[kMaxDirectVertices], dens[kMaxDirectVertices];
         int active = 0;
-        for (int k = 0; k < count; ++k) {
-            const Edge &e = edges[k];
-            if (e.iyt - ic <= row && row < e.iyb - ic) {
-                fixed_crossing(e, yc, ic, nums[active], dens[active]);
+        for (int k = 0; k < count; ++k)
+            if (active_on_row(edges[k], row, ic)) {
+                fixed_crossing(edges[k], yc, ic, nums[active], dens[active]);
                 ++active;
             }
-        }
         if (active == 0) continue;
         for (int x = x0; x < x1; ++x) {
             const std::int64_t at = std::int64_t(x) * kSubpixelScale;
@@ -328,27 +343,20 @@ bool ScanConverter::covers_centre(const glm::dvec2 *polygon, std::size_t n, int 
     const double c = center_;
     unsigned left = 0;
     if (rule_ != FillRule::top_left) {
+        FloatEdge edges[kMaxDirectVertices];
+        const int count = exact_edges(polygon, n, edges);
         const double row = y, yc = row + c, at = x;
-        for (std::size_t v = 0; v < n; ++v) {
-            const glm::dvec2 &a = polygon[v], &b = polygon[v + 1 < n ? v + 1 : 0];
-            if (a.y == b.y) continue;
-            const FloatEdge f{a.x, a.y, b.x, b.y};
-            const FloatEdge e = upper_first(f) ? f : FloatEdge{b.x, b.y, a.x, a.y};
-            if (e.yt - c <= row && row < e.yb - c) left += float_crossing(e, yc, c) <= at;
-        }
+        for (int k = 0; k < count; ++k)
+            if (active_on_row(edges[k], row, c)) left += float_crossing(edges[k], yc, c) <= at;
     } else {
+        Edge edges[kMaxDirectVertices];
+        const int count = snapped_edges(polygon, n, edges);
         const std::int64_t ic = std::llround(c * kSubpixelScale);
         const std::int64_t row = std::int64_t(y) * kSubpixelScale, yc = row + ic, at = std::int64_t(x) * kSubpixelScale;
-        const Vertex first = rasterized_vertex(polygon[0], true);
-        Vertex a = first;
-        for (std::size_t v = 0; v < n; ++v) {
-            const Vertex b = v + 1 < n ? rasterized_vertex(polygon[v + 1], true) : first;
-            Edge e;
-            const bool crossing_edge = oriented_edge(a, b, e);
-            a = b;
-            if (!crossing_edge || !(e.iyt - ic <= row && row < e.iyb - ic)) continue;
+        for (int k = 0; k < count; ++k) {
+            if (!active_on_row(edges[k], row, ic)) continue;
             std::int64_t num, den;
-            fixed_crossing(e, yc, ic, num, den);
+            fixed_crossing(edges[k], yc, ic, num, den);
             left += num <= at * den;
         }
     }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace dvr {
 
@@ -20,9 +21,10 @@ struct PreparedPolygon {
     double scale = 0.0;        // the largest |coordinate| of a vertex
 };
 
-PreparedPolygon prepare(const std::vector<glm::dvec2> &p) {
+PreparedPolygon prepare(std::vector<glm::dvec2> vertices) {
     PreparedPolygon q;
-    q.p = p;
+    q.p = std::move(vertices);
+    const std::vector<glm::dvec2> &p = q.p;
     const size_t n = p.size();
     if (n == 0) return q;
     q.lo = q.hi = p[0];
@@ -108,7 +110,7 @@ TemplateCoverage::TemplateCoverage(const CellProjection &t, double margin, doubl
     inverse_step_ = 1.0 / step_;
     grid_ = grid;
     std::vector<PreparedPolygon> prepared;
-    for (const std::vector<glm::dvec2> &p : polygons) prepared.push_back(prepare(p));
+    for (std::vector<glm::dvec2> &p : polygons) prepared.push_back(prepare(std::move(p)));
     entries_.assign(std::size_t(grid) * grid, 0);
     // Rows of boxes in parallel (each entry its own, so the same entries for any thread count).
     tbb::parallel_for(tbb::blocked_range<int>(0, grid, 8), [&](const tbb::blocked_range<int> &rows) {
@@ -121,7 +123,7 @@ TemplateCoverage::TemplateCoverage(const CellProjection &t, double margin, doubl
                 std::uint32_t mask = 0;
                 int inside = -1;
                 for (int n = 0; n < count; ++n) {
-                    if (polygons[n].size() < 3 || !meets(prepared[n], b0, b1)) continue;
+                    if (prepared[n].p.size() < 3 || !meets(prepared[n], b0, b1)) continue;
                     mask |= std::uint32_t(1) << n;
                     if (inside_margin >= 0.0 && inside < 0 &&
                         holds(prepared[n], g0 - inside_margin, g1 + inside_margin))
