@@ -101,7 +101,17 @@ TransferFunction::FloatPieces TransferFunction::float_pieces(float lo, float hi)
     const float a = lo - margin, b = hi + margin;
     if (!std::isfinite(a) || !std::isfinite(b)) return {};
     // As evaluate(float): the piece of f is the last point with scalar <= f (the points are
-    // sorted), found for a, then from there for b.
+    // sorted), so the count of points at or below f, less one: for a few points counted without a
+    // branch (a search's exit is a mispredicted branch in about every cell), else found for a,
+    // then from there for b.
+    if (n <= 16) {
+        int first = -1, last = -1;
+        for (int p = 0; p < n; ++p) {
+            first += scalars_f_[p] <= a ? 1 : 0;
+            last += scalars_f_[p] <= b ? 1 : 0;
+        }
+        return {first, last};
+    }
     int first = -1;
     while (first + 1 < n && scalars_f_[first + 1] <= a) ++first;
     int last = first;

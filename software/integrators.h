@@ -19,13 +19,15 @@
 
 namespace dvr {
 
-// What volume scan conversion knows at one pixel of one projected polygon of one cell.
+// What volume scan conversion knows at one pixel of one projected polygon of one cell, for the
+// duration of one call (the ray and the points are the caller's, not copies).
 struct Fragment {
+    Fragment(const Ray &r, const FrontBack &fb) : ray(r), front_back(fb) {}
     int x = 0, y = 0;
-    Ray ray;
+    const Ray &ray;
     double t_entry = 0.0;  // the ray's entry into the volume box
     double t_exit = 0.0;   // and its exit
-    FrontBack front_back;
+    const FrontBack &front_back;
     glm::ivec3 cell{0};
     const CellBox *box = nullptr;
     const CellCorners *corners = nullptr;

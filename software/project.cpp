@@ -456,6 +456,7 @@ class VolumeScanConversion {
         std::uint32_t near = 0;  // the polygons that may cover one of the centres (centre_mask's mask)
         std::array<std::uint64_t, TemplateCoverage::kMaxPolygons> covered{};  // per polygon, the centres it covers
         std::uint64_t any = 0;   // the centres some polygon covers
+        std::uint32_t drawn = 0;  // the polygons that cover a centre (covered[n] != 0)
     };
 
     // What one band works with: its rows, its pixels' state and rays, its statistics.
@@ -604,6 +605,7 @@ class VolumeScanConversion {
     bool quick_coverage(const glm::dvec3 &s0, int y0, int y1, CellCoverage &out) const {
         const CentreMap &m = centre_map_;
         out.near = out.any = 0;
+        out.drawn = 0;
         if (s0.z + m.depth_hi < -m.depth_slack) return true;
         if (!(s0.z + m.depth_lo > m.depth_slack)) return false;
         if (!(std::abs(s0.x) < 1e15 && std::abs(s0.y) < 1e15)) return false;  // NaN too
@@ -633,6 +635,7 @@ class VolumeScanConversion {
                 if (e.inside < 0) return false;
                 out.near |= e.near;
                 out.covered[std::size_t(e.inside)] |= std::uint64_t(1) << at;
+                out.drawn |= std::uint32_t(1) << e.inside;
                 out.any |= std::uint64_t(1) << at;
             }
         return true;
@@ -883,8 +886,9 @@ class VolumeScanConversion {
                 // to bottom, as its spans give them (a cut orthographic cell is drawn as any other).
                 if (known->any == 0) return;
                 set_up();
-                for (std::size_t n = 0; n < template_.polygons.size(); ++n) {
-                    if (known->covered[n] == 0) continue;  // (no anchor to make for a polygon that draws nothing)
+                // The polygons that draw, in their order (no anchor to make for one that draws nothing).
+                for (std::uint32_t drawn = known->drawn; drawn != 0; drawn &= drawn - 1) {
+                    const std::size_t n = std::size_t(std::countr_zero(drawn));
                     PointAnchor anchor;
                     // Row by row (up to 64 centres, a row of `columns` bits each), each row's bits
                     // in increasing x.
@@ -1023,6 +1027,7 @@ class VolumeScanConversion {
         const double x0 = std::max(range.x0, double(clip.x0)), x1 = std::min(range.x1, double(clip.x1));
         const double y0 = std::max(range.y0, double(clip.y0)), y1 = std::min(range.y1, double(clip.y1));
         out.near = out.any = 0;
+        out.drawn = 0;
         if (!(x0 < x1 && y0 < y1)) return x0 >= x1 || y0 >= y1;  // NaN: undecided
         if ((x1 - x0) * (y1 - y0) > double(kCellCoverageCentres)) return false;
         out.x0 = int(x0);
@@ -1045,7 +1050,10 @@ class VolumeScanConversion {
                         out.covered[std::size_t(n)] |= std::uint64_t(1) << at;
                 }
             }
-        for (std::uint64_t bits : out.covered) out.any |= bits;
+        for (std::size_t n = 0; n < out.covered.size(); ++n) {
+            out.any |= out.covered[n];
+            if (out.covered[n] != 0) out.drawn |= std::uint32_t(1) << n;
+        }
         return true;
     }
 
@@ -1373,13 +1381,11 @@ class VolumeScanConversion {
             px.t_exit = iv ? std::max(iv->t_exit, fb.t_back) : fb.t_back;
             px.has_entry = true;
         }
-        Fragment f;
+        Fragment f(ray, fb);
         f.x = x;
         f.y = y;
-        f.ray = ray;
         f.t_entry = px.t_entry;
         f.t_exit = px.t_exit;
-        f.front_back = fb;
         f.cell = c;
         f.box = &box;
         f.corners = &corners;

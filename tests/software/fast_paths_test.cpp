@@ -5,6 +5,8 @@
 // against its active edge table.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -72,6 +74,42 @@ TEST(TransferFunctionPiece, RangesReachingAControlPointHaveNone) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     EXPECT_EQ(tf.float_piece(nan, 0.4f), TransferFunction::kNoPiece);
     EXPECT_EQ(TransferFunction().float_piece(0.0f, 1.0f), TransferFunction::kNoPiece);
+}
+
+TEST(TransferFunctionPiece, CountedForAFewPointsAndSearchedForManyTheSamePieces) {
+    // float_pieces counts the points at or below each end of the widened range without a branch
+    // for up to 16 points and searches beyond that: both against the count written out here (the
+    // margin as documented, 2^-18 of the larger magnitude), for 12 and 40 points with a step (two
+    // points at one scalar) and ranges that start or end on a point.
+    for (int count : {12, 40}) {
+        std::vector<ControlPoint> points;
+        for (int p = 0; p < count; ++p) {
+            const double x = p < count / 2 ? 0.05 * p : 0.05 * (p - 1);  // points count/2 - 1 and count/2 coincide
+            points.push_back({x, {0.5, 0.5, 0.5}, 0.01 * (p % 5)});
+        }
+        const TransferFunction tf(points, 1.0);
+        std::vector<float> scalars;
+        for (const ControlPoint &q : tf.points()) scalars.push_back(float(q.scalar));
+        auto count_at_or_below = [&](float f) {
+            int n = -1;
+            for (float x : scalars) n += x <= f ? 1 : 0;
+            return n;
+        };
+        std::mt19937 rng(20 + count);
+        std::uniform_real_distribution<float> centre(-0.2f, 2.2f), spread(0.0f, 0.2f);
+        for (int k = 0; k < 20000; ++k) {
+            float lo = centre(rng), hi = lo + spread(rng);
+            if (k % 5 == 0) lo = scalars[std::size_t(k / 5) % scalars.size()], hi = std::max(hi, lo);
+            if (k % 7 == 0) hi = std::max(lo, scalars[std::size_t(k / 7) % scalars.size()]);
+            const float margin = std::max(std::abs(lo), std::abs(hi)) * 0x1p-18f;
+            const TransferFunction::FloatPieces pieces = tf.float_pieces(lo, hi);
+            ASSERT_EQ(pieces.first, count_at_or_below(lo - margin)) << count << " points, [" << lo << ", " << hi << "]";
+            ASSERT_EQ(pieces.last, count_at_or_below(hi + margin)) << count << " points, [" << lo << ", " << hi << "]";
+        }
+        const float nan = std::numeric_limits<float>::quiet_NaN();
+        EXPECT_EQ(tf.float_pieces(nan, 1.0f).first, TransferFunction::kNoPiece);
+        EXPECT_EQ(tf.float_pieces(1.0f, 0.5f).first, TransferFunction::kNoPiece);  // lo > hi
+    }
 }
 
 TEST(TransferFunctionPiece, PiecesOfACellHoldItsValuesAndTheTableFindsTheSameParts) {
