@@ -12,7 +12,9 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cstddef>
 #include <vector>
 
 namespace dvr {
@@ -69,6 +71,31 @@ struct CellBox {
     }
     return b;
 }
+// Every grid line's coordinate per axis, origin + i spacing for i = 0 .. dims (cell_box's
+// expressions, evaluated once each): box(cell) gives cell_box's bits from six loads, for a
+// renderer that sets up millions of cells.
+class GridPlanes {
+  public:
+    explicit GridPlanes(const Volume &volume) {
+        for (int a = 0; a < 3; ++a) {
+            lines_[a].resize(std::size_t(std::max(volume.dims[a], 0)) + 1);
+            for (int i = 0; i < int(lines_[a].size()); ++i) lines_[a][std::size_t(i)] = volume.origin[a] + i * volume.spacing[a];
+        }
+    }
+    // cell_box(volume, cell) for a cell of the grid (0 <= cell[a] < dims[a]).
+    CellBox box(const glm::ivec3 &cell) const {
+        CellBox b;
+        for (int a = 0; a < 3; ++a) {
+            DVR_DCHECK_LT(std::size_t(cell[a]) + 1, lines_[a].size());
+            b.planes[2 * a] = lines_[a][std::size_t(cell[a])];
+            b.planes[2 * a + 1] = lines_[a][std::size_t(cell[a]) + 1];
+        }
+        return b;
+    }
+
+  private:
+    std::array<std::vector<double>, 3> lines_;
+};
 
 // Front and back points of the ray through one screen position of a polygon: t on the polygon's
 // front and back face planes, and the points in cell-local coordinates ([0,1]^3; the coordinate

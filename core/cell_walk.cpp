@@ -17,7 +17,7 @@ constexpr std::size_t kCellsPerRun = 16384;
 CellWalk::CellWalk(const RenderSpec &spec, const Volume &volume)
     : spec_(spec), volume_(volume),
       classifier_(spec.transfer_function, spec.algorithm.interpolation, spec.algorithm.color_interpolation),
-      grid_(spec.view, volume), order_(cell_visibility_order(spec.view, volume)), bricks_(volume) {
+      grid_(spec.view, volume), planes_(volume), order_(cell_visibility_order(spec.view, volume)), bricks_(volume) {
     const std::size_t ni = order_.axis[0].size(), rows = order_.axis[1].size() * order_.axis[2].size();
     if (ni == 0 || rows == 0) return;
     rows_per_run_ = std::max<std::size_t>(1, kCellsPerRun / ni);
@@ -74,7 +74,7 @@ CellWalk::RunCounts CellWalk::walk_run(std::size_t r, const ProjectedCellVisitor
                     continue;
                 }
             }
-            CellBox box = cell_box(volume_, c);
+            CellBox box = planes_.box(c);
             const std::array<FaceClass, kCellFaces> faces = classify_faces(spec_.view, box);
             if (culling) {
                 // The front faces' projections make up the cell's: each ray through the cell enters

@@ -59,6 +59,7 @@ class CellWalk {
     const Volume &volume_;
     Classifier classifier_;
     GridProjection grid_;
+    GridPlanes planes_;  // each cell's box, as cell_box gives it
     VisibilityOrder order_;
     BrickGrid bricks_;
     std::size_t rows_per_run_ = 1, runs_ = 0;

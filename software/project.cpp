@@ -90,7 +90,7 @@ class VolumeScanConversion {
     VolumeScanConversion(const RenderSpec &spec, const Volume &volume, const Integrator &integrator,
                          const Classifier &classifier, const ProjectOptions &options)
         : spec_(spec), volume_(volume), view_(spec.view), integrator_(integrator), classifier_(classifier),
-          options_(options), grid_(spec.view, volume), traversal_(volume),
+          options_(options), grid_(spec.view, volume), planes_(volume), traversal_(volume),
           scan_(spec.algorithm.fill_rule, spec.view.pixel_center), box_(volume.box(DataModel::cell)) {
         compositor_.observer = options.observer;
         compositor_.early_termination = spec.algorithm.early_termination;
@@ -457,6 +457,15 @@ class VolumeScanConversion {
         std::array<std::uint64_t, TemplateCoverage::kMaxPolygons> covered{};  // per polygon, the centres it covers
         std::uint64_t any = 0;   // the centres some polygon covers
         std::uint32_t drawn = 0;  // the polygons that cover a centre (covered[n] != 0)
+    };
+
+    // What drawing a cell's fragments needs of the cell beyond its polygons (render_cell's set-up):
+    // its index, box, corner values and the transfer-function piece over their range (or kNoPiece).
+    struct DrawnCell {
+        glm::ivec3 c{0};
+        CellBox box;
+        const CellCorners *corners = nullptr;
+        int tf_piece = TransferFunction::kNoPiece;
     };
 
     // What one band works with: its rows, its pixels' state and rays, its statistics.
@@ -859,14 +868,15 @@ class VolumeScanConversion {
         CellProjection &projection = ctx.projection;
         // What drawing needs of the cell beyond its polygons, made once it may draw: a cell smaller
         // than a pixel often covers no centre.
-        CellBox box;
-        int tf_piece = TransferFunction::kNoPiece;
+        DrawnCell cell;
+        cell.c = c;
+        cell.corners = &corners;
         bool set = false;
         auto set_up = [&] {
             if (set) return;
             set = true;
             if (classifier_.interpolation() == Interpolation::color) classifier_.classify_corners(corners);
-            box = cell_box(volume_, c);
+            cell.box = planes_.box(c);
             if (classifier_.interpolation() == Interpolation::data) {
                 float lo = corners.values[0], hi = corners.values[0];
                 for (int n = 1; n < 8; ++n) {
@@ -876,7 +886,7 @@ class VolumeScanConversion {
                 // The pieces over the corner range: one piece holds (tf_piece), or the
                 // pre-integration table searches its segments' ends among those between.
                 corners.pieces = classifier_.transfer_function().float_pieces(lo, hi);
-                if (corners.pieces.first == corners.pieces.last) tf_piece = corners.pieces.first;
+                if (corners.pieces.first == corners.pieces.last) cell.tf_piece = corners.pieces.first;
             }
         };
 
@@ -897,8 +907,8 @@ class VolumeScanConversion {
                     std::uint64_t bits = known->covered[n];
                     for (int y = known->y0; bits != 0; ++y, bits = columns < 64 ? bits >> columns : 0)
                         for (std::uint64_t row = bits & row_bits; row != 0; row &= row - 1)
-                            polygon_fragment(template_.polygons[n], known->x0 + std::countr_zero(row), y, c, box,
-                                             corners, tf_piece, clip, ctx.rays, ctx.pixels, ctx.stats, anchor);
+                            polygon_fragment(template_.polygons[n], known->x0 + std::countr_zero(row), y, cell, ctx,
+                                             anchor);
                 }
                 return;
             }
@@ -918,7 +928,7 @@ class VolumeScanConversion {
             if (!grid_.orthographic()) {
                 if constexpr (!std::is_same_v<Integrator, PolygonShading>) {
                     set_up();
-                    render_near_cell(c, box, corners, tf_piece, clip, ctx.rays, ctx.pixels, ctx.stats);
+                    render_near_cell(cell, ctx);
                 }
                 return;
             }
@@ -943,8 +953,7 @@ class VolumeScanConversion {
                         return id < kCellCorners ? cs[id] : template_.crossings[id - kCellCorners] + offset;
                     };
                     for (std::uint32_t bits = mask; bits != 0; bits &= bits - 1)
-                        scan_polygon(template_.polygons[std::countr_zero(bits)], vertex, c, box, corners, tf_piece,
-                                     clip, ctx.rays, ctx.pixels, ctx.stats);
+                        scan_polygon(template_.polygons[std::countr_zero(bits)], vertex, cell, ctx);
                     return;
                 }
                 // The template's polygons of the mask, in their order (made once per band and mask).
@@ -970,7 +979,7 @@ class VolumeScanConversion {
             }
         } else {
             set_up();
-            projection = decompose_cell(cs, classify_faces(view_, box));
+            projection = decompose_cell(cs, classify_faces(view_, cell.box));
             if (options_.cull_polygons && culling_pays(bounds, clip)) {
                 if (!select_covering_polygons(projection, clip, ctx.covering)) return;
                 if (ctx.covering.polygons.size() < projection.polygons.size()) covering = &ctx.covering;
@@ -979,9 +988,9 @@ class VolumeScanConversion {
 
         set_up();
         if constexpr (std::is_same_v<Integrator, PolygonShading>) {
-            polygon_scan_conversion(c, box, corners, *covering, clip, ctx.pixels, ctx.stats);
+            polygon_scan_conversion(c, cell.box, corners, *covering, clip, ctx.pixels, ctx.stats);
         } else {
-            volume_scan_conversion(c, box, corners, tf_piece, *covering, clip, ctx.rays, ctx.pixels, ctx.stats);
+            volume_scan_conversion(cell, *covering, ctx);
         }
     }
 
@@ -1133,13 +1142,9 @@ class VolumeScanConversion {
 
     // Procedure composite sub-volume: scan convert each projected polygon and integrate between the
     // front and back points at every covered pixel.
-    void volume_scan_conversion(const glm::ivec3 &c, const CellBox &box, const CellCorners &corners, int tf_piece,
-                                const CellProjection &projection, const PixelRect &clip,
-                                const std::vector<Ray> &rays, std::vector<PixelState<Acc>> &pixels,
-                                BandStats &stats) const {
+    void volume_scan_conversion(const DrawnCell &cell, const CellProjection &projection, BandContext &ctx) const {
         auto vertex = [&](int id) { return projection.vertex(id); };
-        for (const ProjectedPolygon &poly : projection.polygons)
-            scan_polygon(poly, vertex, c, box, corners, tf_piece, clip, rays, pixels, stats);
+        for (const ProjectedPolygon &poly : projection.polygons) scan_polygon(poly, vertex, cell, ctx);
     }
 
     // stepped_points_: a projected polygon's first fragment's front and back points (exact), from
@@ -1152,14 +1157,14 @@ class VolumeScanConversion {
 
     // The fragment of projected polygon `poly` at covered pixel (x, y): its front and back points,
     // integrated and composited. `anchor`: the polygon's, shared by the calls for its pixels.
-    void polygon_fragment(const ProjectedPolygon &poly, int x, int y, const glm::ivec3 &c, const CellBox &box,
-                          const CellCorners &corners, int tf_piece, const PixelRect &clip,
-                          const std::vector<Ray> &rays, std::vector<PixelState<Acc>> &pixels,
-                          BandStats &stats, PointAnchor &anchor) const {
-        const size_t at = size_t(y - clip.y0) * view_.width + x;
-        PixelState<Acc> &px = pixels[at];
+    void polygon_fragment(const ProjectedPolygon &poly, int x, int y, const DrawnCell &cell, BandContext &ctx,
+                          PointAnchor &anchor) const {
+        const CellBox &box = cell.box;
+        BandStats &stats = ctx.stats;
+        const size_t at = size_t(y - ctx.clip.y0) * view_.width + x;
+        PixelState<Acc> &px = ctx.pixels[at];
         if (px.terminated) return;
-        const Ray &ray = rays[at];
+        const Ray &ray = ctx.rays[at];
         FrontBack fb;
         if (stepped_points_) {
             if (!anchor.set) {
@@ -1190,24 +1195,22 @@ class VolumeScanConversion {
                 ++stats.fragments;
                 const double length = fb.t_back - fb.t_front;
                 if (!(length > 0.0)) return;
-                const glm::dvec4 color = integrator_.segment_color(corners, fb, length, tf_piece);
+                const glm::dvec4 color = integrator_.segment_color(*cell.corners, fb, length, cell.tf_piece);
                 if ((++stats.steps & 4095) == 0 && cancellation_requested()) return;
                 compositor_.composite_unobserved(px, color);
                 return;
             }
         }
-        composite_fragment(x, y, ray, fb, c, box, corners, tf_piece, px, stats);
+        composite_fragment(x, y, ray, fb, cell, px, stats);
     }
 
     // One projected polygon of volume_scan_conversion, its vertex positions given by vertex(id).
     template <typename VertexPosition>
-    void scan_polygon(const ProjectedPolygon &poly, VertexPosition &&vertex, const glm::ivec3 &c, const CellBox &box,
-                      const CellCorners &corners, int tf_piece, const PixelRect &clip, const std::vector<Ray> &rays,
-                      std::vector<PixelState<Acc>> &pixels, BandStats &stats) const {
+    void scan_polygon(const ProjectedPolygon &poly, VertexPosition &&vertex, const DrawnCell &cell,
+                      BandContext &ctx) const {
+        const PixelRect &clip = ctx.clip;
         PointAnchor anchor;
-        auto fragment = [&](int x, int y) {
-            polygon_fragment(poly, x, y, c, box, corners, tf_piece, clip, rays, pixels, stats, anchor);
-        };
+        auto fragment = [&](int x, int y) { polygon_fragment(poly, x, y, cell, ctx, anchor); };
         // A polygon with few candidate centres (a cell about a pixel across or smaller): its
         // centres tested directly, the same pixels in the same order as its spans.
         const std::size_t n = poly.vertices.size();
@@ -1347,9 +1350,11 @@ class VolumeScanConversion {
 
     // A cell reaching behind the eye plane (perspective): its projection is unbounded, so each
     // pixel's ray is clipped against the cell's box directly.
-    void render_near_cell(const glm::ivec3 &c, const CellBox &box, const CellCorners &corners, int tf_piece,
-                          const PixelRect &clip, const std::vector<Ray> &rays,
-                          std::vector<PixelState<Acc>> &pixels, BandStats &stats) const {
+    void render_near_cell(const DrawnCell &cell, BandContext &ctx) const {
+        const CellBox &box = cell.box;
+        const PixelRect &clip = ctx.clip;
+        const std::vector<Ray> &rays = ctx.rays;
+        std::vector<PixelState<Acc>> &pixels = ctx.pixels;
         Box b{box.lower(), box.upper()};
         for (int y = clip.y0; y < clip.y1; ++y)
             for (int x = clip.x0; x < clip.x1; ++x) {
@@ -1367,13 +1372,13 @@ class VolumeScanConversion {
                 fb.t_back = iv->t_exit;
                 fb.local_front = local_point(ray, fb.t_front, box);
                 fb.local_back = local_point(ray, fb.t_back, box);
-                composite_fragment(x, y, ray, fb, c, box, corners, tf_piece, px, stats);
+                composite_fragment(x, y, ray, fb, cell, px, ctx.stats);
             }
     }
 
-    void composite_fragment(int x, int y, const Ray &ray, const FrontBack &fb, const glm::ivec3 &c,
-                            const CellBox &box, const CellCorners &corners, int tf_piece, PixelState<Acc> &px,
-                            BandStats &stats) const {
+    void composite_fragment(int x, int y, const Ray &ray, const FrontBack &fb, const DrawnCell &cell,
+                            PixelState<Acc> &px, BandStats &stats) const {
+        const glm::ivec3 &c = cell.c;
         ++stats.fragments;
         if (!px.has_entry) {
             std::optional<Interval> iv = intersect_box(ray, box_);
@@ -1387,9 +1392,9 @@ class VolumeScanConversion {
         f.t_entry = px.t_entry;
         f.t_exit = px.t_exit;
         f.cell = c;
-        f.box = &box;
-        f.corners = &corners;
-        f.tf_piece = tf_piece;
+        f.box = &cell.box;
+        f.corners = cell.corners;
+        f.tf_piece = cell.tf_piece;
         if (need_cells_) {
             if (px.cells_entered == 0) {
                 px.last_cell = traversal_.cell_at(ray, px.t_entry);
@@ -1423,6 +1428,7 @@ class VolumeScanConversion {
     const Classifier &classifier_;
     ProjectOptions options_;
     GridProjection grid_;
+    GridPlanes planes_;  // cell_box's planes, evaluated once per grid line
     CellTraversal traversal_;
     ScanConverter scan_;
     Box box_;
