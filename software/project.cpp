@@ -1157,8 +1157,10 @@ class VolumeScanConversion {
 
     // The fragment of projected polygon `poly` at covered pixel (x, y): its front and back points,
     // integrated and composited. `anchor`: the polygon's, shared by the calls for its pixels.
-    void polygon_fragment(const ProjectedPolygon &poly, int x, int y, const DrawnCell &cell, BandContext &ctx,
-                          PointAnchor &anchor) const {
+    // Out of line (forced): inlined into render_cell's loop over the polygons that draw, it made
+    // the MRI head's table path 19 % slower for 6 % fewer instructions (docs/speed.md).
+    [[gnu::noinline]] void polygon_fragment(const ProjectedPolygon &poly, int x, int y, const DrawnCell &cell,
+                                            BandContext &ctx, PointAnchor &anchor) const {
         const CellBox &box = cell.box;
         BandStats &stats = ctx.stats;
         const size_t at = size_t(y - ctx.clip.y0) * view_.width + x;
