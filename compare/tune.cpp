@@ -109,8 +109,10 @@ class Tuner {
     const TuneCandidate &evaluate(Preset preset, const json &settings, int grid_index = 0) {
         std::string label = to_string(preset);
         for (const auto &item : settings.items())
-            label += fmt::format(" {}={}", item.key(), item.value().is_string() ? item.value().get<std::string>()
-                                                                                 : fmt::format("{:.6g}", item.value().get<double>()));
+            label += fmt::format(" {}={}", item.key(),
+                                 item.value().is_string()    ? item.value().get<std::string>()
+                                 : item.value().is_boolean() ? std::string(item.value().get<bool>() ? "true" : "false")
+                                                             : fmt::format("{:.6g}", item.value().get<double>()));
         auto cached = cache_.find(label);
         if (cached != cache_.end()) return result_.candidates[cached->second];
         progress(label);
@@ -150,6 +152,13 @@ class Tuner {
         RenderSpec probe = parse_spec(candidate_document(preset, json::object()), request_.spec_path, directory_);
         if (probe.algorithm.sampling_origin == SamplingOrigin::entry)
             rules.push_back(json{{"sampling_origin", to_string(SamplingOrigin::midpoint)}});
+        // The last rule (the midpoint rule) with its samples' opacity correction from the table,
+        // the software base's fast path: about the same error, less time.
+        if (probe.backend.name == BackendName::software && !probe.algorithm.opacity_correction_table) {
+            json fast = rules.back();
+            fast["opacity_correction_table"] = true;
+            rules.push_back(fast);
+        }
         return rules;
     }
 

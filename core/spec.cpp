@@ -325,6 +325,8 @@ AlgorithmSpec parse_algorithm(const KeyReader &top, PresetContext &preset) {
     a.preintegration_arithmetic = enum_key<PreintegrationArithmetic>(r, d, "preintegration_arithmetic");
     a.splat_order = enum_key<SplatOrder>(r, d, "splat_order");
     a.intermediate_image = r.boolean("intermediate_image", d.member("intermediate_image").default_value.get<bool>());
+    a.opacity_correction_table =
+        r.boolean("opacity_correction_table", d.member("opacity_correction_table").default_value.get<bool>());
     a.accumulator = read_enum(r, "accumulator", n.accumulator);
     a.early_termination = r.optional_number("early_termination");
     if (a.early_termination && !d.member("early_termination").range.contains(*a.early_termination))
@@ -847,6 +849,7 @@ json algorithm_json(const AlgorithmSpec &a) {
                 {"preintegration_arithmetic", to_string(a.preintegration_arithmetic)},
                 {"splat_order", to_string(a.splat_order)},
                 {"intermediate_image", a.intermediate_image},
+                {"opacity_correction_table", a.opacity_correction_table},
                 {"accumulator", to_string(a.accumulator)},
                 {"early_termination", a.early_termination ? json(*a.early_termination) : json(nullptr)},
                 {"tolerance", a.tolerance}};

@@ -101,6 +101,9 @@ struct AlgorithmSpec {
     PreintegrationArithmetic preintegration_arithmetic = PreintegrationArithmetic::float64;
     SplatOrder splat_order = SplatOrder::voxel;
     bool intermediate_image = false;  // shear-warp: render to the sheared intermediate image, then warp
+    // Regular samples of the step's length: the opacity correction read from a table (the fast path)
+    // where the formula would call log2 and exp2.
+    bool opacity_correction_table = false;
     Accumulator accumulator = Accumulator::float32;
     std::optional<double> early_termination;  // off unless given (it changes metrics)
     double tolerance = 1e-6;  // reference: bound on the absolute error per channel

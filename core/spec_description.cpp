@@ -316,6 +316,19 @@ KeyDescription algorithm_description() {
         choice<OpacityCorrection>("opacity_correction", defaults.opacity_correction,
                                   "`per_ray`: opacity corrected for the sample spacing along each ray "
                                   "(step / cos(theta) for perspective slices); `none`: not corrected."),
+        used_only_when(used_only_when(with_default(key("opacity_correction_table", KeyType::boolean,
+                                                       "Software regular sampling: a fast path, the "
+                                                       "corrected opacity of each sample of the step's "
+                                                       "length read from a table (linear between nodes "
+                                                       "spaced for an error below 2^-24 of it) where the "
+                                                       "formula calls log2 and exp2, unit-slab opacities "
+                                                       "1/32 to 1/2: within 2.5e-7 of the exact value "
+                                                       "relative to it, where the formula in float is "
+                                                       "within 2e-6 (docs/rendering-model.md (3))."),
+                                                   defaults.opacity_correction_table),
+                                      "algorithm.preset", {"raycast", "volume_texture"},
+                                      "preset `raycast` or `volume_texture`"),
+                       "backend.name", {"software"}, "backend `software`"),
         only_preset(choice<Polygonalization>("polygonalization", defaults.polygonalization,
                                              "Coherent projection: how a projected polygon is cut into Gouraud "
                                              "triangles (`quad` interpolates along the edges and spans of the "

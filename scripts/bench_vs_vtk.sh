@@ -12,7 +12,8 @@
 # within VTK GPU's error is one of the larger ones (docs/speed.md).
 # Usage: scripts/bench_vs_vtk.sh [BUILD_DIR] [REPETITIONS]
 #   (environment STEPS, default 1,0.5,0.25,0.2,0.125; GL_STEPS, default 0.5,0.6,0.7,0.75; SPECS, default the three)
-# Beside the spec's own algorithm at STEPS, the same under sampling_origin midpoint (ray casting),
+# Beside the spec's own algorithm at STEPS, the same under sampling_origin midpoint (ray casting), also
+# with opacity_correction_table (the samples' opacity correction from a table),
 # and raycast_cellface with the pre-integration table (in double and in float, the float path also
 # with early termination at 0.999 and 0.9999) and with the exact rule it stands in for (data
 # interpolation).
@@ -54,6 +55,10 @@ if preset == "raycast" and algorithm.get("sampling_origin", "entry") == "entry":
     # The midpoint rule beside the left sum, at the same steps.
     variants.append({"name": "raycast midpoint", "preset": preset,
                      "algorithm": dict(algorithm, sampling_origin="midpoint"), "grid": {"step": steps}})
+    # The same with the samples' opacity correction from the table (the fast path).
+    variants.append({"name": "raycast midpoint, opacity table", "preset": preset,
+                     "algorithm": dict(algorithm, sampling_origin="midpoint", opacity_correction_table=True),
+                     "grid": {"step": steps}})
 if preset == "raycast" and algorithm.get("interpolation", "data") == "data":
     # One segment per cell: the pre-integration table, and the exact rule it stands in for.
     for rule in ("preintegrated_table", "preintegrated"):

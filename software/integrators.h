@@ -6,6 +6,7 @@
 
 #include "core/cell_geometry.h"
 #include "core/classification.h"
+#include "core/opacity_correction_table.h"
 #include "core/preintegration_table.h"
 #include "core/spec.h"
 #include "software/compositor.h"
@@ -15,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace dvr {
@@ -36,23 +38,25 @@ struct Fragment {
     int tf_piece = TransferFunction::kNoPiece;
 };
 
-// The associated colour of a point sample standing for a segment of `length`, its opacity
-// corrected to that length: alpha = 1 - (1 - o)^(length / unit), C = rgb * alpha. Volume scan
-// conversion composites it directly where no observer looks at the steps.
-inline glm::dvec4 sample_color(const Sample<float> &s, float length, float unit) {
-    const float alpha = segment_alpha(s.opacity, length, unit);
+// The associated colour of a point sample whose opacity, corrected to the length it stands for,
+// is alpha: C = rgb * alpha.
+inline glm::dvec4 sample_color(const Sample<float> &s, float alpha) {
     return glm::dvec4(glm::dvec3(s.rgb * alpha), alpha);
 }
+// The same with the opacity corrected to `length` by the formula: alpha = 1 - (1 - o)^(length / unit).
+inline glm::dvec4 sample_color(const Sample<float> &s, float length, float unit) {
+    return sample_color(s, segment_alpha(s.opacity, length, unit));
+}
 
-// The step of one point sample at t standing for [t_front, t_back] of `length`, its colour
-// sample_color's (alpha is a float, so the double holds it exactly).
-inline Step interval_sample_step(double t, double t_front, double t_back, const Sample<float> &s, float length,
-                                 float unit) {
+// The step of one point sample at t standing for [t_front, t_back], of associated colour `color`
+// (sample_color's: alpha is a float, so the double holds it exactly).
+inline Step interval_sample_step(double t, double t_front, double t_back, const Sample<float> &s,
+                                 const glm::dvec4 &color) {
     Step step;
     step.t = t;
     step.t_front = t_front;
     step.t_back = t_back;
-    step.color = sample_color(s, length, unit);
+    step.color = color;
     step.sample = glm::vec4(s.rgb, float(step.color.a));
     return step;
 }
@@ -82,16 +86,29 @@ class RegularSampling {
         : classifier_(classifier), view_(view), dt_(algorithm.step), origin_(algorithm.sampling_origin),
           slices_(algorithm.sampling == Sampling::slices), correction_(algorithm.opacity_correction),
           unit_(float(classifier.transfer_function().opacity_unit_length())),
-          inverse_dt_(std::isnormal(1.0 / algorithm.step) ? 1.0 / algorithm.step : 0.0) {}
+          inverse_dt_(std::isnormal(1.0 / algorithm.step) ? 1.0 / algorithm.step : 0.0) {
+        if (algorithm.opacity_correction_table && std::isfinite(float(dt_)) && float(dt_) > 0.0f)
+            table_.emplace(float(dt_), unit_);
+    }
 
     static std::string to_string() { return "regular"; }
 
     template <typename Emit>
     void integrate(const Fragment &f, Emit &&emit) const {
         for_each_sample(f, [&](double t, double t_front, double t_back, const Sample<float> &s, float length) {
-            return emit(interval_sample_step(t, t_front, t_back, s, length, unit_));
+            return emit(interval_sample_step(t, t_front, t_back, s, color(s, length)));
         });
     }
+
+    // The associated colour of a sample standing for `length`: its opacity corrected by the formula,
+    // or from the table where the spec asks for it (opacity_correction_table, for samples of the
+    // step's length). Volume scan conversion composites it directly where no observer looks.
+    glm::dvec4 color(const Sample<float> &s, float length) const {
+        return sample_color(s, table_ ? table_->alpha(s.opacity, length) : segment_alpha(s.opacity, length, unit_));
+    }
+    // The table of opacity_correction_table, or null; the opacity unit length of the formula.
+    const OpacityCorrectionTable *table() const { return table_ ? &*table_ : nullptr; }
+    float unit() const { return unit_; }
 
     // The samples of integrate(), each as visit(t, t_front, t_back, sample, length): the ray
     // interval it stands for and the length its opacity is corrected to; visit returns false to
@@ -143,9 +160,6 @@ class RegularSampling {
         }
     }
 
-    // The transfer function's opacity unit length, for sample_color.
-    float unit() const { return unit_; }
-
   private:
     const Classifier &classifier_;
     const View &view_;
@@ -155,6 +169,7 @@ class RegularSampling {
     OpacityCorrection correction_;
     float unit_;
     double inverse_dt_;  // 1 / dt_ where that is a normal number, else 0
+    std::optional<OpacityCorrectionTable> table_;  // opacity_correction_table: for samples of length dt_
 };
 
 // Cell-face sampling (raycast_cellface, and the rule coherent projection applies at its vertices):
@@ -235,9 +250,13 @@ class ObjectSliceSampling {
     template <typename Emit>
     void integrate(const Fragment &f, Emit &&emit) const {
         for_each_sample(f, [&](double t, double t_front, double t_back, const Sample<float> &s, float length) {
-            return emit(interval_sample_step(t, t_front, t_back, s, length, unit_));
+            return emit(interval_sample_step(t, t_front, t_back, s, color(s, length)));
         });
     }
+
+    // The associated colour of a sample standing for `length` (the formula's correction).
+    glm::dvec4 color(const Sample<float> &s, float length) const { return sample_color(s, length, unit_); }
+    float unit() const { return unit_; }
 
     // The samples of integrate(), as RegularSampling::for_each_sample gives them.
     template <typename Visit>
@@ -260,8 +279,6 @@ class ObjectSliceSampling {
             if (!visit(t, t, t + length, s, length)) return;
         }
     }
-
-    float unit() const { return unit_; }
 
   private:
     const Classifier &classifier_;

@@ -1408,11 +1408,23 @@ class VolumeScanConversion {
         if constexpr (std::is_same_v<Integrator, RegularSampling> || std::is_same_v<Integrator, ObjectSliceSampling>) {
             if (!compositor_.observer) {
                 // No observer: each sample's colour straight to the compositor, without a Step (the
-                // same colour, the same sums, so the same bits).
-                integrator_.for_each_sample(f, [&](double, double, double, const Sample<float> &s, float length) {
-                    if ((++stats.steps & 4095) == 0 && cancellation_requested()) return false;
-                    return compositor_.composite_unobserved(px, sample_color(s, length, integrator_.unit()));
-                });
+                // same colour, the same sums, so the same bits), its opacity corrected by `alpha`:
+                // one loop for the table and one for the formula, so that neither tests per sample
+                // which it is.
+                auto composite_samples = [&](auto &&alpha) {
+                    integrator_.for_each_sample(f, [&](double, double, double, const Sample<float> &s, float length) {
+                        if ((++stats.steps & 4095) == 0 && cancellation_requested()) return false;
+                        return compositor_.composite_unobserved(px, sample_color(s, alpha(s.opacity, length)));
+                    });
+                };
+                if constexpr (std::is_same_v<Integrator, RegularSampling>) {
+                    if (const OpacityCorrectionTable *table = integrator_.table()) {
+                        composite_samples([table](float o, float length) { return table->alpha(o, length); });
+                        return;
+                    }
+                }
+                const float unit = integrator_.unit();
+                composite_samples([unit](float o, float length) { return segment_alpha(o, length, unit); });
                 return;
             }
         }

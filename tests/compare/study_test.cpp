@@ -368,6 +368,13 @@ TEST(Tune, ChoosesTheCoarsestStepThatMeetsTheBound) {
     EXPECT_GT(coarsest[0], -1000);
     EXPECT_GT(coarsest[1], -1000);
     EXPECT_GE(coarsest[1], coarsest[0]);
+    // And the midpoint rule with the opacity correction table (the fast path), whose error is the
+    // formula's to float rounding: its coarsest step within the bound is the midpoint rule's.
+    int coarsest_table = -1000;
+    for (const TuneCandidate &c : r.candidates)
+        if (c.settings.value("opacity_correction_table", false) && c.meets)
+            coarsest_table = std::max(coarsest_table, c.grid_index);
+    EXPECT_EQ(coarsest_table, coarsest[1]);
 }
 
 TEST(Tune, CellFaceRulesIncludeThePreintegrationTableUnderDataInterpolation) {

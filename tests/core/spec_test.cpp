@@ -832,7 +832,8 @@ TEST(SpecResolved, EveryKeyIsPresentAndUnresolvedValuesAreNull) {
     EXPECT_TRUE(j["algorithm"]["early_termination"].is_null());
     EXPECT_EQ(j["backend"]["name"], "software");
     EXPECT_EQ(j["backend"]["context"], "egl");
-    EXPECT_EQ(j["algorithm"].size(), 22u);
+    EXPECT_EQ(j["algorithm"].size(), 23u);
+    EXPECT_EQ(j["algorithm"]["opacity_correction_table"], false);
     EXPECT_EQ(j["view"].size(), 9u);
     EXPECT_EQ(j["metrics"].size(), 5u);
     // Generator defaults are written out: the grid and the default corners.
