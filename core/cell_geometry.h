@@ -61,9 +61,8 @@ struct CellBox {
     glm::dvec3 lower() const { return {planes[0], planes[2], planes[4]}; }
     glm::dvec3 upper() const { return {planes[1], planes[3], planes[5]}; }
 };
-// Inline (forced: GCC has left it out of line in the renderer's per-cell set-up, a call per drawn
-// cell).
-[[gnu::always_inline]] inline CellBox cell_box(const Volume &volume, const glm::ivec3 &cell) {
+// (The renderers' per-cell set-up takes the same planes from GridPlanes below.)
+inline CellBox cell_box(const Volume &volume, const glm::ivec3 &cell) {
     CellBox b;
     for (int a = 0; a < 3; ++a) {
         b.planes[2 * a] = volume.origin[a] + cell[a] * volume.spacing[a];

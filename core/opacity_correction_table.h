@@ -21,7 +21,6 @@ class OpacityCorrectionTable {
     // The table for samples of `length` (> 0, finite) under opacity unit length `unit` (> 0).
     OpacityCorrectionTable(float length, float unit);
 
-    float length() const { return length_; }
     std::size_t nodes() const { return alpha_.size(); }
 
     // segment_alpha(opacity, length, unit) as the table gives it.
