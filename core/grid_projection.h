@@ -53,6 +53,10 @@ class GridProjection {
     glm::dvec3 orthographic_point(const glm::dvec3 &si, const glm::dvec3 &sj, const glm::dvec3 &sk) const {
         return base_ + ((si + sj) + sk);
     }
+    // Its screen y alone (the same sums, so the same bits).
+    double orthographic_y(const glm::dvec3 &si, const glm::dvec3 &sj, const glm::dvec3 &sk) const {
+        return base_.y + ((si.y + sj.y) + sk.y);
+    }
     // Orthographic: the table of axis a, steps(a)[n] = n * (the screen step of one grid spacing).
     const glm::dvec3 *steps(int a) const { return steps_[a].data(); }
 

@@ -50,6 +50,7 @@ struct BandStats {
     std::int64_t fragments = 0;
     std::int64_t steps = 0;
     std::int64_t cells_visited = 0;  // orthographic: the cells whose first band this is
+    ProjectOptions::ListingCounts listing;  // for the tests (ProjectOptions::listing_counts)
 };
 
 // Indices [begin, end) of t in [0, n) where an object spanning [c + t slope + lo, c + t slope + hi]
@@ -117,6 +118,7 @@ class VolumeScanConversion {
             if (listed_) {
                 // No bins: each band lists its cells from the grid projection's affine map.
                 make_template();
+                make_quick_coverage();
                 make_centre_map();
                 units = std::int64_t(bands) * std::int64_t(order_.axis[2].size());
             } else {
@@ -141,11 +143,15 @@ class VolumeScanConversion {
         }, tbb::simple_partitioner());
         throw_if_cancelled();  // a cancelled band stopped part way: the image is not whole
 
+        ProjectOptions::ListingCounts listing;
         for (const BandStats &s : stats) {
             frame.stats.fragments += s.fragments;
             frame.stats.steps += s.steps;
             if (listed_) cells_visited_ += s.cells_visited;
+            listing.corner0 += s.listing.corner0;
+            listing.all_corners += s.listing.all_corners;
         }
+        if (options_.listing_counts) *options_.listing_counts = listing;
         frame.stats.cells_visited = cells_visited_;
         frame.stats.cells_skipped = cells_skipped_;
         frame.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -487,8 +493,10 @@ class VolumeScanConversion {
     // projection may reach the band's rows, each then tested exactly as bin_cells would bin it. The
     // same cells in the same order as binning gives, without bins; neighbouring cells of a row
     // share their projected corners. Under centre listing (make_centre_map) a slab lists only the
-    // cells that the rays of the band's pixel centres pass near, in the same order.
-    void render_band_orthographic(int band, int rows, BandContext &ctx, Progress &progress) const {
+    // cells that the rays of the band's pixel centres pass near, in the same order. Inline
+    // (forced): out of line, as GCC left it once cell listing took quick_coverage too, centre
+    // listing's loop inside it ran 3 % more instructions (bench/specs/scale_ml128.json).
+    [[gnu::always_inline]] void render_band_orthographic(int band, int rows, BandContext &ctx, Progress &progress) const {
         const auto &ok = order_.axis[2], &oj = order_.axis[1], &oi = order_.axis[0];
         const glm::ivec3 cells = volume_.cell_dims();
         if (cells.x <= 0 || cells.y <= 0 || cells.z <= 0) return;
@@ -544,6 +552,22 @@ class VolumeScanConversion {
                         have_previous = false;
                         continue;
                     }
+                    if (quick_.usable) {
+                        // The coverage from corner 0 where the template decides it (most cells a
+                        // pixel across or smaller), without projecting the other corners but for
+                        // the count: their rows, y alone.
+                        const glm::dvec3 s0 = grid_.orthographic_point(row.si[i], row.sj[0], row.sk[0]);
+                        CellCoverage &coverage = ctx.cell_coverage;
+                        if (quick_coverage(s0, y0, y1, coverage)) {
+                            ++ctx.stats.listing.corner0;
+                            have_previous = false;
+                            if (quick_.ahead(s0) && first_listed_in(row, i, y0, y1)) ++ctx.stats.cells_visited;
+                            if (coverage.any == 0) continue;
+                            load_corners(c, ctx.corners.values);
+                            render_cell(c, s, ctx, &coverage);  // (s is not read where the coverage is known)
+                            continue;
+                        }
+                    }
                     const CornerBox box = row.project(i, have_previous, s);
                     have_previous = true;
                     visit_listed_cell(c, s, box, y0, y1, Counting::first_band, ctx);
@@ -562,10 +586,10 @@ class VolumeScanConversion {
     enum class Counting { first_band, none };
     void visit_listed_cell(const glm::ivec3 &c, const std::array<glm::dvec3, kCellCorners> &s, const CornerBox &box,
                            int y0, int y1, Counting counting, BandContext &ctx) const {
+        ++ctx.stats.listing.all_corners;
         if (box.behind) return;
         const CentreRange range = centre_range(box);
-        const int rb = int(std::clamp(range.y0, 0.0, double(view_.height)));
-        const int re = int(std::clamp(range.y1, 0.0, double(view_.height)));
+        const int rb = candidate_row(range.y0), re = candidate_row(range.y1);
         if (!(rb < re && rb < y1 && re > y0)) return;
         const bool counted = counting == Counting::first_band && rb >= y0;
         const bool columns = range.x0 < range.x1;
@@ -576,6 +600,24 @@ class VolumeScanConversion {
         if (decided && (std::is_same_v<Integrator, PolygonShading> ? coverage.near : coverage.any) == 0) return;
         load_corners(c, ctx.corners.values);
         render_cell(c, s, ctx, decided ? &coverage : nullptr);
+    }
+
+    // A row side of centre_range clamped to the image's rows.
+    int candidate_row(double side) const { return int(std::clamp(side, 0.0, double(view_.height))); }
+
+    // Whether cell listing counts cell i of `row` (ahead of the eye plane) in the band of rows
+    // [y0, y1), as visit_listed_cell would: its candidate rows begin in the band. From the y of
+    // its corners alone (the sums of the grid projection, so the same box sides).
+    bool first_listed_in(const RowCorners &row, int i, int y0, int y1) const {
+        double ymin = 1e300, ymax = -1e300;
+        for (int n = 0; n < kCellCorners; ++n) {
+            const double y = grid_.orthographic_y(row.si[i + (n & 1)], row.sj[(n >> 1) & 1], row.sk[n >> 2]);
+            ymin = std::min(ymin, y);
+            ymax = std::max(ymax, y);
+        }
+        const double pc = view_.pixel_center, margin = kSnapMargin;  // centre_range's y sides
+        const int rb = candidate_row(std::ceil(ymin - pc - margin)), re = candidate_row(std::ceil(ymax - pc + margin));
+        return rb < re && rb < y1 && re > y0 && rb >= y0;
     }
 
     // Centre listing: under an orthographic view the ray of pixel centre q is, in the grid's index
@@ -594,15 +636,21 @@ class VolumeScanConversion {
         double u0 = 0, ux = 0, uy = 0, du = 0, v0 = 0, vx = 0, vy = 0, dv = 0;
         double eu = 0, ev = 0;   // the margin, in cells of u and v
         double inverse_dv = 0;  // 1 / dv, 0 when v hardly changes over a slab
-        // quick_coverage: the box of a cell's corners less its corner 0 (the template's, grown by
-        // the rounding of the grid projection's sums), and the range of their depths likewise.
-        bool quick = false;
-        glm::dvec2 box_lo{0.0}, box_hi{0.0};
-        double depth_lo = 0, depth_hi = 0, depth_slack = 0;
     };
 
-    // Centre listing's test of a listed cell from its corner 0 (s0, exact) alone. Its corners lie
-    // in the template's box translated by s0 (to within the rounding of the grid projection's
+    // quick_coverage's bounds (make_quick_coverage; usable where cull_polygons and the template's
+    // grid decide coverage): the box of a cell's corners less its corner 0 (the template's, grown
+    // by the rounding of the grid projection's sums), and the range of their depths likewise.
+    struct QuickCoverage {
+        bool usable = false;
+        glm::dvec2 box_lo{0.0}, box_hi{0.0};
+        double depth_lo = 0, depth_hi = 0, depth_slack = 0;
+        // Whether a cell whose corner 0 is s0 lies wholly in front of the eye plane.
+        bool ahead(const glm::dvec3 &s0) const { return s0.z + depth_lo > depth_slack; }
+    };
+
+    // A listed cell's test from its corner 0 (s0, exact) alone, under either listing. Its corners
+    // lie in the template's box translated by s0 (to within the rounding of the grid projection's
     // sums, which the box allows for), so its candidate centres are among that box's; where each
     // of them lies outside every polygon or in a grid box that one polygon holds alone (most
     // centres of a cell smaller than a pixel), TemplateCoverage alone gives what cell_coverage
@@ -612,11 +660,11 @@ class VolumeScanConversion {
     // the caller then tests the cell with all its corners. A cell wholly behind the eye plane is
     // decided covering nothing, as cell listing skips it.
     bool quick_coverage(const glm::dvec3 &s0, int y0, int y1, CellCoverage &out) const {
-        const CentreMap &m = centre_map_;
+        const QuickCoverage &m = quick_;
         out.near = out.any = 0;
         out.drawn = 0;
         if (s0.z + m.depth_hi < -m.depth_slack) return true;
-        if (!(s0.z + m.depth_lo > m.depth_slack)) return false;
+        if (!m.ahead(s0)) return false;
         if (!(std::abs(s0.x) < 1e15 && std::abs(s0.y) < 1e15)) return false;  // NaN too
         // The first centre at or right of (below) each side: ceil of the side clamped to the band's
         // bounds (integers, so the clamp commutes with ceil, and the clamp keeps small_ceil's range).
@@ -680,35 +728,54 @@ class VolumeScanConversion {
         m.vx = -a0.y / det, m.vy = a0.x / det, m.dv = d20 / det;
         m.u0 = m.ux * (pc - base.x) + m.uy * (pc - base.y);
         m.v0 = m.vx * (pc - base.x) + m.vy * (pc - base.y);
-        // The magnitudes of the grid projection's sums on screen and in depth, and the range of a
-        // cell's corner depths less its corner 0.
-        const glm::dvec3 steps[3] = {a0, a1, a2};
-        double magnitude = std::abs(base.x) + std::abs(base.y), depth_magnitude = std::abs(base.z);
-        for (int a = 0; a < 3; ++a) {
-            magnitude += (std::abs(steps[a].x) + std::abs(steps[a].y)) * (cells[a] + 1);
-            depth_magnitude += std::abs(steps[a].z) * (cells[a] + 1);
-            m.depth_lo += std::min(0.0, steps[a].z);
-            m.depth_hi += std::max(0.0, steps[a].z);
-        }
+        const double magnitude = projection_magnitude().x;
         // The screen margin (as render_band_orthographic's), and 1e-6 cells for the rounding of
         // the index coordinates themselves (about 1e-16 of the grid's size).
         const double margin = kSnapMargin + 1e-3 + 1e-9 * magnitude;
         m.eu = margin * (std::abs(m.ux) + std::abs(m.uy)) + 1e-6;
         m.ev = margin * (std::abs(m.vx) + std::abs(m.vy)) + 1e-6;
         m.inverse_dv = std::abs(m.dv) > 1e-9 ? 1.0 / m.dv : 0.0;
-        // quick_coverage where the template's grid decides coverage (cull_polygons, a usable grid).
-        m.quick = options_.cull_polygons && coverage_.usable();
-        const glm::dvec2 t0 = template_.corners[0];
-        m.box_lo = m.box_hi = glm::dvec2(0.0);
-        for (const glm::dvec2 &t : template_.corners) m.box_lo = glm::min(m.box_lo, t - t0), m.box_hi = glm::max(m.box_hi, t - t0);
-        // A corner is base + ((si + sj) + sk), corner 0 plus the template's offset to within a few
-        // roundings of those sums' magnitude; 1e-9 of it is far more.
-        m.box_lo -= 1e-9 * magnitude + 1e-12;
-        m.box_hi += 1e-9 * magnitude + 1e-12;
-        m.depth_slack = 1e-9 * depth_magnitude + 1e-12;
         if (!(std::isfinite(m.u0) && std::isfinite(m.v0) && std::isfinite(m.eu) && std::isfinite(m.ev))) return;
         m.usable = true;
         centre_map_ = m;
+    }
+
+    // The magnitudes of the grid projection's sums on screen (x) and in depth (y): what their
+    // rounding is measured against.
+    glm::dvec2 projection_magnitude() const {
+        const glm::ivec3 cells = volume_.cell_dims();
+        const glm::dvec3 base = grid_(0, 0, 0);
+        const glm::dvec3 steps[3] = {grid_(1, 0, 0) - base, grid_(0, 1, 0) - base, grid_(0, 0, 1) - base};
+        glm::dvec2 magnitude(std::abs(base.x) + std::abs(base.y), std::abs(base.z));
+        for (int a = 0; a < 3; ++a) {
+            magnitude.x += (std::abs(steps[a].x) + std::abs(steps[a].y)) * (cells[a] + 1);
+            magnitude.y += std::abs(steps[a].z) * (cells[a] + 1);
+        }
+        return magnitude;
+    }
+
+    // quick_coverage's bounds, for either listing, where the template's grid decides coverage.
+    void make_quick_coverage() {
+        if (!listed_ || !options_.quick_coverage || !options_.cull_polygons || !coverage_.usable()) return;
+        const glm::ivec3 cells = volume_.cell_dims();
+        if (cells.x <= 0 || cells.y <= 0 || cells.z <= 0) return;
+        QuickCoverage q;
+        const glm::dvec3 base = grid_(0, 0, 0);
+        const glm::dvec3 steps[3] = {grid_(1, 0, 0) - base, grid_(0, 1, 0) - base, grid_(0, 0, 1) - base};
+        for (int a = 0; a < 3; ++a) {
+            q.depth_lo += std::min(0.0, steps[a].z);
+            q.depth_hi += std::max(0.0, steps[a].z);
+        }
+        const glm::dvec2 magnitude = projection_magnitude();
+        const glm::dvec2 t0 = template_.corners[0];
+        for (const glm::dvec2 &t : template_.corners) q.box_lo = glm::min(q.box_lo, t - t0), q.box_hi = glm::max(q.box_hi, t - t0);
+        // A corner is base + ((si + sj) + sk), corner 0 plus the template's offset to within a few
+        // roundings of those sums' magnitude; 1e-9 of it is far more.
+        q.box_lo -= 1e-9 * magnitude.x + 1e-12;
+        q.box_hi += 1e-9 * magnitude.x + 1e-12;
+        q.depth_slack = 1e-9 * magnitude.y + 1e-12;
+        q.usable = std::isfinite(magnitude.x) && std::isfinite(magnitude.y);
+        quick_ = q;
     }
 
     // A band's cells by centre listing (make_centre_map), slabs in kr only.
@@ -790,9 +857,10 @@ class VolumeScanConversion {
                         ++ctx.stats.cells_visited;
                         const glm::ivec3 c(i, j, k);
                         CellCoverage &coverage = ctx.cell_coverage;
-                        if (m.quick &&
+                        if (quick_.usable &&
                             quick_coverage(grid_.orthographic_point(corners.si[i], corners.sj[0], corners.sk[0]), y0, y1,
                                            coverage)) {
+                            ++ctx.stats.listing.corner0;
                             if (coverage.any == 0) continue;
                             load_corners(c, ctx.corners.values);
                             render_cell(c, s, ctx, &coverage);  // (s is not read where the coverage is known)
@@ -1450,6 +1518,7 @@ class VolumeScanConversion {
     bool need_cells_ = false;
     bool listed_ = false;  // orthographic: bands list their cells (no bins)
     CentreMap centre_map_;  // usable: the bands list their cells by pixel centres
+    QuickCoverage quick_;   // usable: a listed cell's coverage from its corner 0 where it can
     // make_point_steps: the change per pixel along a span of t and the local point on each face.
     struct PointStep {
         double dt_dx = 0.0, dt_dy = 0.0;

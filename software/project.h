@@ -42,6 +42,16 @@ struct ProjectOptions {
     // polygon of every cell (the same bits: tests compare the two).
     bool cull_polygons = true;
     CentreListing centre_listing = CentreListing::automatic;
+    // Under either listing a cell's coverage comes from its corner 0 and the template's grid where
+    // those decide it (most cells a pixel across or smaller); false tests every listed cell with
+    // all its corners (the same bits: tests compare the two).
+    bool quick_coverage = true;
+    // Tests: where not null, receives how the listed cells' coverage was decided.
+    struct ListingCounts {
+        std::int64_t corner0 = 0;      // from corner 0 (quick_coverage)
+        std::int64_t all_corners = 0;  // from all the corners
+    };
+    ListingCounts *listing_counts = nullptr;
 };
 
 // Volume scan conversion of the cell model: presets raycast, raycast_cellface, volume_texture,

@@ -8,7 +8,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstring>
+#include <initializer_list>
 #include <random>
 #include <utility>
 
@@ -64,6 +66,58 @@ std::vector<RenderSpec> orthographic_views(const Volume &volume, Preset preset) 
     inside.view.finalize();
     specs.push_back(inside);
     return specs;
+}
+
+// One of orthographic_views at size x (size - 3) pixels under `rule`, for the four integrators the
+// listings serve: regular sampling, cell-face sampling, the pre-integration table's float path
+// (whose fragments step from the first of their polygon) and coherent projection (shading).
+struct ListingSpecs {
+    RenderSpec regular, cellface, table, coherent;
+    std::array<const RenderSpec *, 4> all() const { return {&regular, &cellface, &table, &coherent}; }
+};
+ListingSpecs listing_specs(const Volume &volume, const RenderSpec &view, int size, FillRule rule) {
+    ListingSpecs l;
+    l.regular = view;
+    l.regular.view.width = size;
+    l.regular.view.height = size - 3;
+    l.regular.view.finalize();
+    l.regular.algorithm.fill_rule = rule;
+    l.cellface = test::base_spec(volume, Preset::raycast_cellface, Projection::orthographic,
+                                 l.regular.view.eye - l.regular.view.target, size);
+    l.cellface.view = l.regular.view;
+    l.cellface.algorithm.fill_rule = rule;
+    l.table = l.cellface;
+    l.table.algorithm.cell_face_rule = CellFaceRule::preintegrated_table;
+    l.table.algorithm.preintegration_arithmetic = PreintegrationArithmetic::float32;
+    l.coherent = l.regular;
+    l.coherent.algorithm = preset_defaults(Preset::coherent_projection);
+    l.coherent.algorithm.fill_rule = rule;
+    return l;
+}
+
+// visit(spec, size, name) for each of listing_specs' specs over orthographic_views, at each size and
+// under both fill rules.
+template <typename Visit>
+void for_each_listing_spec(const Volume &volume, std::initializer_list<int> sizes, Visit &&visit) {
+    for (int size : sizes)
+        for (FillRule rule : {FillRule::exact, FillRule::top_left}) {
+            int view = 0;
+            for (const RenderSpec &view_spec : orthographic_views(volume, Preset::raycast)) {
+                const ListingSpecs specs = listing_specs(volume, view_spec, size, rule);
+                for (const RenderSpec *s : specs.all())
+                    visit(*s, size,
+                          fmt::format("size {} {} view {} {}{}", size, to_string(rule), view,
+                                      s == &specs.table ? "table " : "", to_string(s->algorithm.preset)));
+                ++view;
+            }
+        }
+}
+
+// A listing's frame of spec s: volume or polygon scan conversion, by its preset.
+Frame render_listed(const RenderSpec &s, const Volume &volume, const ProjectOptions &options) {
+    return s.algorithm.preset == Preset::coherent_projection
+               ? project_polygon_scan_conversion(s, volume, options)
+               : project_volume_scan_conversion(s, volume, options);
 }
 
 TEST(BandListing, OrthographicBandsListTheCellsBinningGives) {
@@ -191,59 +245,77 @@ TEST(BandListing, CulledPolygonsCoverNoPixelCentre) {
 TEST(BandListing, CentreListingGivesTheFragmentsOfCellListing) {
     const Volume volume = blocky_volume();
     int drawn = 0, fewer = 0, compared = 0;
-    for (int size : {6, 13, 37, 64})
-        for (FillRule rule : {FillRule::exact, FillRule::top_left}) {
-            int view = 0;
-            for (RenderSpec spec : orthographic_views(volume, Preset::raycast)) {
-                spec.view.width = size;
-                spec.view.height = size - 3;
-                spec.view.finalize();
-                spec.algorithm.fill_rule = rule;
-                RenderSpec cellface = test::base_spec(volume, Preset::raycast_cellface, Projection::orthographic,
-                                                      spec.view.eye - spec.view.target, size);
-                cellface.view = spec.view;
-                cellface.algorithm.fill_rule = rule;
-                RenderSpec table = cellface;
-                table.algorithm.cell_face_rule = CellFaceRule::preintegrated_table;
-                table.algorithm.preintegration_arithmetic = PreintegrationArithmetic::float32;
-                RenderSpec coherent = spec;
-                coherent.algorithm = preset_defaults(Preset::coherent_projection);
-                coherent.algorithm.fill_rule = rule;
-                const std::string what = fmt::format("size {} {} view {}", size, to_string(rule), view++);
-                for (const RenderSpec *s : {&spec, &cellface, &table, &coherent}) {
-                    const bool shading = s == &coherent;
-                    auto render = [&](const ProjectOptions &options) {
-                        return shading ? project_polygon_scan_conversion(*s, volume, options)
-                                       : project_volume_scan_conversion(*s, volume, options);
-                    };
-                    // The oracle at the same band height: the table's float path steps each
-                    // fragment from its polygon's first in the band, so its bits depend on the
-                    // bands (never on the threads).
-                    for (int rows : {1, 5, 16}) {
-                        ProjectOptions cells;
-                        cells.centre_listing = CentreListing::never;
-                        cells.band_rows = rows;
-                        cells.threads = 1;
-                        const Frame oracle = render(cells);
-                        drawn += rows == 16 && oracle.stats.fragments > 0;
-                        ProjectOptions centres = cells;
-                        centres.centre_listing = CentreListing::always;
-                        centres.threads = 2;
-                        const Frame f = render(centres);
-                        expect_same(oracle, f, fmt::format("{} {}{} rows {}", what, s == &table ? "table " : "",
-                                                           to_string(s->algorithm.preset), rows), false);
-                        ++compared;
-                        // One band of 16 rows or more: each cell counted once, so the counts compare.
-                        if (rows == 16 && size == 6) fewer += f.stats.cells_visited < oracle.stats.cells_visited;
-                    }
-                }
+    for_each_listing_spec(
+        volume, {6, 13, 37, 64}, [&](const RenderSpec &s, int size, const std::string &what) {
+            auto render = [&](const ProjectOptions &options) { return render_listed(s, volume, options); };
+            // The oracle at the same band height: the table's float path steps each
+            // fragment from its polygon's first in the band, so its bits depend on the
+            // bands (never on the threads).
+            for (int rows : {1, 5, 16}) {
+                ProjectOptions cells;
+                cells.centre_listing = CentreListing::never;
+                cells.band_rows = rows;
+                cells.threads = 1;
+                const Frame oracle = render(cells);
+                drawn += rows == 16 && oracle.stats.fragments > 0;
+                ProjectOptions centres = cells;
+                centres.centre_listing = CentreListing::always;
+                centres.threads = 2;
+                const Frame f = render(centres);
+                expect_same(oracle, f, fmt::format("{} rows {}", what, rows), false);
+                ++compared;
+                // One band of 16 rows or more: each cell counted once, so the counts compare.
+                if (rows == 16 && size == 6) fewer += f.stats.cells_visited < oracle.stats.cells_visited;
             }
-        }
+        });
     EXPECT_EQ(compared, 4 * 2 * 10 * 4 * 3);
     EXPECT_GE(drawn, 4 * 2 * 10 * 4 - 8);  // nearly every render draws something: not vacuous
     // Cells of about a tenth of a pixel: most cover no centre and are not visited, in most of the
     // 80 renders (a view from inside the volume or zoomed in has cells of a pixel or more).
     EXPECT_GE(fewer, 64);
+}
+
+// A listed cell's coverage from its corner 0 and the template's grid (quick_coverage), against
+// testing every listed cell with all its corners: the same image, fragments, steps and cell counts
+// under cell and centre listing, over cells of a fifth of a pixel to a few pixels across, under
+// both fill rules, for the regular and cell-face integrators, the pre-integration table's float
+// path and coherent projection, at two band heights and thread counts. Most cells of a pixel or
+// less must take the quick path, or the comparison would say little.
+TEST(BandListing, CoverageFromCornerZeroGivesTheBitsOfAllCorners) {
+    const Volume volume = blocky_volume();
+    std::int64_t quick = 0, tested = 0;
+    int compared = 0;
+    for_each_listing_spec(volume, {6, 24, 64}, [&](const RenderSpec &s, int size, const std::string &what) {
+        const bool shading = s.algorithm.preset == Preset::coherent_projection;
+        auto render = [&](const ProjectOptions &options) { return render_listed(s, volume, options); };
+        for (CentreListing listing : {CentreListing::never, CentreListing::always})
+            for (auto [rows, threads] : {std::pair{5, 2}, std::pair{16, 1}}) {
+                ProjectOptions all;
+                all.centre_listing = listing;
+                all.band_rows = rows;
+                all.threads = threads;
+                all.quick_coverage = false;
+                ProjectOptions::ListingCounts counts{-1, -1};
+                ProjectOptions corner0 = all;
+                corner0.quick_coverage = true;
+                corner0.listing_counts = &counts;
+                const Frame oracle = render(all);
+                const Frame f = render(corner0);
+                expect_same(oracle, f,
+                            fmt::format("{} {} rows {}", what,
+                                        listing == CentreListing::never ? "cells" : "centres", rows));
+                ++compared;
+                ASSERT_GE(counts.corner0, 0);  // the counts are written
+                if (!shading && size <= 24) {
+                    quick += counts.corner0;
+                    tested += counts.all_corners;
+                }
+            }
+    });
+    EXPECT_EQ(compared, 3 * 2 * 10 * 4 * 4);
+    // Cells of a pixel or less (sizes 6 and 24 against a grid of 28 x 22 x 18 cells): most take the
+    // quick path (measured: 2 654 517 cells from corner 0 against 199 941 from all corners).
+    EXPECT_GT(quick, 4 * tested) << quick << " from corner 0, " << tested << " from all corners";
 }
 
 }  // namespace
