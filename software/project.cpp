@@ -198,18 +198,25 @@ class VolumeScanConversion {
         // template (far below 1e-6 pixel), plus the snapping under top_left (volume scan
         // conversion under `exact` scan converts the positions given). A polygon holds a grid box
         // when it holds it grown by that margin (for polygon shading, which covers by triangles,
-        // none is said to). Grid boxes of about a 96th of a pixel for cells up to 4 pixels across,
-        // so that few centres of a small cell fall in a box no polygon holds alone; a 16th for
-        // larger ones (cell_coverage takes up to 64 centres: the imide's cells, about 5 pixels
-        // across, render in 4 to 5 % fewer instructions than with 32 x 32 boxes, and a finer grid
-        // costs more to build than it saves), at most 128 x 128 bytes.
+        // none is said to). Grid boxes of about a 256th of a pixel for cells up to 2 pixels across
+        // and a 96th up to 4, so that few centres of a small cell fall in a box no polygon holds
+        // alone (each such centre sends its cell to the exact test with all its corners: at 0.55
+        // pixel, 256 rather than 96 boxes a pixel take 5 % fewer instructions); a 16th for larger
+        // ones (cell_coverage takes up to 64 centres: the imide's cells, about 5 pixels across,
+        // render in 4 to 5 % fewer instructions than with 32 x 32 boxes, and a finer grid costs
+        // more to build than it saves). At most 256 x 256 bytes (a lookup per candidate centre
+        // stays near the cache), and beyond 128 x 128 no more boxes than a 16th of the visible
+        // cells, so that building it stays small beside the cells' work.
         constexpr bool shading = std::is_same_v<Integrator, PolygonShading>;
         const double margin = shading || spec_.algorithm.fill_rule == FillRule::top_left ? kSnapMargin + 1e-6 : 1e-6;
         const double inside_margin = shading ? -1.0 : margin;
         glm::dvec2 lo = corners[0], hi = corners[0];
         for (const glm::dvec2 &p : corners) lo = glm::min(lo, p), hi = glm::max(hi, p);
         const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
-        const int grid = std::clamp(int(std::ceil(extent * (extent <= 4.0 ? 96.0 : 16.0))), 32, 128);
+        const int fine = int(std::ceil(extent * (extent <= 2.0 ? 256.0 : extent <= 4.0 ? 96.0 : 16.0)));
+        const glm::dvec3 cells = glm::dvec3(volume_.cell_dims());
+        const double visible = std::max(0.0, cells.x * cells.y * cells.z - double(cells_skipped_));
+        const int grid = std::clamp(fine, 32, int(std::clamp(std::sqrt(visible / 16.0), 128.0, 256.0)));
         coverage_ = TemplateCoverage(template_, margin, inside_margin, grid);
     }
 
