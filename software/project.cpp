@@ -568,7 +568,7 @@ class VolumeScanConversion {
                         if (quick_coverage(s0, y0, y1, coverage)) {
                             ++ctx.stats.listing.corner0;
                             have_previous = false;
-                            if (quick_.ahead(s0) && first_listed_in(row, i, y0, y1)) ++ctx.stats.cells_visited;
+                            if (quick_.ahead(s0) && first_listed_in(row, s0, i, y0, y1)) ++ctx.stats.cells_visited;
                             if (coverage.any == 0) continue;
                             load_corners(c, ctx.corners.values);
                             render_cell(c, s, ctx, &coverage);  // (s is not read where the coverage is known)
@@ -612,18 +612,29 @@ class VolumeScanConversion {
     // A row side of centre_range clamped to the image's rows.
     int candidate_row(double side) const { return int(std::clamp(side, 0.0, double(view_.height))); }
 
-    // Whether cell listing counts cell i of `row` (ahead of the eye plane) in the band of rows
-    // [y0, y1), as visit_listed_cell would: its candidate rows begin in the band. From the y of
-    // its corners alone (the sums of the grid projection, so the same box sides).
-    bool first_listed_in(const RowCorners &row, int i, int y0, int y1) const {
-        double ymin = 1e300, ymax = -1e300;
-        for (int n = 0; n < kCellCorners; ++n) {
-            const double y = grid_.orthographic_y(row.si[i + (n & 1)], row.sj[(n >> 1) & 1], row.sk[n >> 2]);
-            ymin = std::min(ymin, y);
-            ymax = std::max(ymax, y);
+    // Whether cell listing counts cell i of `row` (ahead of the eye plane, corner 0 at s0, finite)
+    // in the band of rows [y0, y1), as visit_listed_cell would: its candidate rows begin in the
+    // band. centre_range's y sides, ceil((y - pc) -+ margin) clamped to the image's rows, are
+    // monotone in y: where both ends of the bounds quick_coverage keeps about s0 for the corners'
+    // least (greatest) y give one row, that is the row; else it comes from the y of the corners
+    // (the sums of the grid projection, so the same sides). Clamped to integers first, ceil is a
+    // truncation and a comparison (small_ceil), not std::ceil's emulation.
+    bool first_listed_in(const RowCorners &row, const glm::dvec3 &s0, int i, int y0, int y1) const {
+        const double pc = view_.pixel_center, margin = kSnapMargin, h = view_.height;
+        auto first_row = [&](double ymin) { return small_ceil(std::clamp((ymin - pc) - margin, 0.0, h)); };
+        auto end_row = [&](double ymax) { return small_ceil(std::clamp((ymax - pc) + margin, 0.0, h)); };
+        const QuickCoverage &q = quick_;
+        int rb = first_row(s0.y + q.box_lo.y), re = end_row(s0.y + q.box_hi.y);
+        if (rb != first_row(s0.y + (q.box_lo.y + 2.0 * q.screen_slack)) ||
+            re != end_row(s0.y + (q.box_hi.y - 2.0 * q.screen_slack))) {
+            double ymin = 1e300, ymax = -1e300;
+            for (int n = 0; n < kCellCorners; ++n) {
+                const double y = grid_.orthographic_y(row.si[i + (n & 1)], row.sj[(n >> 1) & 1], row.sk[n >> 2]);
+                ymin = std::min(ymin, y);
+                ymax = std::max(ymax, y);
+            }
+            rb = first_row(ymin), re = end_row(ymax);
         }
-        const double pc = view_.pixel_center, margin = kSnapMargin;  // centre_range's y sides
-        const int rb = candidate_row(std::ceil(ymin - pc - margin)), re = candidate_row(std::ceil(ymax - pc + margin));
         return rb < re && rb < y1 && re > y0 && rb >= y0;
     }
 
@@ -651,6 +662,7 @@ class VolumeScanConversion {
     struct QuickCoverage {
         bool usable = false;
         glm::dvec2 box_lo{0.0}, box_hi{0.0};
+        double screen_slack = 0;  // what box_lo and box_hi were grown by
         double depth_lo = 0, depth_hi = 0, depth_slack = 0;
         // Whether a cell whose corner 0 is s0 lies wholly in front of the eye plane.
         bool ahead(const glm::dvec3 &s0) const { return s0.z + depth_lo > depth_slack; }
@@ -778,8 +790,9 @@ class VolumeScanConversion {
         for (const glm::dvec2 &t : template_.corners) q.box_lo = glm::min(q.box_lo, t - t0), q.box_hi = glm::max(q.box_hi, t - t0);
         // A corner is base + ((si + sj) + sk), corner 0 plus the template's offset to within a few
         // roundings of those sums' magnitude; 1e-9 of it is far more.
-        q.box_lo -= 1e-9 * magnitude.x + 1e-12;
-        q.box_hi += 1e-9 * magnitude.x + 1e-12;
+        q.screen_slack = 1e-9 * magnitude.x + 1e-12;
+        q.box_lo -= q.screen_slack;
+        q.box_hi += q.screen_slack;
         q.depth_slack = 1e-9 * magnitude.y + 1e-12;
         q.usable = std::isfinite(magnitude.x) && std::isfinite(magnitude.y);
         quick_ = q;
