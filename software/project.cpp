@@ -561,8 +561,8 @@ class VolumeScanConversion {
                     }
                     if (quick_.usable) {
                         // The coverage from corner 0 where the template decides it (most cells a
-                        // pixel across or smaller), without projecting the other corners but for
-                        // the count: their rows, y alone.
+                        // pixel across or smaller), without projecting the other corners (the
+                        // count's rows come from the bounds about corner 0, or their y alone).
                         const glm::dvec3 s0 = grid_.orthographic_point(row.si[i], row.sj[0], row.sk[0]);
                         CellCoverage &coverage = ctx.cell_coverage;
                         if (quick_coverage(s0, y0, y1, coverage)) {
